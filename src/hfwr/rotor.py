@@ -1,0 +1,395 @@
+"""Rotor equilibrium: cycle-mean loads, induced velocity and rotation speed, for many points.
+
+Every function works on 1-D batches of operating points (one entry per point) and advances
+all points together; no Python loop runs over points, elements or time samples. The root
+finders are scipy's vectorised bracketing solvers (Chandrupatla), with per-point convergence.
+
+Closures (docs/model.md, "Rotation speed" and "Induced velocity"):
+
+- induced velocity: uniform momentum theory, T = 2 rho A v_i |v_i| with T the cycle-mean
+  vertical force of all wings, solved together with the thrust it produces; or none.
+- rotation speed: the rotation motor delivers the Eq 18 torque M unless M Omega would exceed
+  eta P_rot (Eq 17); then it delivers eta P_rot / Omega ("power" closure). Omega is where this
+  equals the cycle-mean aerodynamic torque plus friction. At Thr_rot = 0 the motor is off and
+  the rotor turns passively: the aerodynamic torque alone must vanish ("passive").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import elementwise
+
+from hfwr.aero.blade_element import (
+    Blade,
+    discretise,
+    effective_aoa,
+    element_forces,
+    force_coefficients,
+    inflow_angle,
+    inflow_velocity,
+)
+from hfwr.aero.coefficients import Polar, make_polar
+from hfwr.config import Config
+from hfwr.kinematics import stroke_phases, wing_motion
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class Model:
+    """A configuration made ready to evaluate: the discretised wing and the loaded polar."""
+
+    cfg: Config
+    blade: Blade
+    polar: Polar
+
+    @property
+    def n_samples(self) -> int:
+        """Time samples per stroke."""
+        return self.cfg.numerics.samples_per_stroke
+
+
+def build_model(cfg: Config) -> Model:
+    """Discretise the wing and load the polar once for a configuration."""
+    return Model(cfg=cfg, blade=discretise(cfg.geometry), polar=make_polar(cfg.aero, cfg.resolve_path))
+
+
+@dataclass(frozen=True)
+class CycleLoads:
+    """Cycle-mean loads of all wings for a batch of points (shape ``(P,)`` each).
+
+    thrust_n: mean vertical force on the hub [N]; torque_nm: mean aerodynamic torque about the
+    rotation axis [N m] (positive resists the rotation); flap_power_w: mean power the flapping
+    motion puts into the air [W]; rotor_power_w = torque * Omega [W].
+    """
+
+    thrust_n: FloatArray
+    torque_nm: FloatArray
+    flap_power_w: FloatArray
+
+
+@dataclass(frozen=True)
+class CycleDetail:
+    """Time histories and stroke means for a batch of points.
+
+    Histories have shape ``(P, 2n)`` (n samples per stroke, phases ``s``) and are taken at the
+    reference element nearest 75 % span, except the wing coefficients ``c_z``, ``c_x``, ``c_l``,
+    ``c_d``, which average the elements (readings.span_weighting). Stroke means (``*_up``,
+    ``*_down``) are plain means over each stroke's samples, as Eq 23 writes them.
+    """
+
+    s: FloatArray
+    weight: FloatArray
+    beta: FloatArray
+    beta_dot: FloatArray
+    phi: FloatArray
+    beta_star: FloatArray
+    alpha: FloatArray
+    c_z: FloatArray
+    c_x: FloatArray
+    c_l: FloatArray
+    c_d: FloatArray
+    thrust_t: FloatArray
+    torque_t: FloatArray
+    loads: CycleLoads
+    means: dict[str, FloatArray]
+
+
+def _evaluate(
+    model: Model,
+    f: FloatArray,
+    mu: FloatArray,
+    omega: FloatArray,
+    v_i: FloatArray,
+    detail: bool = False,
+) -> tuple[CycleLoads, dict[str, Any]]:
+    """Blade-element loads over one cycle for each point (Eqs 1-16); the single code path."""
+    cfg, blade = model.cfg, model.blade
+    n = model.n_samples
+    s, w = stroke_phases(mu, n)  # (P, 2n)
+    motion = wing_motion(cfg, f[:, None], mu[:, None], s)
+    beta = motion.beta[:, None, :]
+    beta_dot = motion.beta_dot[:, None, :]
+    phi = motion.phi[:, None, :]
+    r = blade.r[None, :, None]
+    w_x, _, w_z = inflow_velocity(
+        r,
+        blade.hinge_offset,
+        omega[:, None, None],
+        beta,
+        beta_dot,
+        v_i[:, None, None],
+        cfg.environment.hub_inflow_m_s,
+        np.radians(cfg.environment.azimuth_deg),
+    )
+    b_star = inflow_angle(w_x, w_z)
+    alpha = effective_aoa(phi, b_star)
+    c_l, c_d = model.polar(alpha)
+    c_z, c_x = force_coefficients(c_l, c_d, b_star)
+    rho = cfg.environment.air_density_kg_m3
+    chord = blade.chord[None, :, None]
+    dr = blade.dr[None, :, None]
+    d_fz, d_fx = element_forces(c_z, c_x, w_x, w_z, rho, chord, dr)
+    cos_b = np.cos(beta)
+    nw = blade.n_wings
+    thrust_t = nw * np.sum(d_fz * cos_b, axis=1)
+    torque_t = nw * np.sum(d_fx * (blade.hinge_offset + r * cos_b), axis=1)
+    flap_power_t = nw * np.sum(-d_fz * r * beta_dot, axis=1)
+    loads = CycleLoads(
+        thrust_n=np.sum(w * thrust_t, axis=-1),
+        torque_nm=np.sum(w * torque_t, axis=-1),
+        flap_power_w=np.sum(w * flap_power_t, axis=-1),
+    )
+    if not detail:
+        return loads, {}
+    extra = dict(
+        s=s, w=w, motion=motion, alpha=alpha, b_star=b_star, c_l=c_l, c_d=c_d, c_z=c_z,
+        c_x=c_x, w_x=w_x, w_z=w_z, thrust_t=thrust_t, torque_t=torque_t, chord=chord, dr=dr,
+    )
+    return loads, extra
+
+
+def cycle_loads(
+    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray, v_i: FloatArray
+) -> CycleLoads:
+    """Cycle-mean loads for each point at given f [Hz], mu, Omega [rad/s], v_i [m/s]."""
+    return _evaluate(model, *map(_f64, (f, mu, omega, v_i)))[0]
+
+
+def cycle_detail(
+    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray, v_i: FloatArray
+) -> CycleDetail:
+    """Loads plus histories and stroke-mean coefficients for each point (Eqs 13-16, 23)."""
+    f, mu, omega, v_i = map(_f64, (f, mu, omega, v_i))
+    loads, x = _evaluate(model, f, mu, omega, v_i, detail=True)
+    n = model.n_samples
+    q = np.square(x["w_x"]) + np.square(x["w_z"])
+    if model.cfg.readings.span_weighting == "dynamic_pressure":
+        wt = q * x["chord"] * x["dr"]
+    else:
+        wt = np.broadcast_to(x["chord"] * x["dr"], q.shape)
+    tot = np.sum(wt, axis=1, keepdims=True)
+    flat = np.broadcast_to(x["dr"] / np.sum(x["dr"]), q.shape)
+    wt = np.where(tot > 0, wt / np.where(tot > 0, tot, 1.0), flat)
+
+    def span(a: FloatArray) -> FloatArray:
+        return np.asarray(np.sum(wt * a, axis=1))
+
+    c = {name: span(x[name]) for name in ("c_z", "c_x", "c_l", "c_d")}
+    ref = int(np.argmin(np.abs(model.blade.r - 0.75 * model.blade.span)))
+    means: dict[str, FloatArray] = {}
+    for name, arr in c.items():
+        means[f"{name}_up"] = np.mean(arr[:, :n], axis=-1)
+        means[f"{name}_down"] = np.mean(arr[:, n:], axis=-1)
+    alpha_ref = x["alpha"][:, ref, :]
+    # time-integral of the reference element's alpha* over the upstroke, in cycle-phase units
+    means["alpha_up_integral"] = np.sum(x["w"][:, :n] * alpha_ref[:, :n], axis=-1)
+    means["alpha_up_mean"] = np.mean(alpha_ref[:, :n], axis=-1)
+    means["alpha_down_mean"] = np.mean(alpha_ref[:, n:], axis=-1)
+    motion = x["motion"]
+    return CycleDetail(
+        s=x["s"],
+        weight=x["w"],
+        beta=motion.beta,
+        beta_dot=motion.beta_dot,
+        phi=motion.phi,
+        beta_star=x["b_star"][:, ref, :],
+        alpha=alpha_ref,
+        thrust_t=x["thrust_t"],
+        torque_t=x["torque_t"],
+        loads=loads,
+        means=means,
+        **c,
+    )
+
+
+def _f64(a: Any) -> FloatArray:
+    return np.atleast_1d(np.asarray(a, dtype=float))
+
+
+# --------------------------------------------------------------------------- induced velocity
+
+
+@dataclass(frozen=True)
+class InflowSolution:
+    """Induced velocity per point and the solver's diagnostics."""
+
+    v_i: FloatArray
+    converged: BoolArray
+    iterations: NDArray[np.int_]
+
+
+def solve_inflow(
+    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray
+) -> InflowSolution:
+    """Uniform momentum inflow: v_i with 2 rho A v_i |v_i| = T(v_i) for each point.
+
+    T is the cycle-mean vertical force the wings produce at that inflow; negative thrust gives
+    an upward (negative) v_i. With readings.inflow = "none", v_i = 0.
+    """
+    f, mu, omega = map(_f64, (f, mu, omega))
+    zero = np.zeros_like(omega)
+    if model.cfg.readings.inflow == "none":
+        return InflowSolution(zero, np.ones(omega.shape, bool), np.zeros(omega.shape, int))
+    k_mom = 2.0 * model.cfg.environment.air_density_kg_m3 * model.blade.disc_area
+
+    def residual(v: FloatArray, f_: FloatArray, mu_: FloatArray, om: FloatArray) -> FloatArray:
+        t = _evaluate(model, f_, mu_, om, v)[0].thrust_n
+        return np.asarray(t - k_mom * v * np.abs(v))
+
+    t0 = _evaluate(model, f, mu, omega, zero)[0].thrust_n
+    v_est = np.sign(t0) * np.sqrt(np.abs(t0) / k_mom)
+    v = zero.copy()
+    conv = np.ones(omega.shape, bool)
+    nit = np.zeros(omega.shape, int)
+    act = np.abs(t0) > 0.0
+    if np.any(act):
+        lo = np.where(v_est[act] > 0, 0.0, 1.2 * v_est[act])
+        hi = np.where(v_est[act] > 0, 1.2 * v_est[act], 0.0)
+        args = (f[act], mu[act], omega[act])
+        br = elementwise.bracket_root(residual, lo, hi, args=args, maxiter=60)
+        xtol = model.cfg.numerics.inflow_xtol_m_s
+        res = elementwise.find_root(
+            residual,
+            br.bracket,
+            args=args,
+            tolerances=dict(xatol=xtol, xrtol=4 * np.finfo(float).eps),
+            maxiter=100,
+        )
+        v[act] = res.x
+        conv[act] = br.success & res.success
+        nit[act] = res.nit
+    return InflowSolution(v, conv, nit)
+
+
+# --------------------------------------------------------------------------- rotation speed
+
+
+@dataclass(frozen=True)
+class Drive:
+    """What the motors give each point: f [Hz], mu, torque fit [N m] (0: motor off), the
+    rotation motor's shaft-power limit eta P_rot [W], and a prescribed Omega (NaN: solve)."""
+
+    f: FloatArray
+    mu: FloatArray
+    torque_fit_nm: FloatArray
+    power_limit_w: FloatArray
+    omega_prescribed: FloatArray
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """Omega [rad/s], v_i [m/s], loads, the closure that governed, and solver diagnostics."""
+
+    omega: FloatArray
+    v_i: FloatArray
+    loads: CycleLoads
+    motor_torque_nm: FloatArray
+    closure: NDArray[np.str_]
+    converged: BoolArray
+    iterations: NDArray[np.int_]
+    residual_nm: FloatArray
+    reason: NDArray[np.str_]
+
+
+def available_torque(drive: Drive, omega: FloatArray, friction: float) -> FloatArray:
+    """Net driving torque [N m]: min(M_fit, eta P_rot / Omega) less bearing friction."""
+    om = np.asarray(omega, float)
+    cap = np.divide(drive.power_limit_w, om, out=np.full_like(om, np.inf), where=om > 0)
+    return np.minimum(drive.torque_fit_nm, cap) - friction
+
+
+def solve_equilibrium(model: Model, drive: Drive) -> Equilibrium:
+    """Rotation speed and inflow for each point (torque balance with the energy cap).
+
+    Omega solves M_avail(Omega) = Q_aero(Omega, v_i(Omega)) on [0, omega_max]. M_avail falls
+    and Q_aero rises with Omega, so the bracket holds one root. If the motor cannot overcome
+    the aerodynamic and friction torque at rest, Omega = 0 ("stalled"); if no balance exists
+    below omega_max, the point is reported as failed with its reason.
+    """
+    cfg = model.cfg
+    friction = cfg.motors.friction_torque_nm
+    f, mu = drive.f, drive.mu
+    npts = f.shape[0]
+    omega = np.zeros(npts)
+    conv = np.ones(npts, bool)
+    nit = np.zeros(npts, int)
+    reason = np.full(npts, "", dtype=object)
+    closure = np.full(npts, "", dtype=object)
+    passive = drive.torque_fit_nm <= 0.0
+    prescribed = np.isfinite(drive.omega_prescribed)
+    omega[prescribed] = drive.omega_prescribed[prescribed]
+
+    def sub(d: Drive, m: BoolArray) -> Drive:
+        return Drive(*(getattr(d, k)[m] for k in d.__dataclass_fields__))
+
+    def h(om: FloatArray, f_: FloatArray, mu_: FloatArray, m_: FloatArray, p_: FloatArray) -> FloatArray:
+        d = Drive(f_, mu_, m_, p_, np.full_like(om, np.nan))
+        inflow = solve_inflow(model, f_, mu_, om)
+        q = _evaluate(model, f_, mu_, om, inflow.v_i)[0].torque_nm
+        return np.asarray(available_torque(d, om, friction) - q)
+
+    free = ~prescribed
+    if np.any(free):
+        d = sub(drive, free)
+        args = (d.f, d.mu, d.torque_fit_nm, d.power_limit_w)
+        om_max = cfg.numerics.omega_max_rad_s
+        h0 = h(np.zeros(d.f.shape), *args)
+        hmax = h(np.full(d.f.shape, om_max), *args)
+        o = np.zeros(d.f.shape)
+        c = np.ones(d.f.shape, bool)
+        it = np.zeros(d.f.shape, int)
+        why = np.full(d.f.shape, "", dtype=object)
+        stalled = h0 <= 0.0
+        runaway = hmax > 0.0
+        why[runaway & ~stalled] = f"no torque balance below omega_max = {om_max:g} rad/s"
+        c[runaway & ~stalled] = False
+        o[runaway & ~stalled] = om_max
+        go = ~stalled & ~runaway
+        if np.any(go):
+            res = elementwise.find_root(
+                h,
+                (np.zeros(int(go.sum())), np.full(int(go.sum()), om_max)),
+                args=tuple(a[go] for a in args),
+                tolerances=dict(xatol=cfg.numerics.omega_xtol_rad_s, xrtol=4 * np.finfo(float).eps),
+                maxiter=200,
+            )
+            o[go] = res.x
+            c[go] = res.success
+            it[go] = res.nit
+            ok = np.zeros(go.shape, bool)
+            ok[go] = res.success
+            why[go & ~ok] = "torque balance did not converge"
+        omega[free] = o
+        conv[free] = c
+        nit[free] = it
+        reason[free] = why
+
+    inflow = solve_inflow(model, f, mu, omega)
+    loads = _evaluate(model, f, mu, omega, inflow.v_i)[0]
+    m_fit = drive.torque_fit_nm
+    m_motor = np.where(passive, 0.0, np.minimum(m_fit, available_torque(drive, omega, 0.0)))
+    power_bound = (m_fit * omega > drive.power_limit_w) & ~passive
+    closure[:] = np.where(passive, "passive", np.where(power_bound, "power", "torque"))
+    closure[(omega == 0.0) & ~prescribed & conv] = "stalled"
+    closure[prescribed] = "prescribed"
+    balance = np.where(prescribed, 0.0, available_torque(drive, omega, friction) - loads.torque_nm)
+    balance = np.where(closure == "stalled", 0.0, balance)
+    conv &= inflow.converged
+    reason = np.where(~inflow.converged & (reason == ""), "induced velocity did not converge", reason)
+    return Equilibrium(
+        omega=omega,
+        v_i=inflow.v_i,
+        loads=loads,
+        motor_torque_nm=m_motor,
+        closure=closure.astype(str),
+        converged=conv,
+        iterations=nit,
+        residual_nm=np.abs(balance),
+        reason=reason.astype(str),
+    )
