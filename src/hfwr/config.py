@@ -21,7 +21,7 @@ _STRICT = ConfigDict(extra="forbid", frozen=True, validate_default=True)
 
 
 class ChordTable(BaseModel):
-    """Chord given as a table over span: ``r_frac`` in [0, 1] from the flap hinge, ``chord_m`` [m]."""
+    """Chord as a table over span: ``r_frac`` in [0, 1] from the flap hinge, ``chord_m`` [m]."""
 
     model_config = _STRICT
     r_frac: list[float] = Field(min_length=2, description="span fraction from the flap hinge [-]")
@@ -270,7 +270,7 @@ class Readings(BaseModel):
         ),
     )
     mu_coupling: Literal["kinematic", "weight"] = Field(
-        "kinematic",
+        "weight",
         description=(
             "kinematic: mu sets stroke durations, fixed point of Eqs 23-25 over the ratio sweep; "
             "weight: kinematics at cycle.mu_fixed, Eq 25's mu only weights Eq 23"

@@ -29,7 +29,9 @@ class DataError(ConfigError):
 class ConvergenceError(HfwrError):
     """A solver did not converge; carries its diagnostics."""
 
-    def __init__(self, message: str, *, iterations: int = 0, residual: float = float("nan")) -> None:
+    def __init__(
+        self, message: str, *, iterations: int = 0, residual: float = float("nan")
+    ) -> None:
         self.iterations = iterations
         self.residual = residual
         super().__init__(message)

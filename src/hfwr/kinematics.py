@@ -44,7 +44,10 @@ def stroke_phases(mu: ArrayLike, n: int) -> tuple[FloatArray, FloatArray]:
     u = (np.arange(n) + 0.5) / n
     s = np.concatenate([m * u, m + (1.0 - m) * u], axis=-1)
     w = np.concatenate(
-        [np.broadcast_to(m / n, m.shape[:-1] + (n,)), np.broadcast_to((1 - m) / n, m.shape[:-1] + (n,))],
+        [
+            np.broadcast_to(m / n, (*m.shape[:-1], n)),
+            np.broadcast_to((1 - m) / n, (*m.shape[:-1], n)),
+        ],
         axis=-1,
     )
     return s, w

@@ -56,7 +56,9 @@ class Model:
 
 def build_model(cfg: Config) -> Model:
     """Discretise the wing and load the polar once for a configuration."""
-    return Model(cfg=cfg, blade=discretise(cfg.geometry), polar=make_polar(cfg.aero, cfg.resolve_path))
+    return Model(
+        cfg=cfg, blade=discretise(cfg.geometry), polar=make_polar(cfg.aero, cfg.resolve_path)
+    )
 
 
 @dataclass(frozen=True)
@@ -148,8 +150,21 @@ def _evaluate(
     if not detail:
         return loads, {}
     extra = dict(
-        s=s, w=w, motion=motion, alpha=alpha, b_star=b_star, c_l=c_l, c_d=c_d, c_z=c_z,
-        c_x=c_x, w_x=w_x, w_z=w_z, thrust_t=thrust_t, torque_t=torque_t, chord=chord, dr=dr,
+        s=s,
+        w=w,
+        motion=motion,
+        alpha=alpha,
+        b_star=b_star,
+        c_l=c_l,
+        c_d=c_d,
+        c_z=c_z,
+        c_x=c_x,
+        w_x=w_x,
+        w_z=w_z,
+        thrust_t=thrust_t,
+        torque_t=torque_t,
+        chord=chord,
+        dr=dr,
     )
     return loads, extra
 
@@ -158,7 +173,7 @@ def cycle_loads(
     model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray, v_i: FloatArray
 ) -> CycleLoads:
     """Cycle-mean loads for each point at given f [Hz], mu, Omega [rad/s], v_i [m/s]."""
-    return _evaluate(model, *map(_f64, (f, mu, omega, v_i)))[0]
+    return _evaluate(model, _f64(f), _f64(mu), _f64(omega), _f64(v_i))[0]
 
 
 def cycle_detail(
@@ -224,9 +239,7 @@ class InflowSolution:
     iterations: NDArray[np.int_]
 
 
-def solve_inflow(
-    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray
-) -> InflowSolution:
+def solve_inflow(model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray) -> InflowSolution:
     """Uniform momentum inflow: v_i with 2 rho A v_i |v_i| = T(v_i) for each point.
 
     T is the cycle-mean vertical force the wings produce at that inflow; negative thrust gives
@@ -304,7 +317,80 @@ def available_torque(drive: Drive, omega: FloatArray, friction: float) -> FloatA
     return np.minimum(drive.torque_fit_nm, cap) - friction
 
 
-def solve_equilibrium(model: Model, drive: Drive) -> Equilibrium:
+def _newton_equilibrium(
+    model: Model, drive: Drive, omega0: FloatArray, v0: FloatArray, maxiter: int = 12
+) -> tuple[FloatArray, FloatArray, BoolArray, NDArray[np.int_]]:
+    """Warm-started Newton on (Omega, v_i) for the torque balance and momentum inflow together.
+
+    The 2x2 Jacobian is taken by forward differences; the three evaluations of an iteration
+    run as one batch. Steps are limited to 30 % and Omega kept in [0, omega_max]. Returns
+    (omega, v_i, converged, iterations); points that fail go back to the bracketing solver.
+    """
+    cfg = model.cfg
+    friction = cfg.motors.friction_torque_nm
+    k_mom = 2.0 * cfg.environment.air_density_kg_m3 * model.blade.disc_area
+    use_inflow = cfg.readings.inflow == "momentum"
+    om_max = cfg.numerics.omega_max_rad_s
+    xt_o, xt_v = cfg.numerics.omega_xtol_rad_s, cfg.numerics.inflow_xtol_m_s
+    om, v = (
+        omega0.astype(float).copy(),
+        (v0 if use_inflow else np.zeros_like(v0)).astype(float).copy(),
+    )
+    n = om.size
+    conv = np.zeros(n, bool)
+    nit = np.zeros(n, int)
+    act = np.ones(n, bool)
+    for _ in range(maxiter):
+        if not np.any(act):
+            break
+        a = np.flatnonzero(act)
+        d = Drive(*(getattr(drive, k)[a] for k in drive.__dataclass_fields__))
+        o, vv = om[a], v[a]
+        ho = 1e-6 * np.maximum(o, 1.0)
+        hv = 1e-6 * np.maximum(np.abs(vv), 0.1)
+        o3 = np.concatenate([o, o + ho, o])
+        v3 = np.concatenate([vv, vv, vv + hv])
+        loads = _evaluate(model, np.tile(d.f, 3), np.tile(d.mu, 3), o3, v3)[0]
+        q = loads.torque_nm.reshape(3, -1)
+        t = loads.thrust_n.reshape(3, -1)
+        avail0 = available_torque(d, o, friction)
+        avail1 = available_torque(d, o + ho, friction)
+        r1 = avail0 - q[0]
+        j11 = (avail1 - avail0 - (q[1] - q[0])) / ho
+        j12 = -(q[2] - q[0]) / hv
+        if use_inflow:
+            r2 = t[0] - k_mom * vv * np.abs(vv)
+            j21 = (t[1] - t[0]) / ho
+            j22 = (t[2] - t[0]) / hv - 2.0 * k_mom * np.abs(vv)
+        else:
+            r2, j21, j22 = np.zeros_like(r1), np.zeros_like(r1), np.ones_like(r1)
+        det = j11 * j22 - j12 * j21
+        ok = np.isfinite(det) & (det != 0.0)
+        sdet = np.where(ok, det, 1.0)
+        d_o = np.where(ok, -(r1 * j22 - j12 * r2) / sdet, 0.0)
+        d_v = np.where(ok, -(j11 * r2 - j21 * r1) / sdet, 0.0)
+        lim_o = 0.3 * o + 1.0
+        lim_v = 0.3 * np.abs(vv) + 0.1
+        scale = np.minimum(
+            1.0,
+            np.minimum(
+                lim_o / np.maximum(np.abs(d_o), 1e-300), lim_v / np.maximum(np.abs(d_v), 1e-300)
+            ),
+        )
+        o_new = np.clip(o + scale * d_o, 0.0, om_max)
+        v_new = vv + scale * d_v
+        nit[a] += 1
+        done = ok & (scale == 1.0) & (np.abs(d_o) <= xt_o) & (np.abs(d_v) <= xt_v) & (o_new > 0.0)
+        failed = ~ok | ((o_new == 0.0) & (o == 0.0))
+        om[a], v[a] = o_new, v_new
+        conv[a[done]] = True
+        act[a[done | failed]] = False
+    return om, v, conv, nit
+
+
+def solve_equilibrium(
+    model: Model, drive: Drive, guess: tuple[FloatArray, FloatArray] | None = None
+) -> Equilibrium:
     """Rotation speed and inflow for each point (torque balance with the energy cap).
 
     Omega solves M_avail(Omega) = Q_aero(Omega, v_i(Omega)) on [0, omega_max]. M_avail falls
@@ -328,13 +414,28 @@ def solve_equilibrium(model: Model, drive: Drive) -> Equilibrium:
     def sub(d: Drive, m: BoolArray) -> Drive:
         return Drive(*(getattr(d, k)[m] for k in d.__dataclass_fields__))
 
-    def h(om: FloatArray, f_: FloatArray, mu_: FloatArray, m_: FloatArray, p_: FloatArray) -> FloatArray:
+    def h(
+        om: FloatArray, f_: FloatArray, mu_: FloatArray, m_: FloatArray, p_: FloatArray
+    ) -> FloatArray:
         d = Drive(f_, mu_, m_, p_, np.full_like(om, np.nan))
         inflow = solve_inflow(model, f_, mu_, om)
         q = _evaluate(model, f_, mu_, om, inflow.v_i)[0].torque_nm
         return np.asarray(available_torque(d, om, friction) - q)
 
     free = ~prescribed
+    v_newton: FloatArray | None = None
+    if guess is not None and np.any(free):
+        # fast path: Newton from the warm start; points it cannot settle fall back below
+        fi = np.flatnonzero(free)
+        o_n, v_n, c_n, it_n = _newton_equilibrium(
+            model, sub(drive, free), guess[0][fi], guess[1][fi]
+        )
+        omega[fi[c_n]] = o_n[c_n]
+        nit[fi] = it_n
+        v_newton = np.full(npts, np.nan)
+        v_newton[fi[c_n]] = v_n[c_n]
+        free = free.copy()
+        free[fi[c_n]] = False
     if np.any(free):
         d = sub(drive, free)
         args = (d.f, d.mu, d.torque_fit_nm, d.power_limit_w)
@@ -359,7 +460,10 @@ def solve_equilibrium(model: Model, drive: Drive) -> Equilibrium:
                 tolerances=dict(xatol=cfg.numerics.omega_xtol_rad_s, xrtol=4 * np.finfo(float).eps),
                 maxiter=200,
             )
-            o[go] = res.x
+            # keep the bracket end on the motor's side (h >= 0): with a polar that jumps
+            # (dickinson "odd" at alpha* = 0) the best estimate may sit past the power cap
+            safe = np.where(res.f_bracket[0] >= 0.0, res.bracket[0], res.bracket[1])
+            o[go] = np.where(res.success, safe, res.x)
             c[go] = res.success
             it[go] = res.nit
             ok = np.zeros(go.shape, bool)
@@ -370,7 +474,18 @@ def solve_equilibrium(model: Model, drive: Drive) -> Equilibrium:
         nit[free] = it
         reason[free] = why
 
-    inflow = solve_inflow(model, f, mu, omega)
+    if v_newton is None:
+        inflow = solve_inflow(model, f, mu, omega)
+    else:
+        # Newton's v_i is already consistent where it converged; solve the rest
+        need = ~np.isfinite(v_newton)
+        v_all = np.where(need, 0.0, v_newton)
+        conv_in = np.ones(npts, bool)
+        if np.any(need):
+            part = solve_inflow(model, f[need], mu[need], omega[need])
+            v_all[need] = part.v_i
+            conv_in[need] = part.converged
+        inflow = InflowSolution(v_all, conv_in, np.zeros(npts, int))
     loads = _evaluate(model, f, mu, omega, inflow.v_i)[0]
     m_fit = drive.torque_fit_nm
     m_motor = np.where(passive, 0.0, np.minimum(m_fit, available_torque(drive, omega, 0.0)))
@@ -381,7 +496,9 @@ def solve_equilibrium(model: Model, drive: Drive) -> Equilibrium:
     balance = np.where(prescribed, 0.0, available_torque(drive, omega, friction) - loads.torque_nm)
     balance = np.where(closure == "stalled", 0.0, balance)
     conv &= inflow.converged
-    reason = np.where(~inflow.converged & (reason == ""), "induced velocity did not converge", reason)
+    reason = np.where(
+        ~inflow.converged & (reason == ""), "induced velocity did not converge", reason
+    )
     return Equilibrium(
         omega=omega,
         v_i=inflow.v_i,

@@ -101,9 +101,10 @@ def inflow_angle(w_x: ArrayLike, w_z: ArrayLike) -> FloatArray:
     """Inflow angle beta* [rad] (Eq 1): arctan(W_z / W_x), taken as atan2(-W_z, -W_x).
 
     The two agree wherever the element moves forward (W_x < 0); atan2 stays defined and
-    continuous through W_x = 0 (a flapping wing on a rotor at rest).
+    continuous through W_x = 0 (a flapping wing on a rotor at rest); still air gives 0.
     """
-    return np.arctan2(-np.asarray(w_z, float), -np.asarray(w_x, float))
+    # 0.0 - x (not -x) so that still air (W = +-0) gives beta* = 0, not atan2(-0, -0) = -pi
+    return np.arctan2(0.0 - np.asarray(w_z, float), 0.0 - np.asarray(w_x, float))
 
 
 def effective_aoa(phi: ArrayLike, beta_star: ArrayLike) -> FloatArray:

@@ -1,0 +1,529 @@
+"""Aerofoil coefficients C_L(alpha*), C_D(alpha*) of a flapping/rotating wing section.
+
+Every model takes the local angle of attack ``alpha`` in radians as an array of any shape and
+returns ``(cl, cd)``, two float64 arrays of the same shape (0-d for a scalar). The functions are
+pure numpy: no printing and no file I/O, except :func:`load_polar_table`, which reads a CSV polar.
+
+Models
+------
+``dickinson``
+    Dickinson, Lehmann & Sane (1999), *Science* 284:1954-1960, fit to a robotic fruit-fly wing,
+    with an odd/even flat-plate extension outside 0..90 deg (or the raw formula).
+``sinusoidal``
+    Flat-plate sinusoidal polar, C_L = cl_max sin 2a, C_D = cd0 + (cd90 - cd0) sin^2 a.
+``linear``
+    Thin-aerofoil lift slope with constant drag; for validation only.
+``table``
+    A tabulated polar over -180..180 deg, linearly interpolated.
+
+:func:`make_polar` picks one from the :class:`hfwr.config.Aero` configuration.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import partial
+from pathlib import Path
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hfwr.errors import ConfigError, DataError
+
+if TYPE_CHECKING:
+    from hfwr.config import Aero
+
+__all__ = [
+    "TABLE_COLUMNS",
+    "TABLE_MAX_ABS",
+    "Polar",
+    "PolarTable",
+    "dickinson",
+    "linear",
+    "load_polar_table",
+    "make_polar",
+    "sinusoidal",
+    "tabulated",
+]
+
+FloatArray = NDArray[np.float64]
+Coefficients = tuple[FloatArray, FloatArray]
+
+# Dickinson, Lehmann & Sane (1999), Fig. 3 fits, alpha in degrees.
+_DLS_CL0 = 0.225
+_DLS_CL_AMP = 1.58
+_DLS_CL_FREQ = 2.13
+_DLS_CL_PHASE_DEG = 7.2
+_DLS_CD0 = 1.92
+_DLS_CD_AMP = 1.55
+_DLS_CD_FREQ = 2.04
+_DLS_CD_PHASE_DEG = 9.82
+
+TABLE_COLUMNS: tuple[str, str, str] = ("alpha_deg", "cl", "cd")
+"""Required (and only allowed) CSV header columns of a polar table, in any order."""
+
+TABLE_MAX_ABS = 10.0
+"""Largest |cl| and |cd| accepted in a polar table [-]."""
+
+_TABLE_ALPHA_TOL_DEG = 1e-9
+_MAX_REPORTED_PROBLEMS = 25
+
+
+def _as_float_array(alpha: ArrayLike) -> FloatArray:
+    return np.asarray(alpha, dtype=np.float64)
+
+
+def _require_finite(**params: float) -> None:
+    bad = [
+        f"{name} = {value!r}: must be a finite number"
+        for name, value in params.items()
+        if not (isinstance(value, int | float | np.number) and math.isfinite(float(value)))
+    ]
+    if bad:
+        raise ConfigError(bad)
+
+
+def _wrap_deg_half_open_above(alpha_deg: FloatArray) -> FloatArray:
+    """Wrap angles into (-180, 180] [deg]."""
+    return 180.0 - np.mod(180.0 - alpha_deg, 360.0)
+
+
+def _wrap_rad_half_open_above(alpha: FloatArray) -> FloatArray:
+    """Wrap angles into (-pi, pi] [rad]."""
+    return math.pi - np.mod(math.pi - alpha, 2.0 * math.pi)
+
+
+def _wrap_rad_half_open_below(alpha: FloatArray) -> FloatArray:
+    """Wrap angles into [-pi, pi) [rad]."""
+    return np.mod(alpha + math.pi, 2.0 * math.pi) - math.pi
+
+
+def _dickinson_fit_deg(alpha_deg: FloatArray) -> Coefficients:
+    """The raw Dickinson et al. (1999) formulas with alpha in degrees."""
+    cl = _DLS_CL0 + _DLS_CL_AMP * np.sin(np.radians(_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG))
+    cd = _DLS_CD0 - _DLS_CD_AMP * np.cos(np.radians(_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG))
+    return np.asarray(cl, dtype=np.float64), np.asarray(cd, dtype=np.float64)
+
+
+def dickinson(alpha: ArrayLike, extension: Literal["odd", "raw"] = "odd") -> Coefficients:
+    """Dickinson, Lehmann & Sane (1999) lift and drag coefficients.
+
+    With ``a`` the angle of attack in degrees::
+
+        C_L = 0.225 + 1.58 sin(2.13 a - 7.2 deg)
+        C_D = 1.92 - 1.55 cos(2.04 a - 9.82 deg)
+
+    fitted to a dynamically scaled robotic *Drosophila* wing at Re ~ 10^2 for ``a`` in
+    0..90 deg.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Angle of attack [rad], any shape.
+    extension : {"odd", "raw"}, default "odd"
+        How to continue the fit outside its 0..90 deg range.
+
+        ``"raw"``: evaluate the formulas as they are for any alpha.
+
+        ``"odd"``: flat-plate symmetry. Alpha is wrapped into (-180, 180] deg; with
+        ``s = sign(alpha)`` (``sign(0) = +1``) and ``a = |alpha|``, a wing beyond 90 deg moves
+        trailing edge first, so ``a' = 180 - a`` is used and C_L changes sign
+        (``C_L(180 - a) = -C_L(a)``). Then ``C_L = s * (+-1) * CL_fit(a')`` and
+        ``C_D = CD_fit(a')``: C_L is odd, C_D even, both 360-deg periodic. The fit does not
+        vanish at its ends (``CL_fit(0) ~ 0.027``, ``CL_fit(90) ~ 0.101``), so C_L jumps by
+        ``2 * 0.027`` at 0 and 180 deg and by ``2 * 0.101`` at +-90 deg. C_D depends on
+        ``a'`` only, which is continuous, so C_D has no jumps (only slope kinks).
+
+    Returns
+    -------
+    cl, cd : ndarray of float64
+        Lift and drag coefficients [-], shaped like ``alpha``.
+
+    Raises
+    ------
+    ConfigError
+        If ``extension`` is not ``"odd"`` or ``"raw"``.
+
+    References
+    ----------
+    Dickinson, M. H., Lehmann, F.-O. & Sane, S. P. (1999). Wing rotation and the aerodynamic
+    basis of insect flight. *Science* 284(5422), 1954-1960.
+    """
+    a_deg = np.degrees(_as_float_array(alpha))
+    if extension == "raw":
+        return _dickinson_fit_deg(a_deg)
+    if extension != "odd":
+        raise ConfigError(f"extension = {extension!r}: must be 'odd' or 'raw'")
+    wrapped = _wrap_deg_half_open_above(a_deg)
+    sign = np.where(wrapped >= 0.0, 1.0, -1.0)
+    mag = np.abs(wrapped)
+    beyond = mag > 90.0
+    folded = np.where(beyond, 180.0 - mag, mag)
+    cl_fit, cd_fit = _dickinson_fit_deg(folded)
+    cl = sign * np.where(beyond, -1.0, 1.0) * cl_fit  # NaN alpha stays NaN through cl_fit
+    return np.asarray(cl, dtype=np.float64), cd_fit
+
+
+def sinusoidal(alpha: ArrayLike, cl_max: float, cd0: float, cd90: float) -> Coefficients:
+    """Flat-plate sinusoidal polar.
+
+    ``C_L = cl_max sin 2 alpha``, ``C_D = cd0 + (cd90 - cd0) sin^2 alpha``: the shape of the
+    Dickinson et al. (1999) fit with its offsets removed, so C_L is odd and vanishes at 0 and
+    90 deg, C_D is even; both are pi-periodic and valid for any alpha.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Angle of attack [rad], any shape.
+    cl_max : float
+        Peak lift coefficient, reached at 45 deg [-] (config ``aero.cl_max``).
+    cd0 : float
+        Drag coefficient at alpha = 0 [-] (config ``aero.cd0``).
+    cd90 : float
+        Drag coefficient at alpha = 90 deg [-] (config ``aero.cd90``).
+
+    Returns
+    -------
+    cl, cd : ndarray of float64
+        Lift and drag coefficients [-], shaped like ``alpha``.
+
+    Raises
+    ------
+    ConfigError
+        If a parameter is not a finite number.
+
+    References
+    ----------
+    Dickinson, M. H., Lehmann, F.-O. & Sane, S. P. (1999). *Science* 284, 1954-1960;
+    Wang, Z. J., Birch, J. M. & Dickinson, M. H. (2004). *J. Exp. Biol.* 207, 449-460.
+    """
+    _require_finite(cl_max=cl_max, cd0=cd0, cd90=cd90)
+    a = _as_float_array(alpha)
+    cl = cl_max * np.sin(2.0 * a)
+    cd = cd0 + (cd90 - cd0) * np.sin(a) ** 2
+    return np.asarray(cl, dtype=np.float64), np.asarray(cd, dtype=np.float64)
+
+
+def linear(alpha: ArrayLike, lift_slope: float, cd0: float) -> Coefficients:
+    """Linear lift with constant drag, for validation only.
+
+    ``C_L = lift_slope * alpha`` with alpha wrapped into (-pi, pi], ``C_D = cd0`` (broadcast
+    to alpha's shape; NaN where alpha is NaN). Thin-aerofoil
+    theory gives ``lift_slope = 2 pi`` per radian for small alpha (attached flow); there is no
+    stall, so it is unphysical beyond about 10 deg.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Angle of attack [rad], any shape.
+    lift_slope : float
+        dC_L/dalpha [1/rad] (config ``aero.lift_slope_per_rad``).
+    cd0 : float
+        Constant drag coefficient [-] (config ``aero.cd0_linear``).
+
+    Returns
+    -------
+    cl, cd : ndarray of float64
+        Lift and drag coefficients [-], shaped like ``alpha``.
+
+    Raises
+    ------
+    ConfigError
+        If a parameter is not a finite number.
+
+    References
+    ----------
+    Anderson, J. D. (2017). *Fundamentals of Aerodynamics*, 6th ed., Sec. 4.7 (thin aerofoil).
+    """
+    _require_finite(lift_slope=lift_slope, cd0=cd0)
+    a = _wrap_rad_half_open_above(_as_float_array(alpha))
+    cl = lift_slope * a
+    cd = np.full_like(a, float(cd0))
+    cd[np.isnan(a)] = np.nan
+    return np.asarray(cl, dtype=np.float64), cd
+
+
+@dataclass(frozen=True, eq=False)
+class PolarTable:
+    """A tabulated polar over -180..180 deg.
+
+    Attributes
+    ----------
+    alpha : ndarray of float64
+        Angle of attack [rad], 1-D, strictly increasing.
+    cl : ndarray of float64
+        Lift coefficient at each ``alpha`` [-].
+    cd : ndarray of float64
+        Drag coefficient at each ``alpha`` [-].
+    source : str
+        Where the table came from (file name), for messages; empty if built in code.
+
+    The arrays are stored as read-only copies. Building one directly checks the shapes and
+    the ordering only; :func:`load_polar_table` checks everything.
+    """
+
+    alpha: FloatArray
+    cl: FloatArray
+    cd: FloatArray
+    source: str = field(default="")
+
+    def __post_init__(self) -> None:
+        arrays = {}
+        for name in ("alpha", "cl", "cd"):
+            arr = np.array(getattr(self, name), dtype=np.float64, copy=True)
+            arr.setflags(write=False)
+            arrays[name] = arr
+            object.__setattr__(self, name, arr)
+        where = self.source or "polar table"
+        problems = [
+            f"{where}: {name} must be 1-D with at least 2 entries, got shape {arr.shape}"
+            for name, arr in arrays.items()
+            if arr.ndim != 1 or arr.size < 2
+        ]
+        if not problems:
+            n = arrays["alpha"].size
+            problems += [
+                f"{where}: {name} has {arr.size} entries but alpha has {n}"
+                for name, arr in arrays.items()
+                if arr.size != n
+            ]
+        if not problems and not np.all(np.diff(arrays["alpha"]) > 0):
+            problems.append(f"{where}: alpha must be strictly increasing")
+        if problems:
+            raise DataError(problems)
+
+
+def _fmt(value: float) -> str:
+    return f"{value:.10g}"
+
+
+def load_polar_table(path: str | Path) -> PolarTable:
+    """Read a CSV polar table.
+
+    The file is comma-separated, UTF-8 (a BOM is accepted), with a header row naming exactly
+    the columns ``alpha_deg``, ``cl`` and ``cd`` in any order, then one row of numbers per
+    angle. Blank lines are skipped. Row numbers in messages count lines after the header
+    (header = row 0, first data row = row 1), i.e. row N is line N + 1 of the file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    PolarTable
+        With ``alpha`` converted to radians.
+
+    Raises
+    ------
+    DataError
+        With one line per problem, naming the file, row and column: missing or unreadable
+        file; empty file; header with a missing, duplicated or extra column; a row with the
+        wrong number of cells; a cell that is not a number or not finite; ``alpha_deg`` not
+        strictly increasing or not covering -180..180 (first <= -180, last >= 180, within
+        1e-9 deg); ``|cl|`` or ``|cd|`` above 10; ``cd`` below 0. At most 25 problems are
+        listed, then a count of the rest.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise DataError(f"{p}: no such polar table file")
+    if not p.is_file():
+        raise DataError(f"{p}: not a file")
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as err:
+        raise DataError(f"{p}: cannot read polar table: {err}") from None
+
+    lines = text.splitlines()
+    rows = list(csv.reader(lines))
+    if not rows or all(not "".join(r).strip() for r in rows):
+        raise DataError(f"{p}: empty file (expected header {','.join(TABLE_COLUMNS)})")
+    header = [h.strip() for h in rows[0]]
+    problems: list[str] = []
+    for col in TABLE_COLUMNS:
+        if col not in header:
+            problems.append(f"{p}: header: missing column {col!r}")
+        elif header.count(col) > 1:
+            problems.append(f"{p}: header: column {col!r} appears {header.count(col)} times")
+    for i, name in enumerate(header):
+        if name not in TABLE_COLUMNS:
+            problems.append(
+                f"{p}: header: unexpected column {name!r} (position {i + 1}); "
+                f"allowed columns are {', '.join(TABLE_COLUMNS)}"
+            )
+    if problems:
+        raise DataError(problems)
+
+    index = {col: header.index(col) for col in TABLE_COLUMNS}
+    values: dict[str, list[float]] = {col: [] for col in TABLE_COLUMNS}
+    row_numbers: list[int] = []
+    for row_no, row in enumerate(rows[1:], start=1):
+        if not "".join(row).strip():
+            continue
+        if len(row) != len(header):
+            problems.append(
+                f"{p}: row {row_no}: {len(row)} cells, expected {len(header)} ({','.join(header)})"
+            )
+            continue
+        parsed: dict[str, float] = {}
+        for col in TABLE_COLUMNS:
+            cell = row[index[col]].strip()
+            try:
+                value = float(cell)
+            except ValueError:
+                problems.append(f"{p}: row {row_no}, column {col}: {cell!r} is not a number")
+                continue
+            if not math.isfinite(value):
+                problems.append(f"{p}: row {row_no}, column {col}: {cell!r} is not finite")
+                continue
+            parsed[col] = value
+        for col in ("cl", "cd"):
+            if col in parsed and abs(parsed[col]) > TABLE_MAX_ABS:
+                problems.append(
+                    f"{p}: row {row_no}, column {col}: {_fmt(parsed[col])} is outside "
+                    f"[-{_fmt(TABLE_MAX_ABS)}, {_fmt(TABLE_MAX_ABS)}]"
+                )
+        if "cd" in parsed and parsed["cd"] < 0.0:
+            problems.append(f"{p}: row {row_no}, column cd: {_fmt(parsed['cd'])} must be >= 0")
+        if len(parsed) == len(TABLE_COLUMNS):
+            for col in TABLE_COLUMNS:
+                values[col].append(parsed[col])
+            row_numbers.append(row_no)
+        elif "alpha_deg" in parsed:
+            # Keep checking the ordering of alpha even when cl/cd of this row are bad.
+            values["alpha_deg"].append(parsed["alpha_deg"])
+            values["cl"].append(math.nan)
+            values["cd"].append(math.nan)
+            row_numbers.append(row_no)
+
+    alpha_deg = values["alpha_deg"]
+    if not row_numbers and not problems:
+        problems.append(f"{p}: no data rows after the header")
+    for k in range(1, len(alpha_deg)):
+        if not alpha_deg[k] > alpha_deg[k - 1]:
+            problems.append(
+                f"{p}: row {row_numbers[k]}, column alpha_deg: {_fmt(alpha_deg[k])} is not "
+                f"greater than {_fmt(alpha_deg[k - 1])} (row {row_numbers[k - 1]}); "
+                "alpha_deg must be strictly increasing"
+            )
+    if alpha_deg:
+        if alpha_deg[0] > -180.0 + _TABLE_ALPHA_TOL_DEG:
+            problems.append(
+                f"{p}: row {row_numbers[0]}, column alpha_deg: first value "
+                f"{_fmt(alpha_deg[0])} must be <= -180 (the table must cover -180..180 deg)"
+            )
+        if alpha_deg[-1] < 180.0 - _TABLE_ALPHA_TOL_DEG:
+            problems.append(
+                f"{p}: row {row_numbers[-1]}, column alpha_deg: last value "
+                f"{_fmt(alpha_deg[-1])} must be >= 180 (the table must cover -180..180 deg)"
+            )
+    if problems:
+        extra = len(problems) - _MAX_REPORTED_PROBLEMS
+        if extra > 0:
+            problems = [*problems[:_MAX_REPORTED_PROBLEMS], f"{p}: ... and {extra} more problems"]
+        raise DataError(problems)
+
+    return PolarTable(
+        alpha=np.radians(np.asarray(alpha_deg, dtype=np.float64)),
+        cl=np.asarray(values["cl"], dtype=np.float64),
+        cd=np.asarray(values["cd"], dtype=np.float64),
+        source=str(p),
+    )
+
+
+def tabulated(alpha: ArrayLike, table: PolarTable) -> Coefficients:
+    """Linearly interpolated tabulated polar.
+
+    Alpha is wrapped into [-pi, pi) and interpolated with :func:`numpy.interp`; beyond the
+    table's ends (only possible within the 1e-9 deg coverage tolerance) the end values hold.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Angle of attack [rad], any shape.
+    table : PolarTable
+        The tabulated polar, e.g. from :func:`load_polar_table`.
+
+    Returns
+    -------
+    cl, cd : ndarray of float64
+        Lift and drag coefficients [-], shaped like ``alpha``.
+    """
+    a = _wrap_rad_half_open_below(_as_float_array(alpha))
+    cl = np.interp(a, table.alpha, table.cl)
+    cd = np.interp(a, table.alpha, table.cd)
+    return (
+        np.asarray(cl, dtype=np.float64).reshape(a.shape),
+        np.asarray(cd, dtype=np.float64).reshape(a.shape),
+    )
+
+
+@dataclass(frozen=True)
+class Polar:
+    """A chosen coefficient model: call it with alpha [rad] to get ``(cl, cd)``.
+
+    Attributes
+    ----------
+    name : str
+        The model's name, as in ``aero.polar`` ("dickinson", "sinusoidal", "linear", "table").
+    function : callable
+        ``alpha [rad] -> (cl, cd)`` with the parameters bound.
+    """
+
+    name: str
+    function: Callable[[ArrayLike], Coefficients] = field(repr=False, compare=False)
+
+    def __call__(self, alpha: ArrayLike) -> Coefficients:
+        """Lift and drag coefficients [-] at angle of attack ``alpha`` [rad]."""
+        return self.function(alpha)
+
+
+def make_polar(aero: Aero, resolve: Callable[[str], Path] | None = None) -> Polar:
+    """Build the coefficient model named by ``aero.polar`` with its configured parameters.
+
+    Parameters
+    ----------
+    aero : hfwr.config.Aero
+        ``polar`` selects the model; ``dickinson_extension`` (dickinson), ``cl_max``, ``cd0``,
+        ``cd90`` (sinusoidal), ``lift_slope_per_rad``, ``cd0_linear`` (linear) and
+        ``table_file`` (table) give its parameters.
+    resolve : callable, optional
+        Maps ``aero.table_file`` to a path; pass ``Config.resolve_path`` so that relative
+        paths are read against the configuration file's folder. Default :class:`pathlib.Path`
+        (relative to the working directory).
+
+    Returns
+    -------
+    Polar
+        The model; a table is read once, here.
+
+    Raises
+    ------
+    ConfigError
+        Unknown model name, or ``polar = "table"`` without ``table_file``.
+    DataError
+        The table file is missing or malformed (see :func:`load_polar_table`).
+    """
+    name = aero.polar
+    if name == "dickinson":
+        return Polar(name, partial(dickinson, extension=aero.dickinson_extension))
+    if name == "sinusoidal":
+        _require_finite(cl_max=aero.cl_max, cd0=aero.cd0, cd90=aero.cd90)
+        return Polar(name, partial(sinusoidal, cl_max=aero.cl_max, cd0=aero.cd0, cd90=aero.cd90))
+    if name == "linear":
+        _require_finite(lift_slope_per_rad=aero.lift_slope_per_rad, cd0_linear=aero.cd0_linear)
+        return Polar(name, partial(linear, lift_slope=aero.lift_slope_per_rad, cd0=aero.cd0_linear))
+    if name == "table":
+        if not aero.table_file:
+            raise ConfigError("aero.polar = 'table' needs aero.table_file (a CSV polar)")
+        path = (resolve or Path)(aero.table_file)
+        table = load_polar_table(path)
+        return Polar(name, partial(tabulated, table=table))
+    raise ConfigError(
+        f"aero.polar = {name!r}: must be one of 'dickinson', 'sinusoidal', 'linear', 'table'"
+    )

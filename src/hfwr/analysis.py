@@ -1,0 +1,424 @@
+"""Hybrid-ratio analyses: power x ratio sweeps (Eqs 23-25), the optimal ratio, and the
+constant-lift efficiency of Eq 26 (the experiment of Fig 21).
+
+Sweeps return an ``xarray.Dataset`` with dims ``(power, ratio)``; units are in each variable's
+``attrs``, the configuration, the readings and the package version in the Dataset's ``attrs``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import elementwise
+
+from hfwr import __version__
+from hfwr.config import Config
+from hfwr.cycle import (
+    MuSolution,
+    cycle_lift_coefficient,
+    solve_mu_fixed_point,
+    upstroke_force_coefficient,
+    upstroke_fraction,
+)
+from hfwr.errors import InputError
+from hfwr.point import PointBatch, evaluate_points
+from hfwr.power import check_power, check_ratio, idle_power
+from hfwr.rotor import Model, build_model
+
+FloatArray = NDArray[np.float64]
+
+DEFAULT_POWERS = (10.0, 15.0, 20.0, 25.0, 30.0)
+DEFAULT_RATIOS = tuple(np.round(np.linspace(0.0, 1.0, 11), 10))
+DEFAULT_LIFTS = (30.0, 35.0, 40.0)
+
+VARIABLES: dict[str, tuple[str, str]] = {
+    # name: (units, description)
+    "throttle_input": ("%", "input throttle Thr_input (Eq 22)"),
+    "throttle_flap": ("%", "flap-motor throttle (Eq 19)"),
+    "throttle_rot": ("%", "rotation-motor throttle (Eq 19)"),
+    "frequency_hz": ("Hz", "flapping frequency (Eq 18)"),
+    "omega_rad_s": ("rad/s", "rotation speed from the torque balance"),
+    "induced_velocity_m_s": ("m/s", "uniform momentum induced velocity"),
+    "mu": ("1", "upstroke fraction used as Eq 23's weight (Eq 25)"),
+    "mu_kinematic": ("1", "upstroke fraction of the kinematics (Eqs 3-12)"),
+    "cz_mean": ("1", "cycle-averaged lift coefficient C_Z (Eq 23)"),
+    "cx_mean": ("1", "cycle-averaged in-plane force coefficient C_X (Eq 23 form)"),
+    "cz_up": ("1", "upstroke mean C_z"),
+    "cz_down": ("1", "downstroke mean C_z"),
+    "cx_up": ("1", "upstroke mean C_x"),
+    "cx_down": ("1", "downstroke mean C_x"),
+    "cl_up": ("1", "upstroke mean C_L"),
+    "cl_down": ("1", "downstroke mean C_L"),
+    "cd_up": ("1", "upstroke mean C_D"),
+    "cd_down": ("1", "downstroke mean C_D"),
+    "cl_mean": ("1", "mu-weighted C_L (Eq 23 form)"),
+    "cd_mean": ("1", "mu-weighted C_D (Eq 23 form)"),
+    "cf_up": ("1", "upstroke force coefficient C_f,up (Eq 24)"),
+    "alpha_up_integral_deg": (
+        "deg",
+        "time integral of alpha* over the upstroke, in cycle units, 75 % span",
+    ),
+    "alpha_up_mean_deg": ("deg", "upstroke mean alpha* at 75 % span"),
+    "alpha_down_mean_deg": ("deg", "downstroke mean alpha* at 75 % span"),
+    "lift_n": ("N", "cycle-mean vertical force of all wings"),
+    "lift_g": ("g", "cycle-mean lift in grams-force"),
+    "efficiency_g_per_w": ("g/W", "power efficiency epsilon = L / P_total (Eq 26)"),
+    "torque_nm": ("N m", "cycle-mean aerodynamic torque about the rotation axis"),
+    "motor_torque_nm": ("N m", "torque the rotation motor delivers"),
+    "power_flap_w": ("W", "flap-motor electrical power (Eq 17)"),
+    "power_rot_w": ("W", "rotation-motor electrical power (Eq 17)"),
+    "power_rot_aero_w": ("W", "rotation shaft power Omega (Q + friction)"),
+    "power_flap_aero_w": ("W", "mean flapping power put into the air"),
+    "iterations": ("1", "torque-balance iterations"),
+    "residual_nm": ("N m", "torque-balance residual"),
+    "converged": ("1", "the point's equilibrium converged"),
+    "feasible": ("1", "throttles in range, equilibrium found, energy within supply"),
+    "closure": ("", "what set Omega: torque, power, passive, stalled or prescribed"),
+    "reason": ("", "why the point is infeasible ('' if feasible)"),
+}
+
+
+def parse_range(text: str, name: str) -> list[float]:
+    """Parse ``"a,b,c"`` or ``"start:stop:step"`` (stop included) into floats."""
+    try:
+        if ":" in text:
+            parts = [float(x) for x in text.split(":")]
+            if len(parts) != 3 or parts[2] <= 0 or parts[1] < parts[0]:
+                raise ValueError
+            n = int(np.floor((parts[1] - parts[0]) / parts[2] + 1e-9)) + 1
+            vals = [round(parts[0] + i * parts[2], 12) for i in range(n)]
+        else:
+            vals = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise InputError(
+            f"{name} = {text!r}: give a comma list (10,15,20) or start:stop:step (0:1:0.1)"
+        ) from None
+    if not vals or not all(np.isfinite(vals)):
+        raise InputError(f"{name} = {text!r}: no finite values")
+    return vals
+
+
+def _grid(powers: ArrayLike, ratios: ArrayLike, cfg: Config) -> tuple[FloatArray, FloatArray]:
+    p = np.atleast_1d(np.asarray(powers, float))
+    r = np.atleast_1d(np.asarray(ratios, float))
+    check_power(p, cfg.motors)
+    check_ratio(r)
+    if len(set(p.tolist())) != p.size:
+        raise InputError("power: values must be distinct")
+    if len(set(r.tolist())) != r.size:
+        raise InputError("ratios: values must be distinct")
+    if r.size < 2:
+        raise InputError(
+            "ratios: a sweep needs at least two hybrid ratios (Eq 25 normalises over them)"
+        )
+    return p, r
+
+
+@dataclass(frozen=True)
+class SweepSolution:
+    """A solved (power, ratio) grid: the batch of points, Eq 25's mu and the solver record."""
+
+    powers: FloatArray
+    ratios: FloatArray
+    batch: PointBatch
+    mu_weight: FloatArray  # (P, R): Eq 23's weight
+    mu_kinematic: FloatArray  # (P, R)
+    mu_solution: MuSolution | None
+
+
+def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSolution:
+    """Solve a (power, ratio) grid under the configured mu coupling (Eqs 3-25)."""
+    cfg = model.cfg
+    pp, rr = np.meshgrid(powers, ratios, indexing="ij")
+    shape = pp.shape
+    c = cfg.cycle
+    if cfg.readings.mu_coupling == "weight":
+        mu_k = np.full(shape, c.mu_fixed)
+        batch = evaluate_points(model, pp.ravel(), rr.ravel(), mu_k.ravel())
+        mu_w = upstroke_fraction(batch.cf_up.reshape(shape), c.mu_factor)
+        return SweepSolution(powers, ratios, batch, mu_w, mu_k, None)
+
+    p_flat, r_flat = pp.ravel(), rr.ravel()
+    warm: dict[str, FloatArray] = {}
+
+    def cf_at(mu: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
+        guess = (warm["omega"][idx], warm["v_i"][idx]) if warm else None
+        b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=guess)
+        if not warm:
+            warm["omega"], warm["v_i"] = b.equilibrium.omega.copy(), b.equilibrium.v_i.copy()
+        else:
+            warm["omega"][idx], warm["v_i"][idx] = b.equilibrium.omega, b.equilibrium.v_i
+        return b.cf_up
+
+    sol = solve_mu_fixed_point(
+        cf_at,
+        shape,
+        factor=c.mu_factor,
+        floor=c.mu_floor,
+        tol=cfg.numerics.mu_tol,
+        maxiter=cfg.numerics.mu_maxiter,
+        damped_steps=cfg.numerics.mu_damped_steps,
+        mu0=c.mu_fixed,
+    )
+    batch = evaluate_points(
+        model, p_flat, r_flat, sol.mu.ravel(), guess=(warm["omega"], warm["v_i"])
+    )
+    return SweepSolution(powers, ratios, batch, sol.mu, sol.mu, sol)
+
+
+def _dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
+    b = sol.batch
+    shape = sol.mu_weight.shape
+    m = b.detail.means
+    mu = sol.mu_weight
+    data: dict[str, NDArray[Any]] = {
+        "throttle_input": b.split.throttle_input,
+        "throttle_flap": b.split.throttle_flap,
+        "throttle_rot": b.split.throttle_rot,
+        "frequency_hz": b.split.frequency_hz,
+        "omega_rad_s": b.equilibrium.omega,
+        "induced_velocity_m_s": b.equilibrium.v_i,
+        "mu": mu,
+        "mu_kinematic": sol.mu_kinematic,
+        "cz_up": m["c_z_up"],
+        "cz_down": m["c_z_down"],
+        "cx_up": m["c_x_up"],
+        "cx_down": m["c_x_down"],
+        "cl_up": m["c_l_up"],
+        "cl_down": m["c_l_down"],
+        "cd_up": m["c_d_up"],
+        "cd_down": m["c_d_down"],
+        "cf_up": upstroke_force_coefficient(m["c_z_up"], m["c_x_up"]),
+        "alpha_up_integral_deg": np.degrees(m["alpha_up_integral"]),
+        "alpha_up_mean_deg": np.degrees(m["alpha_up_mean"]),
+        "alpha_down_mean_deg": np.degrees(m["alpha_down_mean"]),
+        "lift_n": b.lift_n,
+        "lift_g": b.lift_g,
+        "efficiency_g_per_w": b.efficiency_g_per_w,
+        "torque_nm": b.equilibrium.loads.torque_nm,
+        "motor_torque_nm": b.equilibrium.motor_torque_nm,
+        "power_flap_w": b.split.power_flap_w,
+        "power_rot_w": b.split.power_rot_w,
+        "power_rot_aero_w": b.power_rot_aero_w,
+        "power_flap_aero_w": b.power_flap_aero_w,
+        "iterations": b.equilibrium.iterations,
+        "residual_nm": b.equilibrium.residual_nm,
+        "converged": b.equilibrium.converged,
+        "feasible": b.feasible,
+        "closure": b.equilibrium.closure,
+        "reason": b.reason,
+    }
+    arrays = {k: np.asarray(v).reshape(shape) for k, v in data.items()}
+    for up, down, name in (
+        ("cz_up", "cz_down", "cz_mean"),
+        ("cx_up", "cx_down", "cx_mean"),
+        ("cl_up", "cl_down", "cl_mean"),
+        ("cd_up", "cd_down", "cd_mean"),
+    ):
+        arrays[name] = cycle_lift_coefficient(arrays[up], arrays[down], mu)
+    ds = xr.Dataset(
+        {
+            k: (("power", "ratio"), arrays[k], {"units": u, "long_name": d})
+            for k, (u, d) in VARIABLES.items()
+        },
+        coords={
+            "power": (
+                "power",
+                sol.powers,
+                {"units": "W", "long_name": "total electrical power P_total"},
+            ),
+            "ratio": ("ratio", sol.ratios, {"units": "1", "long_name": "hybrid ratio theta"}),
+        },
+    )
+    ms = sol.mu_solution
+    ds.attrs.update(
+        {
+            "title": "hfwr power x hybrid-ratio sweep",
+            "hfwr_version": __version__,
+            "config_json": cfg.model_dump_json(),
+            "readings_json": cfg.readings.model_dump_json(),
+            "mu_coupling": cfg.readings.mu_coupling,
+            "mu_converged": int(ms.converged if ms else True),
+            "mu_residual": float(ms.residual if ms else 0.0),
+            "mu_iterations": int(ms.iterations if ms else 0),
+            "mu_method": ms.method if ms else "one pass (Eq 25 weights only)",
+            "converged": int(bool(ds["converged"].all()) and (ms.converged if ms else True)),
+        }
+    )
+    return ds
+
+
+def sweep(
+    cfg: Config,
+    powers: ArrayLike = DEFAULT_POWERS,
+    ratios: ArrayLike = DEFAULT_RATIOS,
+    model: Model | None = None,
+) -> xr.Dataset:
+    """Power x ratio sweep under the configured readings (Eqs 17-25).
+
+    Returns an xarray.Dataset with dims (power, ratio); every variable carries ``units``.
+    Infeasible points are kept, flagged by ``feasible`` with a ``reason``.
+    """
+    model = model or build_model(cfg)
+    p, r = _grid(powers, ratios, cfg)
+    return _dataset(solve_sweep(model, p, r), cfg)
+
+
+# --------------------------------------------------------------------------- optimum
+
+
+def _ratio_values(
+    model: Model, sol: SweepSolution, power: FloatArray, ratio: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """(C_Z, lift [g]) at off-grid ratios, one per power row, with mu from the solved sweep.
+
+    The candidate's Eq 25 mu is normalised by the sweep's C_f,up range extended by the
+    candidate itself (Eq 25 over the grid plus this point); in the kinematic reading the
+    candidate's mu is its own scalar fixed point with the rest of the sweep held at its
+    solution. See docs/model.md, "Optimum".
+    """
+    cfg = model.cfg
+    c = cfg.cycle
+    cf_grid = upstroke_force_coefficient(
+        sol.batch.detail.means["c_z_up"], sol.batch.detail.means["c_x_up"]
+    ).reshape(sol.mu_weight.shape)
+    row = np.searchsorted(sol.powers, power)
+    lo = cf_grid.min(axis=1)[row]
+    hi = cf_grid.max(axis=1)[row]
+
+    def eq25(cf: FloatArray, floor: float) -> FloatArray:
+        lo_, hi_ = np.minimum(lo, cf), np.maximum(hi, cf)
+        return np.maximum(floor, c.mu_factor * (cf - lo_) / (hi_ - lo_))
+
+    if cfg.readings.mu_coupling == "weight":
+        b = evaluate_points(model, power, ratio, np.full(power.shape, c.mu_fixed))
+        mu_w = eq25(b.cf_up, 0.0)
+    else:
+
+        def resid(
+            mu: FloatArray, p_: FloatArray, r_: FloatArray, lo_: FloatArray, hi_: FloatArray
+        ) -> FloatArray:
+            bb = evaluate_points(model, p_, r_, mu)
+            cf = bb.cf_up
+            l2, h2 = np.minimum(lo_, cf), np.maximum(hi_, cf)
+            return np.maximum(c.mu_floor, c.mu_factor * (cf - l2) / (h2 - l2)) - mu
+
+        res = elementwise.find_root(
+            resid,
+            (np.full(power.shape, c.mu_floor), np.full(power.shape, c.mu_factor)),
+            args=(power, ratio, lo, hi),
+            tolerances=dict(xatol=cfg.numerics.mu_tol),
+        )
+        mu_w = np.where(res.success, res.x, np.where(res.f_x is not None, res.x, res.x))
+        b = evaluate_points(model, power, ratio, mu_w)
+    m = b.detail.means
+    cz = cycle_lift_coefficient(m["c_z_up"], m["c_z_down"], mu_w)
+    return np.asarray(cz), np.asarray(b.lift_g)
+
+
+def optimum(
+    cfg: Config, ds: xr.Dataset, model: Model | None = None, sol: SweepSolution | None = None
+) -> list[dict[str, Any]]:
+    """Per power: the ratio of maximum C_Z (the paper's criterion) and of maximum lift, refined
+    to +-0.005 between the grid points with a bounded scalar minimiser, and the gains over
+    ratio 0 (values at the refined optimum divided by the ratio-0 value)."""
+    model = model or build_model(cfg)
+    if sol is None:
+        sol = solve_sweep(model, ds["power"].values, ds["ratio"].values)
+    ratios = sol.ratios
+    out: list[dict[str, Any]] = []
+    order = np.argsort(ratios)
+    rs = ratios[order]
+    results: dict[str, tuple[FloatArray, FloatArray]] = {}
+    for key, var in (("cz", "cz_mean"), ("lift", "lift_g")):
+        vals = ds[var].values[:, order]
+        feas = ds["feasible"].values[:, order]
+        masked = np.where(feas, vals, -np.inf)
+        ib = np.argmax(masked, axis=1)
+        best_r = rs[ib]
+        best_v = masked[np.arange(len(ib)), ib]
+        left = rs[np.maximum(ib - 1, 0)]
+        right = rs[np.minimum(ib + 1, rs.size - 1)]
+        index = 0 if key == "cz" else 1
+
+        def neg(x: FloatArray, p_: FloatArray, key_index: int = index) -> FloatArray:
+            return -_ratio_values(model, sol, p_, x)[key_index]
+
+        interior = (ib > 0) & (ib < rs.size - 1) & np.isfinite(best_v)
+        ref_r, ref_v = best_r.copy(), best_v.copy()
+        if np.any(interior):
+            res = elementwise.find_minimum(
+                neg,
+                (left[interior], best_r[interior], right[interior]),
+                args=(sol.powers[interior],),
+                tolerances=dict(xatol=0.002, xrtol=0.0),
+            )
+            better = res.success & (-res.f_x >= best_v[interior])
+            ref_r[interior] = np.where(better, res.x, best_r[interior])
+            ref_v[interior] = np.where(better, -res.f_x, best_v[interior])
+        results[key] = (ref_r, ref_v)
+    base_cz = (
+        ds["cz_mean"].sel(ratio=rs[0]).values
+        if rs[0] == 0.0
+        else np.full(ds.sizes["power"], np.nan)
+    )
+    base_l = (
+        ds["lift_g"].sel(ratio=rs[0]).values if rs[0] == 0.0 else np.full(ds.sizes["power"], np.nan)
+    )
+    base_ok = (
+        ds["feasible"].sel(ratio=rs[0]).values
+        if rs[0] == 0.0
+        else np.zeros(ds.sizes["power"], bool)
+    )
+    for i, p in enumerate(sol.powers):
+        rc, vc = results["cz"][0][i], results["cz"][1][i]
+        rl, vl = results["lift"][0][i], results["lift"][1][i]
+        out.append(
+            {
+                "power_w": float(p),
+                "ratio_max_cz": float(rc) if np.isfinite(vc) else None,
+                "ratio_max_lift": float(rl) if np.isfinite(vl) else None,
+                "cz_max": float(vc) if np.isfinite(vc) else None,
+                "lift_max_g": float(vl) if np.isfinite(vl) else None,
+                "cz_gain_vs_rotor": _gain(vc, base_cz[i], base_ok[i]),
+                "lift_gain_vs_rotor": _gain(vl, base_l[i], base_ok[i]),
+                "rotor_feasible": bool(base_ok[i]),
+            }
+        )
+    return out
+
+
+def _gain(value: float, base: float, ok: bool) -> float | None:
+    if not ok or not np.isfinite(value) or not np.isfinite(base) or base <= 0:
+        return None
+    return float(value / base)
+
+
+def sweep_with_optimum(
+    cfg: Config, powers: ArrayLike = DEFAULT_POWERS, ratios: ArrayLike = DEFAULT_RATIOS
+) -> tuple[xr.Dataset, list[dict[str, Any]]]:
+    """Sweep and optimum in one pass (the sweep is solved once)."""
+    model = build_model(cfg)
+    p, r = _grid(powers, ratios, cfg)
+    sol = solve_sweep(model, p, r)
+    ds = _dataset(sol, cfg)
+    return ds, optimum(cfg, ds, model=model, sol=sol)
+
+
+def config_from_attrs(ds: xr.Dataset) -> dict[str, Any]:
+    """The configuration recorded in a sweep Dataset."""
+    return dict(json.loads(ds.attrs["config_json"]))
+
+
+def power_bounds(cfg: Config) -> tuple[float, float]:
+    """Total power just above idle and the most both motors can draw at full throttle [W]."""
+    from hfwr.power import motor_power
+
+    return idle_power(cfg.motors) * 1.0001, 2.0 * float(
+        motor_power(cfg.motors.throttle_max_pct, cfg.motors)
+    )

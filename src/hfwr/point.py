@@ -1,0 +1,302 @@
+"""Operating points: (P_total, ratio, mu) to throttles, f, Omega, v_i, forces, lift and efficiency.
+
+:func:`evaluate_points` is the batch engine every analysis uses; :func:`operating_point` wraps
+it for one point and returns a frozen result with time histories. Energy is checked at every
+point: the rotation motor's shaft power (Omega times aerodynamic plus friction torque) and the
+flapping power put into the air may not exceed eta times each motor's Eq 17 electrical power.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hfwr.config import Config
+from hfwr.cycle import cycle_lift_coefficient, upstroke_force_coefficient
+from hfwr.errors import InputError
+from hfwr.kinematics import check_mu
+from hfwr.power import PowerSplit, check_power, check_ratio, split_power
+from hfwr.rotor import (
+    CycleDetail,
+    Drive,
+    Equilibrium,
+    Model,
+    build_model,
+    cycle_detail,
+    solve_equilibrium,
+)
+
+FloatArray = NDArray[np.float64]
+G0 = 9.80665  # standard gravity [m/s^2], for lift in grams-force
+
+
+@dataclass(frozen=True)
+class PointBatch:
+    """Every quantity of a batch of operating points, 1-D arrays of one length."""
+
+    split: PowerSplit
+    mu: FloatArray
+    equilibrium: Equilibrium
+    detail: CycleDetail
+    power_rot_aero_w: FloatArray
+    power_flap_aero_w: FloatArray
+    feasible: NDArray[np.bool_]
+    reason: NDArray[np.str_]
+
+    @property
+    def lift_n(self) -> FloatArray:
+        """Cycle-mean vertical force of all wings [N] (time-weighted by the kinematic mu)."""
+        return self.equilibrium.loads.thrust_n
+
+    @property
+    def lift_g(self) -> FloatArray:
+        """Mean lift in grams-force [g]."""
+        return self.lift_n / G0 * 1000.0
+
+    @property
+    def efficiency_g_per_w(self) -> FloatArray:
+        """Eq 26: epsilon = L / P_total [g/W]."""
+        return self.lift_g / self.split.power_w
+
+    @property
+    def cf_up(self) -> FloatArray:
+        """Eq 24 at each point."""
+        m = self.detail.means
+        return upstroke_force_coefficient(m["c_z_up"], m["c_x_up"])
+
+
+def evaluate_points(
+    model: Model,
+    power_w: ArrayLike,
+    ratio: ArrayLike,
+    mu: ArrayLike,
+    omega: ArrayLike | None = None,
+    guess: tuple[FloatArray, FloatArray] | None = None,
+) -> PointBatch:
+    """Solve each (P_total [W], ratio, mu) point; ``omega`` [rad/s] prescribes Omega (NaN: solve);
+    ``guess`` = (Omega, v_i) warm-starts the equilibrium solver.
+
+    Raises InputError for a power at or below the idle draw, a ratio outside [0, 1] or mu
+    outside (0, 1). Infeasible points (throttle past its range, no equilibrium, energy above
+    the motor's supply) are returned with ``feasible`` False and a reason, never dropped.
+    """
+    cfg = model.cfg
+    p, r, m = (
+        np.atleast_1d(np.asarray(a, float)).ravel() for a in np.broadcast_arrays(power_w, ratio, mu)
+    )
+    check_power(p, cfg.motors)
+    check_ratio(r)
+    check_mu(m)
+    if omega is None:
+        om = np.full(p.shape, np.nan)
+    else:
+        om = np.broadcast_to(np.asarray(omega, float), p.shape).astype(float).ravel()
+        bad = np.isfinite(om) & (om < 0)
+        if np.any(bad):
+            raise InputError(
+                f"omega = {om[bad][0]:g} rad/s: a prescribed rotation speed must be >= 0"
+            )
+    split = split_power(p, r, cfg.motors)
+    eta = cfg.motors.efficiency
+    drive = Drive(
+        f=split.frequency_hz,
+        mu=m,
+        torque_fit_nm=split.torque_nm,
+        power_limit_w=eta * split.power_rot_w,
+        omega_prescribed=om,
+    )
+    eq = solve_equilibrium(model, drive, guess=guess)
+    detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
+    p_rot_aero = eq.omega * (eq.loads.torque_nm + cfg.motors.friction_torque_nm)
+    p_flap_aero = eq.loads.flap_power_w
+    tol = 1e-9
+    rot_over = p_rot_aero > eta * split.power_rot_w * (1 + tol) + tol
+    flap_over = p_flap_aero > eta * split.power_flap_w * (1 + tol) + tol
+    reason = split.reason.astype(object)
+    reason = np.where(reason == "", eq.reason, reason)
+    reason = np.where(
+        (reason == "") & rot_over,
+        np.char.add(
+            np.char.add("rotor needs ", np.char.mod("%.3g", p_rot_aero)),
+            np.char.add(
+                " W of shaft power, more than eta*P_rot = ",
+                np.char.mod("%.3g W", eta * split.power_rot_w),
+            ),
+        ),
+        reason,
+    )
+    reason = np.where(
+        (reason == "") & flap_over,
+        np.char.add(
+            np.char.add("flapping needs ", np.char.mod("%.3g", p_flap_aero)),
+            np.char.add(
+                " W, more than eta*P_flap = ", np.char.mod("%.3g W", eta * split.power_flap_w)
+            ),
+        ),
+        reason,
+    )
+    reason = reason.astype(str)
+    return PointBatch(
+        split=split,
+        mu=m,
+        equilibrium=eq,
+        detail=detail,
+        power_rot_aero_w=p_rot_aero,
+        power_flap_aero_w=p_flap_aero,
+        feasible=reason == "",
+        reason=reason,
+    )
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """One operating point, every value traced to an equation (see docs/model.md).
+
+    Units: power [W], frequency [Hz], omega [rad/s], velocities [m/s], forces [N], lift_g [g],
+    torque [N m], angles [rad], time [s]; histories over one cycle at phases ``s`` (t = s / f).
+    """
+
+    power_w: float
+    ratio: float
+    mu: float
+    throttle_input: float
+    throttle_flap: float
+    throttle_rot: float
+    frequency_hz: float
+    omega_rad_s: float
+    induced_velocity_m_s: float
+    cz_mean: float
+    cx_mean: float
+    cz_up: float
+    cz_down: float
+    cx_up: float
+    cx_down: float
+    cf_up: float
+    lift_n: float
+    lift_g: float
+    torque_nm: float
+    motor_torque_nm: float
+    mechanical_power_w: float
+    power_flap_w: float
+    power_rot_w: float
+    power_rot_aero_w: float
+    power_flap_aero_w: float
+    efficiency_g_per_w: float
+    closure: str
+    feasible: bool
+    reason: str
+    converged: bool
+    iterations: int
+    residual_nm: float
+    s: FloatArray
+    beta: FloatArray
+    beta_dot: FloatArray
+    phi: FloatArray
+    beta_star: FloatArray
+    alpha: FloatArray
+    c_z: FloatArray
+    c_x: FloatArray
+
+    def summary(self) -> dict[str, object]:
+        """The scalar results as a JSON-ready dict (issue contract keys first)."""
+        keys = [
+            "power_w",
+            "ratio",
+            "mu",
+            "frequency_hz",
+            "omega_rad_s",
+            "induced_velocity_m_s",
+            "cz_mean",
+            "cx_mean",
+            "cz_up",
+            "cz_down",
+            "cx_up",
+            "cx_down",
+            "lift_n",
+            "lift_g",
+            "torque_nm",
+            "mechanical_power_w",
+            "efficiency_g_per_w",
+            "closure",
+            "feasible",
+            "reason",
+            "converged",
+            "throttle_input",
+            "throttle_flap",
+            "throttle_rot",
+            "cf_up",
+            "motor_torque_nm",
+            "power_flap_w",
+            "power_rot_w",
+            "power_rot_aero_w",
+            "power_flap_aero_w",
+            "iterations",
+            "residual_nm",
+        ]
+        return {k: getattr(self, k) for k in keys}
+
+
+def operating_point(
+    cfg: Config,
+    power_w: float,
+    ratio: float,
+    mu: float | None = None,
+    omega: float | None = None,
+    model: Model | None = None,
+) -> OperatingPoint:
+    """Solve one operating point (Eqs 1-24). ``mu`` defaults to ``cycle.mu_fixed``.
+
+    The cycle coefficients use the point's own kinematic mu as Eq 23's weight; Eq 25's mu needs
+    a whole ratio sweep (:func:`hfwr.analysis.sweep`).
+    """
+    model = model or build_model(cfg)
+    m = cfg.cycle.mu_fixed if mu is None else mu
+    b = evaluate_points(model, power_w, ratio, m, omega=np.nan if omega is None else omega)
+    d, eq, sp = b.detail, b.equilibrium, b.split
+    means = d.means
+    cz = cycle_lift_coefficient(means["c_z_up"], means["c_z_down"], b.mu)
+    cx = cycle_lift_coefficient(means["c_x_up"], means["c_x_down"], b.mu)
+    return OperatingPoint(
+        power_w=float(sp.power_w[0]),
+        ratio=float(sp.ratio[0]),
+        mu=float(b.mu[0]),
+        throttle_input=float(sp.throttle_input[0]),
+        throttle_flap=float(sp.throttle_flap[0]),
+        throttle_rot=float(sp.throttle_rot[0]),
+        frequency_hz=float(sp.frequency_hz[0]),
+        omega_rad_s=float(eq.omega[0]),
+        induced_velocity_m_s=float(eq.v_i[0]),
+        cz_mean=float(cz[0]),
+        cx_mean=float(cx[0]),
+        cz_up=float(means["c_z_up"][0]),
+        cz_down=float(means["c_z_down"][0]),
+        cx_up=float(means["c_x_up"][0]),
+        cx_down=float(means["c_x_down"][0]),
+        cf_up=float(b.cf_up[0]),
+        lift_n=float(b.lift_n[0]),
+        lift_g=float(b.lift_g[0]),
+        torque_nm=float(eq.loads.torque_nm[0]),
+        motor_torque_nm=float(eq.motor_torque_nm[0]),
+        mechanical_power_w=float(b.power_rot_aero_w[0] + b.power_flap_aero_w[0]),
+        power_flap_w=float(sp.power_flap_w[0]),
+        power_rot_w=float(sp.power_rot_w[0]),
+        power_rot_aero_w=float(b.power_rot_aero_w[0]),
+        power_flap_aero_w=float(b.power_flap_aero_w[0]),
+        efficiency_g_per_w=float(b.efficiency_g_per_w[0]),
+        closure=str(eq.closure[0]),
+        feasible=bool(b.feasible[0]),
+        reason=str(b.reason[0]),
+        converged=bool(eq.converged[0]),
+        iterations=int(eq.iterations[0]),
+        residual_nm=float(eq.residual_nm[0]),
+        s=d.s[0],
+        beta=d.beta[0],
+        beta_dot=d.beta_dot[0],
+        phi=d.phi[0],
+        beta_star=d.beta_star[0],
+        alpha=d.alpha[0],
+        c_z=d.c_z[0],
+        c_x=d.c_x[0],
+    )
