@@ -422,3 +422,219 @@ def power_bounds(cfg: Config) -> tuple[float, float]:
     return idle_power(cfg.motors) * 1.0001, 2.0 * float(
         motor_power(cfg.motors.throttle_max_pct, cfg.motors)
     )
+
+
+# --------------------------------------------------------------------------- Eq 26
+
+
+def max_power(ratio: ArrayLike, cfg: Config) -> FloatArray:
+    """Largest total power [W] with both motor throttles inside their range (Eqs 17, 19)."""
+    from hfwr.power import total_power
+
+    r = np.asarray(ratio, float)
+    thr = cfg.motors.throttle_max_pct / np.maximum(np.maximum(r, 1.0 - r), 1e-12)
+    return np.asarray(total_power(thr, r, cfg.motors))
+
+
+@dataclass(frozen=True)
+class EfficiencySolution:
+    """Constant-lift points: for each (lift target, ratio) the power that produces the lift."""
+
+    dataset: xr.Dataset
+    targets: list[dict[str, Any]]
+
+
+def efficiency(
+    cfg: Config,
+    lifts: ArrayLike = DEFAULT_LIFTS,
+    ratios: ArrayLike = DEFAULT_RATIOS,
+    model: Model | None = None,
+) -> EfficiencySolution:
+    """Constant-lift efficiency (Eq 26, the experiment of Fig 21).
+
+    For each lift target L [g] and ratio, the total power P with lift(P, ratio) = L (a
+    vectorised bracketing root find on P within the motors' throttle range), epsilon = L / P,
+    the ratio of maximum epsilon and epsilon(ratio_opt) / epsilon(0).
+
+    mu rule: readings.mu_coupling = "weight" runs the kinematics at cycle.mu_fixed, so lift at
+    (P, ratio) needs no sweep. "kinematic": mu at (P, ratio) is the self-consistent mu of the
+    full ratio sweep at P, solved on a grid of ``numerics``-independent 25 powers from idle to the
+    largest feasible power and interpolated linearly in P; the largest fixed-point residual on
+    the grid is recorded (``mu_residual``) and points whose grid did not converge are flagged.
+    """
+    model = model or build_model(cfg)
+    lift_t = np.atleast_1d(np.asarray(lifts, float))
+    r = np.atleast_1d(np.asarray(ratios, float))
+    check_ratio(r)
+    if np.any(~np.isfinite(lift_t) | (lift_t <= 0)):
+        raise InputError(f"lift = {lift_t[~(lift_t > 0)][0]:g} g: lift targets must be > 0")
+    if len(set(r.tolist())) != r.size:
+        raise InputError("ratios: values must be distinct")
+    ll, rr = np.meshgrid(lift_t, r, indexing="ij")
+    lf, rf = ll.ravel(), rr.ravel()
+    p_lo = idle_power(cfg.motors) * 1.001
+    p_hi = max_power(rf, cfg)
+    mu_residual = 0.0
+    mu_converged = True
+    if cfg.readings.mu_coupling == "weight":
+
+        def mu_at(p: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
+            return np.full(p.shape, cfg.cycle.mu_fixed)
+
+        grid_ok = np.ones(lf.shape, bool)
+    else:
+        if r.size < 2:
+            raise InputError("ratios: the kinematic reading needs at least two ratios (Eq 25)")
+        p_grid = np.linspace(p_lo * 1.01, float(np.max(p_hi)), 25)
+        gsol = solve_sweep(model, p_grid, np.sort(r))
+        assert gsol.mu_solution is not None
+        mu_residual = gsol.mu_solution.residual
+        mu_converged = gsol.mu_solution.converged
+        order = np.argsort(r)
+        mu_grid = np.empty_like(gsol.mu_weight)
+        mu_grid[:, order] = gsol.mu_weight
+        col = np.tile(np.arange(r.size), lift_t.size)
+
+        def mu_at(p: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
+            return np.asarray(
+                [np.interp(pi, p_grid, mu_grid[:, col[i]]) for pi, i in zip(p, idx, strict=True)]
+            )
+
+        grid_ok = np.full(lf.shape, mu_converged)
+
+    warm: dict[str, FloatArray] = {}
+
+    def lift_resid(p: FloatArray, idx_f: FloatArray) -> FloatArray:
+        idx = idx_f.astype(int)
+        guess = (warm["omega"][idx], warm["v_i"][idx]) if warm else None
+        b = evaluate_points(model, p, rf[idx], mu_at(p, idx), guess=guess)
+        if not warm:
+            warm["omega"] = np.zeros(lf.size)
+            warm["v_i"] = np.zeros(lf.size)
+        warm["omega"][idx], warm["v_i"][idx] = b.equilibrium.omega, b.equilibrium.v_i
+        return np.asarray(b.lift_g - lf[idx])
+
+    idx_all = np.arange(lf.size).astype(float)
+    top = lift_resid(p_hi, idx_all)
+    reachable = top >= 0.0
+    power = p_hi.copy()
+    if np.any(reachable):
+        sel = np.flatnonzero(reachable)
+        warm.clear()
+        res = elementwise.find_root(
+            lift_resid,
+            (np.full(sel.size, p_lo), p_hi[sel]),
+            args=(sel.astype(float),),
+            tolerances=dict(xatol=1e-9, xrtol=1e-12, fatol=1e-6),
+        )
+        power[sel] = res.x
+    warm.clear()
+    final = evaluate_points(model, power, rf, mu_at(power, np.arange(lf.size)))
+    reason = final.reason.astype(object)
+    top_lift = top + lf
+    unreachable_msg = np.char.add(
+        np.char.add("lift target not reached: at most ", np.char.mod("%.1f g", top_lift)),
+        np.char.add(" at the largest feasible power ", np.char.mod("%.1f W", p_hi)),
+    )
+    reason = np.where(~reachable, unreachable_msg, reason)
+    reason = np.where(
+        (reason == "") & ~grid_ok, "self-consistent mu did not converge on the power grid", reason
+    )
+    feasible = (reason == "") & reachable
+    eps = np.where(reachable, lf / power, 0.0)
+    shape = ll.shape
+    ds = xr.Dataset(
+        {
+            "power_w": (
+                ("lift", "ratio"),
+                power.reshape(shape),
+                {"units": "W", "long_name": "total power for the target lift"},
+            ),
+            "efficiency_g_per_w": (
+                ("lift", "ratio"),
+                eps.reshape(shape),
+                {"units": "g/W", "long_name": "epsilon = L / P_total (Eq 26)"},
+            ),
+            "lift_g_model": (
+                ("lift", "ratio"),
+                final.lift_g.reshape(shape),
+                {"units": "g", "long_name": "model lift at that power"},
+            ),
+            "mu": (
+                ("lift", "ratio"),
+                final.mu.reshape(shape),
+                {"units": "1", "long_name": "kinematic upstroke fraction"},
+            ),
+            "omega_rad_s": (
+                ("lift", "ratio"),
+                final.equilibrium.omega.reshape(shape),
+                {"units": "rad/s", "long_name": "rotation speed"},
+            ),
+            "frequency_hz": (
+                ("lift", "ratio"),
+                final.split.frequency_hz.reshape(shape),
+                {"units": "Hz", "long_name": "flapping frequency"},
+            ),
+            "feasible": (
+                ("lift", "ratio"),
+                feasible.reshape(shape),
+                {"units": "1", "long_name": "target reached inside the motors' range, converged"},
+            ),
+            "reason": (
+                ("lift", "ratio"),
+                reason.astype(str).reshape(shape),
+                {"units": "", "long_name": "why infeasible"},
+            ),
+        },
+        coords={
+            "lift": ("lift", lift_t, {"units": "g", "long_name": "lift target"}),
+            "ratio": ("ratio", r, {"units": "1", "long_name": "hybrid ratio theta"}),
+        },
+    )
+    ds.attrs.update(
+        {
+            "title": "hfwr constant-lift efficiency (Eq 26)",
+            "hfwr_version": __version__,
+            "config_json": cfg.model_dump_json(),
+            "readings_json": cfg.readings.model_dump_json(),
+            "mu_rule": (
+                "kinematics at cycle.mu_fixed"
+                if cfg.readings.mu_coupling == "weight"
+                else "self-consistent mu of the full ratio sweep at P, on a 25-power grid, "
+                "linear in P"
+            ),
+            "mu_residual": float(mu_residual),
+            "mu_converged": int(mu_converged),
+        }
+    )
+    targets = []
+    for i, lt in enumerate(lift_t):
+        e = np.where(feasible.reshape(shape)[i], eps.reshape(shape)[i], -np.inf)
+        j = int(np.argmax(e))
+        ok = np.isfinite(e[j])
+        zero = np.flatnonzero(r == 0.0)
+        base = float(e[zero[0]]) if zero.size and np.isfinite(e[zero[0]]) else None
+        targets.append(
+            {
+                "lift_g": float(lt),
+                "points": [
+                    {
+                        "ratio": float(r[k]),
+                        "power_w": float(power.reshape(shape)[i, k])
+                        if reachable.reshape(shape)[i, k]
+                        else None,
+                        "efficiency_g_per_w": float(eps.reshape(shape)[i, k])
+                        if reachable.reshape(shape)[i, k]
+                        else None,
+                        "feasible": bool(feasible.reshape(shape)[i, k]),
+                        "reason": str(reason.reshape(shape)[i, k]),
+                    }
+                    for k in range(r.size)
+                ],
+                "ratio_opt": float(r[j]) if ok else None,
+                "efficiency_opt_g_per_w": float(e[j]) if ok else None,
+                "efficiency_rotor_g_per_w": base,
+                "efficiency_ratio_vs_rotor": float(e[j] / base) if ok and base else None,
+            }
+        )
+    return EfficiencySolution(dataset=ds, targets=targets)
