@@ -308,6 +308,19 @@ class Numerics(BaseModel):
     )
     omega_xtol_rad_s: float = Field(1e-7, gt=0, le=1, description="Omega tolerance [rad/s]")
     inflow_xtol_m_s: float = Field(1e-9, gt=0, le=1, description="v_i tolerance [m/s]")
+    omega_scan_points: int = Field(
+        28, ge=4, le=200, description="points of the geometric scan for the first crossing [-]"
+    )
+    omega_scan_ratio: float = Field(
+        1.5, gt=1.05, le=4.0, description="ratio between neighbouring scan speeds [-]"
+    )
+    cold_start: Literal["newton", "bracket"] = Field(
+        "newton",
+        description=(
+            "first solve of a point: Newton from a scaling estimate (bracketing where it fails), "
+            "or bracketing only (the reference path)"
+        ),
+    )
     mu_tol: float = Field(1e-9, gt=0, le=1e-2, description="mu fixed-point tolerance [-]")
     mu_maxiter: int = Field(200, ge=1, le=10000, description="mu solver iterations [-]")
     mu_damped_steps: int = Field(

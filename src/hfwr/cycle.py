@@ -51,7 +51,7 @@ def upstroke_fraction(cf_up: ArrayLike, factor: float = 0.65, axis: int = -1) ->
             "ratios: Eq 25 needs at least two hybrid ratios with different upstroke force "
             "coefficients at each power (it normalises C_f,up over the sweep)"
         )
-    return np.asarray(factor * (c - lo) / span)
+    return np.asarray(factor * ((c - lo) / span))  # the maximum maps to factor exactly
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,7 @@ def _normalised_map(c: FloatArray, factor: float, floor: float) -> FloatArray:
     lo = np.min(c, axis=-1, keepdims=True)
     hi = np.max(c, axis=-1, keepdims=True)
     span = np.where(hi > lo, hi - lo, 1.0)
-    return np.asarray(np.maximum(floor, factor * (c - lo) / span))
+    return np.asarray(np.maximum(floor, factor * ((c - lo) / span)))
 
 
 def solve_mu_fixed_point(

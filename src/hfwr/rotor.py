@@ -388,15 +388,61 @@ def _newton_equilibrium(
     return om, v, conv, nit
 
 
+def _no_earlier_crossing(
+    model: Model, drive: Drive, omega: FloatArray, v_i: FloatArray, friction: float
+) -> BoolArray:
+    """True where h = M_avail - Q stays positive at 1/4, 1/2 and 3/4 of a Newton root.
+
+    A cheap screen for the spin-up rule (v_i scaled with Omega, not re-solved): points that
+    fail it go to the bracketing path, which scans for the first crossing exactly.
+    """
+    fr = np.array([0.25, 0.5, 0.75])
+    n = omega.size
+    om = (omega[:, None] * fr[None, :]).ravel()
+    v = (v_i[:, None] * fr[None, :]).ravel()
+    rep = Drive(*(np.repeat(getattr(drive, k), fr.size) for k in drive.__dataclass_fields__))
+    q = _evaluate(model, rep.f, rep.mu, om, v)[0].torque_nm
+    h = (available_torque(rep, om, friction) - q).reshape(n, fr.size)
+    return np.asarray(np.all(h > 0.0, axis=1))
+
+
+def initial_guess(model: Model, drive: Drive) -> tuple[FloatArray, FloatArray]:
+    """A cold-start (Omega, v_i) for Newton from one evaluation at a reference speed.
+
+    Aerodynamic torque and thrust scale roughly with Omega^2, so with Q_ref, T_ref at
+    Omega_ref: Omega = Omega_ref sqrt(M / Q_ref) under the torque fit, or
+    Omega_ref (P / (Q_ref Omega_ref))^(1/3) under the power cap, whichever is smaller;
+    v_i from momentum theory at the scaled thrust. Passive points start at a tenth of the
+    reference speed.
+    """
+    cfg = model.cfg
+    om_ref = min(100.0, 0.5 * cfg.numerics.omega_max_rad_s)
+    n = drive.f.size
+    loads = _evaluate(model, drive.f, drive.mu, np.full(n, om_ref), np.zeros(n))[0]
+    q = np.maximum(loads.torque_nm, 1e-12)
+    m = np.maximum(drive.torque_fit_nm - cfg.motors.friction_torque_nm, 0.0)
+    om_t = om_ref * np.sqrt(m / q)
+    om_p = om_ref * np.cbrt(np.maximum(drive.power_limit_w, 0.0) / (q * om_ref))
+    om = np.where(drive.torque_fit_nm > 0, np.minimum(om_t, om_p), 0.1 * om_ref)
+    om = np.clip(om, 1e-3 * om_ref, cfg.numerics.omega_max_rad_s)
+    k_mom = 2.0 * cfg.environment.air_density_kg_m3 * model.blade.disc_area
+    t = loads.thrust_n * (om / om_ref) ** 2
+    v = np.sign(t) * np.sqrt(np.abs(t) / k_mom)
+    return om, v
+
+
 def solve_equilibrium(
     model: Model, drive: Drive, guess: tuple[FloatArray, FloatArray] | None = None
 ) -> Equilibrium:
     """Rotation speed and inflow for each point (torque balance with the energy cap).
 
-    Omega solves M_avail(Omega) = Q_aero(Omega, v_i(Omega)) on [0, omega_max]. M_avail falls
-    and Q_aero rises with Omega, so the bracket holds one root. If the motor cannot overcome
-    the aerodynamic and friction torque at rest, Omega = 0 ("stalled"); if no balance exists
-    below omega_max, the point is reported as failed with its reason.
+    Omega solves M_avail(Omega) = Q_aero(Omega, v_i(Omega)) on [0, omega_max]. Where flapping
+    drives the rotor the balance can have several roots; the rotor spins up from rest, so
+    Omega is the first crossing (lowest stable equilibrium), found by a geometric scan and a
+    bracketed refinement. If the motor cannot overcome the aerodynamic and friction torque at
+    rest, Omega = 0 ("stalled"); if no balance exists below omega_max, the point is reported
+    as failed with its reason. ``guess`` (or ``numerics.cold_start = "newton"``) tries a
+    warm-started Newton first and keeps its root only if no earlier crossing shows.
     """
     cfg = model.cfg
     friction = cfg.motors.friction_torque_nm
@@ -424,12 +470,18 @@ def solve_equilibrium(
 
     free = ~prescribed
     v_newton: FloatArray | None = None
+    if guess is None and np.any(free) and cfg.numerics.cold_start == "newton":
+        guess = tuple(np.zeros(npts) for _ in range(2))  # type: ignore[assignment]
+        assert guess is not None
+        fi0 = np.flatnonzero(free)
+        g_o, g_v = initial_guess(model, sub(drive, free))
+        guess[0][fi0], guess[1][fi0] = g_o, g_v
     if guess is not None and np.any(free):
         # fast path: Newton from the warm start; points it cannot settle fall back below
         fi = np.flatnonzero(free)
-        o_n, v_n, c_n, it_n = _newton_equilibrium(
-            model, sub(drive, free), guess[0][fi], guess[1][fi]
-        )
+        d_n = sub(drive, free)
+        o_n, v_n, c_n, it_n = _newton_equilibrium(model, d_n, guess[0][fi], guess[1][fi])
+        c_n &= _no_earlier_crossing(model, d_n, o_n, v_n, friction)
         omega[fi[c_n]] = o_n[c_n]
         nit[fi] = it_n
         v_newton = np.full(npts, np.nan)
@@ -440,22 +492,34 @@ def solve_equilibrium(
         d = sub(drive, free)
         args = (d.f, d.mu, d.torque_fit_nm, d.power_limit_w)
         om_max = cfg.numerics.omega_max_rad_s
-        h0 = h(np.zeros(d.f.shape), *args)
-        hmax = h(np.full(d.f.shape, om_max), *args)
-        o = np.zeros(d.f.shape)
-        c = np.ones(d.f.shape, bool)
-        it = np.zeros(d.f.shape, int)
-        why = np.full(d.f.shape, "", dtype=object)
+        # spin-up rule: the rotor starts from rest and settles at the FIRST crossing of
+        # h = M_avail - Q (the lowest stable equilibrium); flapping-driven rotors can have
+        # several. A geometric scan from near zero finds the first sign change.
+        grid = om_max * cfg.numerics.omega_scan_ratio ** -np.arange(
+            cfg.numerics.omega_scan_points - 1, -1, -1, dtype=float
+        )
+        m_pts = d.f.size
+        h0 = h(np.zeros(m_pts), *args)
+        rep = tuple(np.repeat(a, grid.size) for a in args)
+        hs = h(np.tile(grid, m_pts), *rep).reshape(m_pts, grid.size)
+        o = np.zeros(m_pts)
+        c = np.ones(m_pts, bool)
+        it = np.zeros(m_pts, int)
+        why = np.full(m_pts, "", dtype=object)
         stalled = h0 <= 0.0
-        runaway = hmax > 0.0
+        neg = hs <= 0.0
+        first = np.argmax(neg, axis=1)
+        runaway = ~neg.any(axis=1)
         why[runaway & ~stalled] = f"no torque balance below omega_max = {om_max:g} rad/s"
         c[runaway & ~stalled] = False
         o[runaway & ~stalled] = om_max
         go = ~stalled & ~runaway
         if np.any(go):
+            lo_b = np.where(first[go] > 0, grid[np.maximum(first[go] - 1, 0)], 0.0)
+            hi_b = grid[first[go]]
             res = elementwise.find_root(
                 h,
-                (np.zeros(int(go.sum())), np.full(int(go.sum()), om_max)),
+                (lo_b, hi_b),
                 args=tuple(a[go] for a in args),
                 tolerances=dict(xatol=cfg.numerics.omega_xtol_rad_s, xrtol=4 * np.finfo(float).eps),
                 maxiter=200,
@@ -465,7 +529,7 @@ def solve_equilibrium(
             safe = np.where(res.f_bracket[0] >= 0.0, res.bracket[0], res.bracket[1])
             o[go] = np.where(res.success, safe, res.x)
             c[go] = res.success
-            it[go] = res.nit
+            it[go] = res.nit + grid.size
             ok = np.zeros(go.shape, bool)
             ok[go] = res.success
             why[go & ~ok] = "torque balance did not converge"

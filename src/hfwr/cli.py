@@ -1,0 +1,661 @@
+"""The ``hfwr`` command line: configuration, power split, kinematics, operating points, sweeps.
+
+Every command takes ``--config FILE`` (default: the shipped prototype) and ``--json``. Inputs
+and outputs use degrees and grams where the names say so (``beta_deg``, ``lift_g``); the models
+underneath are SI. Exit status: 0 on success (an infeasible operating point is a valid answer),
+2 for bad input (an :class:`hfwr.errors.ConfigError`, or a usage error) with one line on stderr
+and no traceback, 1 for any other :class:`hfwr.errors.HfwrError` or a file that cannot be
+written. JSON never holds NaN: undefined values are ``null``.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import threading
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+from numpy.typing import NDArray
+from rich.console import Console
+from rich.table import Table
+from typer.core import TyperGroup
+
+from hfwr.analysis import DEFAULT_POWERS, VARIABLES, parse_range, sweep_with_optimum
+from hfwr.config import Config, load_config
+from hfwr.errors import ConfigError, HfwrError, InputError
+from hfwr.io import dumps_json, write_csv, write_dataset, write_json
+from hfwr.kinematics import check_mu, wing_motion
+from hfwr.point import OperatingPoint, operating_point
+from hfwr.power import split_power
+
+FloatArray = NDArray[np.float64]
+
+
+def _click_exception_class() -> type[Exception]:
+    """click's ClickException, whether typer vendors click or depends on it."""
+    for cls in typer.BadParameter.__mro__:
+        if cls.__name__ == "ClickException":
+            return cls
+    raise ImportError("typer.BadParameter does not derive from ClickException")
+
+
+_ClickException = _click_exception_class()
+
+
+def _error(line: str) -> None:
+    typer.echo(f"error: {' '.join(line.split())}", err=True)
+
+
+def _error_text(err: HfwrError) -> str:
+    return "; ".join(err.problems) if isinstance(err, ConfigError) else str(err)
+
+
+class _OneLineErrors(TyperGroup):
+    """The root command: turns hfwr errors and usage errors into one line on stderr.
+
+    Used both by the console script and by ``typer.testing.CliRunner``, so tests see exactly
+    what a user sees.
+    """
+
+    def main(
+        self,
+        args: Sequence[str] | None = None,
+        prog_name: str | None = None,
+        complete_var: str | None = None,
+        standalone_mode: bool = True,
+        windows_expand_args: bool = True,
+        **extra: Any,
+    ) -> Any:
+        def run() -> Any:
+            return super(_OneLineErrors, self).main(
+                args=args,
+                prog_name=prog_name,
+                complete_var=complete_var,
+                standalone_mode=False,
+                windows_expand_args=windows_expand_args,
+                **extra,
+            )
+
+        if not standalone_mode:
+            return run()
+        try:
+            rv = run()
+        except HfwrError as err:
+            _error(_error_text(err))
+            sys.exit(2 if isinstance(err, ConfigError) else 1)
+        except _ClickException as err:
+            code = int(getattr(err, "exit_code", 2))
+            if type(err).__name__ == "NoArgsIsHelpError":  # the help is the message
+                text = err.format_message()  # type: ignore[attr-defined]
+                if text:
+                    typer.echo(text)
+                sys.exit(code)
+            ctx = getattr(err, "ctx", None)
+            hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+            _error(err.format_message() + hint)  # type: ignore[attr-defined]
+            sys.exit(code)
+        except typer.Abort:
+            _error("aborted")
+            sys.exit(1)
+        except OSError as err:
+            _error(str(err))
+            sys.exit(1)
+        sys.exit(rv if isinstance(rv, int) else 0)
+
+
+app = typer.Typer(
+    cls=_OneLineErrors,
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_show_locals=False,
+    help="Model of the Hybrid Flapping Wing Rotor (power split, kinematics, operating points, "
+    "hybrid-ratio sweeps). Units: SI, angles in degrees, lift in grams-force.",
+)
+config_app = typer.Typer(no_args_is_help=True, help="Show or check a configuration file.")
+app.add_typer(config_app, name="config")
+
+ConfigOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--config",
+        "-c",
+        help="TOML configuration file (default: the shipped paper prototype).",
+        dir_okay=False,
+    ),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of text.")]
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _echo_json(obj: Any) -> None:
+    typer.echo(dumps_json(obj))
+
+
+def _console() -> Console:
+    return Console(highlight=False, markup=False)
+
+
+def _fmt(value: Any) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, bool | np.bool_):
+        return "yes" if value else "no"
+    if isinstance(value, int | np.integer):
+        return str(int(value))
+    if isinstance(value, float | np.floating):
+        return f"{float(value):.4g}" if math.isfinite(value) else "—"
+    return str(value)
+
+
+def _values(text: str, option: str) -> tuple[list[float], bool]:
+    """Numbers of an option that takes one number, a comma list or start:stop:step; and whether
+    it was given as a list."""
+    return parse_range(text, option), ("," in text or ":" in text)
+
+
+def _pair(a: tuple[str, list[float]], b: tuple[str, list[float]]) -> tuple[FloatArray, FloatArray]:
+    """Two value lists paired elementwise; a single value is broadcast to the other's length."""
+    (name_a, va), (name_b, vb) = a, b
+    if len(va) != len(vb) and len(va) != 1 and len(vb) != 1:
+        raise InputError(
+            f"{name_a} has {len(va)} values and {name_b} has {len(vb)}: give lists of equal "
+            "length (paired) or a single value (used for all)"
+        )
+    x, y = np.broadcast_arrays(np.asarray(va, float), np.asarray(vb, float))
+    return np.array(x), np.array(y)
+
+
+def _check_output(path: Path | None, option: str) -> None:
+    """Fail before any computation if an output file cannot be placed where asked."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise InputError(f"{option} = {path}: is a folder, give a file name")
+    if not path.parent.is_dir():
+        raise InputError(f"{option} = {path}: folder {path.parent} does not exist")
+
+
+@contextmanager
+def _delayed_status(message: str, enabled: bool, delay_s: float = 1.0) -> Iterator[None]:
+    """A rich spinner on stderr, shown only once the block has run for ``delay_s`` seconds."""
+    if not enabled:
+        yield
+        return
+    status = Console(stderr=True).status(message)
+    lock = threading.Lock()
+    state = {"done": False, "started": False}
+
+    def start() -> None:
+        with lock:
+            if not state["done"]:
+                status.start()
+                state["started"] = True
+
+    timer = threading.Timer(delay_s, start)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
+        with lock:
+            state["done"] = True
+            if state["started"]:
+                status.stop()
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return dumps_json(value, indent=None)
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"no TOML form for {type(value).__name__}")
+
+
+def _toml_lines(data: Mapping[str, Any], prefix: str = "") -> list[str]:
+    """TOML text of a configuration dump; unset (None) fields appear as comments."""
+    lines: list[str] = []
+    tables: list[tuple[str, Mapping[str, Any]]] = []
+    for key, value in data.items():
+        if isinstance(value, Mapping):
+            tables.append((key, value))
+        elif value is None:
+            lines.append(f"# {key} = (unset)")
+        else:
+            lines.append(f"{key} = {_toml_value(value)}")
+    for key, table in tables:
+        name = f"{prefix}{key}"
+        lines += ["", f"[{name}]", *_toml_lines(table, f"{name}.")]
+    return lines
+
+
+# --------------------------------------------------------------------------- config
+
+
+@config_app.command("show")
+def config_show(config: ConfigOpt = None, json_out: JsonOpt = False) -> None:
+    """Print the effective configuration (TOML, or JSON with --json)."""
+    data = load_config(config).model_dump()
+    if json_out:
+        _echo_json(data)
+    else:
+        typer.echo("\n".join(_toml_lines(data)))
+
+
+@config_app.command("check")
+def config_check(
+    file: Annotated[
+        Path | None,
+        typer.Argument(help="Configuration to check (default: --config, else the prototype)."),
+    ] = None,
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Validate a configuration: 'FILE: ok', or one line per problem on stderr (exit 2)."""
+    path = file if file is not None else config
+    label = str(path) if path is not None else "prototype.toml"
+    try:
+        load_config(path)
+    except ConfigError as err:
+        if json_out:
+            _echo_json({"file": label, "ok": False, "problems": err.problems})
+        for line in err.problems:
+            typer.echo(line, err=True)
+        raise typer.Exit(2) from None
+    if json_out:
+        _echo_json({"file": label, "ok": True, "problems": []})
+    else:
+        typer.echo(f"{label}: ok")
+
+
+# --------------------------------------------------------------------------- power
+
+POWER_KEYS = (
+    "power_w",
+    "ratio",
+    "throttle_input",
+    "throttle_flap",
+    "throttle_rot",
+    "frequency_hz",
+    "torque_nm",
+    "power_flap_w",
+    "power_rot_w",
+    "feasible",
+    "reason",
+)
+_POWER_UNITS = {
+    "power_w": "W",
+    "ratio": "",
+    "throttle_input": "%",
+    "throttle_flap": "%",
+    "throttle_rot": "%",
+    "frequency_hz": "Hz",
+    "torque_nm": "N m",
+    "power_flap_w": "W",
+    "power_rot_w": "W",
+    "feasible": "",
+    "reason": "",
+}
+
+
+@app.command()
+def power(
+    power_w: Annotated[
+        str,
+        typer.Option("--power", "-p", help="Total electrical power [W]: a number or a comma list."),
+    ],
+    ratio: Annotated[
+        str,
+        typer.Option("--ratio", "-r", help="Hybrid ratio ϑ in [0, 1]: a number or a comma list."),
+    ],
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Split a total power between the flap and rotation motors (Eqs 17-22).
+
+    Lists of equal length are paired; a single value is used for every entry of the other list.
+    """
+    cfg = load_config(config)
+    (pv, p_list), (rv, r_list) = _values(power_w, "--power"), _values(ratio, "--ratio")
+    p, r = _pair(("--power", pv), ("--ratio", rv))
+    sp = split_power(p, r, cfg.motors)
+    records = [{k: getattr(sp, k)[i] for k in POWER_KEYS} for i in range(p.size)]
+    if json_out:
+        _echo_json(records if (p_list or r_list) else records[0])
+        return
+    table = Table(title=f"Power split ({cfg.name})")
+    table.add_column("quantity")
+    table.add_column("unit")
+    for i in range(len(records)):
+        table.add_column(f"#{i + 1}" if len(records) > 1 else "value", justify="right")
+    for key in POWER_KEYS:
+        table.add_row(key, _POWER_UNITS[key], *(_fmt(rec[key]) for rec in records))
+    _console().print(table)
+
+
+# --------------------------------------------------------------------------- kinematics
+
+MAX_SAMPLES = 1_000_000
+
+
+def _kinematics_record(cfg: Config, f: float, mu: float, k: float, n: int) -> dict[str, Any]:
+    """One period sampled at n instants, t = 0 at the start of the upstroke, t_s[-1] = T
+    (where the phase wraps to 0); a static wing (f = 0) over a 1 s window."""
+    static = f == 0.0
+    period = 1.0 if static else 1.0 / f
+    t = np.linspace(0.0, period, n)
+    s = np.linspace(0.0, 1.0, n) % 1.0
+    wm = wing_motion(cfg, f, mu, s, k=k)
+    return {
+        "frequency_hz": f,
+        "mu": mu,
+        "k": k,
+        "t_s": t,
+        "beta_deg": np.degrees(wm.beta),
+        "beta_dot_deg_s": np.degrees(wm.beta_dot),
+        "phi_deg": np.degrees(wm.phi),
+        "static": static,
+    }
+
+
+@app.command()
+def kinematics(
+    frequency: Annotated[
+        str,
+        typer.Option(
+            "--frequency", "-f", help="Flapping frequency f [Hz] >= 0: a number or a comma list."
+        ),
+    ],
+    mu: Annotated[
+        str | None,
+        typer.Option(
+            "--mu",
+            help="Upstroke fraction μ in (0, 1): a number or a comma list "
+            "(default: cycle.mu_fixed).",
+        ),
+    ] = None,
+    k: Annotated[
+        float | None,
+        typer.Option("--k", help="Pitch stepping fraction k in [0, 1] (default: pitch.k)."),
+    ] = None,
+    samples: Annotated[
+        int, typer.Option("--samples", "-n", help="Samples over one period (>= 2).")
+    ] = 201,
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+    csv_path: Annotated[
+        Path | None,
+        typer.Option("--csv", help="Write t_s, beta_deg, beta_dot_deg_s, phi_deg to this CSV."),
+    ] = None,
+    plot: Annotated[
+        Path | None, typer.Option("--plot", help="Write a figure of β, φ, β̇ (e.g. PNG).")
+    ] = None,
+) -> None:
+    """Flap angle β, flap rate β̇ and pitch φ over one period (Eqs 3-12), in degrees."""
+    cfg = load_config(config)
+    fv, f_list = _values(frequency, "--frequency")
+    mv, m_list = _values(mu, "--mu") if mu is not None else ([cfg.cycle.mu_fixed], False)
+    f_arr, mu_arr = _pair(("--frequency", fv), ("--mu", mv))
+    if np.any(f_arr < 0.0):
+        raise InputError(
+            f"--frequency = {f_arr[f_arr < 0][0]:g} Hz: the flapping frequency must be >= 0 Hz"
+        )
+    check_mu(mu_arr)
+    kk = cfg.pitch.k if k is None else float(k)
+    if not (math.isfinite(kk) and 0.0 <= kk <= 1.0):
+        raise InputError(f"--k = {kk:g}: the pitch stepping fraction must be in [0, 1]")
+    if not 2 <= samples <= MAX_SAMPLES:
+        raise InputError(f"--samples = {samples}: the number of samples must be in [2, 1000000]")
+    _check_output(csv_path, "--csv")
+    _check_output(plot, "--plot")
+    records = [
+        _kinematics_record(cfg, float(f), float(m), kk, samples)
+        for f, m in zip(f_arr, mu_arr, strict=True)
+    ]
+    is_list = f_list or m_list
+    written: list[Path] = []
+    if csv_path is not None:
+        cols = ["t_s", "beta_deg", "beta_dot_deg_s", "phi_deg"]
+        header = ["frequency_hz", "mu", *cols] if is_list else cols
+        rows = [
+            ([rec["frequency_hz"], rec["mu"]] if is_list else []) + [rec[c][i] for c in cols]
+            for rec in records
+            for i in range(samples)
+        ]
+        written.append(write_csv(csv_path, header, rows))
+    if plot is not None:
+        from hfwr.plots import plot_kinematics
+
+        written.append(plot_kinematics(records, plot))
+    if json_out:
+        _echo_json(records if is_list else records[0])
+        return
+    table = Table(title=f"Wing kinematics ({cfg.name}), {samples} samples per series")
+    table.add_column("quantity")
+    table.add_column("unit")
+    for i in range(len(records)):
+        table.add_column(f"#{i + 1}" if len(records) > 1 else "value", justify="right")
+    summary_rows = (
+        ("frequency f", "Hz", lambda rec: rec["frequency_hz"]),
+        ("upstroke fraction μ", "", lambda rec: rec["mu"]),
+        ("stepping fraction k", "", lambda rec: rec["k"]),
+        ("time window", "s", lambda rec: rec["t_s"][-1]),
+        ("flap β min", "deg", lambda rec: rec["beta_deg"].min()),
+        ("flap β max", "deg", lambda rec: rec["beta_deg"].max()),
+        ("pitch φ min", "deg", lambda rec: rec["phi_deg"].min()),
+        ("pitch φ max", "deg", lambda rec: rec["phi_deg"].max()),
+        ("flap rate |β̇| max", "deg/s", lambda rec: np.abs(rec["beta_dot_deg_s"]).max()),
+    )
+    for label, unit, get in summary_rows:
+        table.add_row(label, unit, *(_fmt(get(rec)) for rec in records))
+    console = _console()
+    console.print(table)
+    if any(rec["static"] for rec in records):
+        console.print("f = 0: a static wing, shown over a 1 s window.")
+    console.print("The time series: --json or --csv FILE.")
+    for path in written:
+        console.print(f"wrote {path}")
+
+
+# --------------------------------------------------------------------------- point
+
+_EXTRA_UNITS = {
+    "power_w": ("W", "total electrical power P_total"),
+    "ratio": ("1", "hybrid ratio ϑ"),
+    "mechanical_power_w": ("W", "rotation shaft power plus flapping power into the air"),
+}
+
+
+def _print_point(op: OperatingPoint) -> None:
+    units = {**VARIABLES, **_EXTRA_UNITS}
+    table = Table(title=f"Operating point: P = {op.power_w:g} W, ϑ = {op.ratio:g}, μ = {op.mu:g}")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
+    table.add_column("meaning")
+    for key, value in op.summary().items():
+        unit, meaning = units.get(key, ("", ""))
+        table.add_row(key, _fmt(value), "" if unit == "1" else unit, meaning)
+    console = _console()
+    console.print(table)
+    if not op.feasible:
+        console.print(f"infeasible: {op.reason}")
+
+
+@app.command()
+def point(
+    power_w: Annotated[float, typer.Option("--power", "-p", help="Total electrical power [W].")],
+    ratio: Annotated[float, typer.Option("--ratio", "-r", help="Hybrid ratio ϑ in [0, 1].")],
+    mu: Annotated[
+        float | None,
+        typer.Option("--mu", help="Upstroke fraction μ in (0, 1) (default: cycle.mu_fixed)."),
+    ] = None,
+    omega: Annotated[
+        float | None,
+        typer.Option("--omega", help="Prescribed rotation speed Ω [rad/s] (default: solved)."),
+    ] = None,
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+    plot: Annotated[
+        Path | None, typer.Option("--plot", help="Write a figure of one cycle (e.g. PNG).")
+    ] = None,
+) -> None:
+    """Solve one operating point: throttles, f, Ω, v_i, force coefficients, lift, efficiency.
+
+    An infeasible point is a valid answer (feasible: false, with a reason; exit 0).
+    """
+    cfg = load_config(config)
+    _check_output(plot, "--plot")
+    op = operating_point(cfg, power_w, ratio, mu, omega)
+    if plot is not None:
+        from hfwr.plots import plot_point
+
+        plot_point(op, plot)
+    if json_out:
+        _echo_json(op.summary())
+        return
+    _print_point(op)
+    if plot is not None:
+        _console().print(f"wrote {plot}")
+
+
+# --------------------------------------------------------------------------- sweep
+
+SWEEP_POINT_KEYS = (
+    "power_w",
+    "ratio",
+    "mu",
+    "cz_mean",
+    "lift_g",
+    "efficiency_g_per_w",
+    "frequency_hz",
+    "omega_rad_s",
+    "feasible",
+    "reason",
+    "converged",
+    "closure",
+)
+
+
+def _sweep_points(ds: Any) -> list[dict[str, Any]]:
+    """One record per (power, ratio) grid point, power-major."""
+    out = []
+    variables = [k for k in SWEEP_POINT_KEYS if k not in ("power_w", "ratio")]
+    values = {k: ds[k].values for k in variables}
+    for i, p in enumerate(ds["power"].values):
+        for j, r in enumerate(ds["ratio"].values):
+            rec: dict[str, Any] = {"power_w": p, "ratio": r}
+            rec.update({k: values[k][i, j] for k in variables})
+            out.append(rec)
+    return out
+
+
+def _print_sweep(ds: Any, optimum: list[dict[str, Any]], converged: bool) -> None:
+    console = _console()
+    lift = ds["lift_g"].values
+    feasible = ds["feasible"].values
+    table = Table(title="Lift [g] over total power (rows) and hybrid ratio ϑ (columns)")
+    table.add_column("P [W]", justify="right")
+    for r in ds["ratio"].values:
+        table.add_column(f"{r:g}", justify="right")
+    for i, p in enumerate(ds["power"].values):
+        cells = [_fmt(v) + ("" if ok else "*") for v, ok in zip(lift[i], feasible[i], strict=True)]
+        table.add_row(f"{p:g}", *cells)
+    if not feasible.all():
+        table.caption = "* infeasible point (see --json for the reason)"
+    console.print(table)
+    opt = Table(title="Optimum hybrid ratio per power")
+    cols = (
+        ("power_w", "P [W]"),
+        ("ratio_max_cz", "ϑ at max C_Z"),
+        ("cz_max", "C_Z max"),
+        ("ratio_max_lift", "ϑ at max lift"),
+        ("lift_max_g", "lift max [g]"),
+        ("cz_gain_vs_rotor", "C_Z gain vs ϑ=0"),
+        ("lift_gain_vs_rotor", "lift gain vs ϑ=0"),
+    )
+    for _, title in cols:
+        opt.add_column(title, justify="right")
+    for row in optimum:
+        opt.add_row(*(_fmt(row.get(key)) for key, _ in cols))
+    console.print(opt)
+    if not converged:
+        console.print("warning: not every point converged (see --json or the netCDF file)")
+
+
+@app.command()
+def sweep(
+    power_w: Annotated[
+        str,
+        typer.Option(
+            "--power", "-p", help="Total powers [W]: comma list or start:stop:step (stop included)."
+        ),
+    ] = ",".join(f"{p:g}" for p in DEFAULT_POWERS),
+    ratios: Annotated[
+        str,
+        typer.Option(
+            "--ratios", "-r", help="Hybrid ratios: comma list or start:stop:step (stop included)."
+        ),
+    ] = "0:1:0.1",
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out", "-o", help="Folder for sweep.nc, sweep.csv and optimum.json.", file_okay=False
+        ),
+    ] = None,
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress indicator.")] = False,
+) -> None:
+    """Sweep total power × hybrid ratio (Eqs 17-25) and find the best ratio per power."""
+    cfg = load_config(config)
+    powers = parse_range(power_w, "--power")
+    ratio_values = parse_range(ratios, "--ratios")
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+    n = len(powers) * len(ratio_values)
+    with _delayed_status(f"solving {n} operating points…", enabled=not (quiet or json_out)):
+        ds, optimum = sweep_with_optimum(cfg, powers, ratio_values)
+    converged = bool(ds.attrs["converged"])
+    written: list[Path] = []
+    if out is not None:
+        written += write_dataset(ds, out, "sweep")
+        written.append(write_json(out / "optimum.json", optimum))
+    if json_out:
+        _echo_json({"points": _sweep_points(ds), "optimum": optimum, "converged": converged})
+        return
+    _print_sweep(ds, optimum, converged)
+    for path in written:
+        _console().print(f"wrote {path}")
+
+
+# --------------------------------------------------------------------------- to come
+# Room for the `efficiency` (constant-lift efficiency, Eq 26 / Fig 21) and `reproduce`
+# (the paper's figures and tables) commands: add them here as `@app.command()` functions
+# following the pattern above (--config, --json, errors raised as HfwrError).
+
+
+def main() -> None:
+    """Entry point of the ``hfwr`` console script."""
+    app(prog_name="hfwr")
+
+
+if __name__ == "__main__":
+    main()

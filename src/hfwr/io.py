@@ -1,0 +1,187 @@
+"""File output at the edge of hfwr: JSON without NaN, CSV, netCDF and figures, written atomically.
+
+Every writer puts its bytes into a temporary file in the target's folder and renames it over the
+target with :func:`os.replace` only when the whole file is written, so a reader never sees a
+half-written file and a writer that fails leaves any previous file untouched. Non-finite floats
+become ``null`` in JSON and empty cells in CSV: a value that is undefined is never written as NaN.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+PathLike = str | os.PathLike[str]
+
+# --------------------------------------------------------------------------- JSON values
+
+
+def to_jsonable(obj: Any) -> Any:
+    """``obj`` as plain JSON types: numpy scalars and arrays become Python numbers and lists,
+    tuples become lists, paths become strings, and every NaN or infinity becomes ``None``."""
+    if obj is None or isinstance(obj, bool):
+        return obj
+    if isinstance(obj, str):
+        return str(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, int | np.integer):
+        return int(obj)
+    if isinstance(obj, float | np.floating):
+        x = float(obj)
+        return x if math.isfinite(x) else None
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return to_jsonable(obj.item())
+    if isinstance(obj, bytes):
+        return obj.decode()
+    if isinstance(obj, Mapping):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple | set | frozenset):
+        return [to_jsonable(x) for x in obj]
+    if isinstance(obj, os.PathLike):
+        return os.fspath(obj)
+    raise TypeError(f"cannot write a {type(obj).__name__} as JSON")
+
+
+def dumps_json(obj: Any, indent: int | None = 2) -> str:
+    """JSON text of ``obj`` through :func:`to_jsonable` (never NaN: ``allow_nan=False``)."""
+    return json.dumps(to_jsonable(obj), indent=indent, allow_nan=False, ensure_ascii=False)
+
+
+# --------------------------------------------------------------------------- atomic writes
+
+
+def _new_file_mode(target: Path) -> int:
+    """Permissions for the renamed file: the target's own if it exists, else 0o666 - umask."""
+    try:
+        return target.stat().st_mode & 0o777
+    except FileNotFoundError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
+
+
+@contextmanager
+def _atomic_path(path: PathLike, suffix: str = ".tmp") -> Iterator[Path]:
+    """A temporary path beside ``path``; renamed over ``path`` if the block succeeds, else removed.
+
+    ``suffix`` ends the temporary name (writers that infer a format from it need the real one).
+    """
+    target = Path(path)
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=target.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        yield tmp
+        os.chmod(tmp, _new_file_mode(target))
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+@contextmanager
+def _atomic_open(path: PathLike, mode: str, **kwargs: Any) -> Iterator[IO[Any]]:
+    """An open temporary file beside ``path``, flushed to disk and renamed over it on success."""
+    with _atomic_path(path) as tmp, open(tmp, mode, **kwargs) as fh:
+        yield fh
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def atomic_write_text(path: PathLike, text: str, encoding: str = "utf-8") -> Path:
+    """Write ``text`` to ``path`` atomically; returns the path."""
+    with _atomic_open(path, "w", encoding=encoding, newline="") as fh:
+        fh.write(text)
+    return Path(path)
+
+
+def atomic_write_bytes(path: PathLike, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically; returns the path."""
+    with _atomic_open(path, "wb") as fh:
+        fh.write(data)
+    return Path(path)
+
+
+def write_json(path: PathLike, obj: Any) -> Path:
+    """Write ``obj`` as indented JSON (NaN and infinity as ``null``), atomically."""
+    return atomic_write_text(path, dumps_json(obj) + "\n")
+
+
+def _csv_cell(value: Any) -> Any:
+    v = to_jsonable(value)
+    return "" if v is None else v
+
+
+def write_csv(path: PathLike, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> Path:
+    """Write a CSV table with ``header``, atomically; undefined (NaN, None) cells stay empty."""
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(header)
+    for row in rows:
+        cells = list(row)
+        if len(cells) != len(header):
+            raise ValueError(f"CSV row has {len(cells)} cells, the header {len(header)}")
+        writer.writerow([_csv_cell(c) for c in cells])
+    return atomic_write_text(path, buf.getvalue())
+
+
+# --------------------------------------------------------------------------- datasets
+
+
+def write_netcdf(ds: xr.Dataset, path: PathLike) -> Path:
+    """Write ``ds`` as netCDF-4 (h5netcdf engine), atomically."""
+    with _atomic_path(path, suffix=".nc.tmp") as tmp:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+    return Path(path)
+
+
+def read_dataset(path: PathLike) -> xr.Dataset:
+    """Load a netCDF file written by :func:`write_netcdf` fully into memory (file closed)."""
+    import xarray as xr
+
+    return xr.load_dataset(path, engine="h5netcdf")
+
+
+def dataset_table(ds: xr.Dataset) -> tuple[list[str], list[tuple[Any, ...]]]:
+    """``ds`` flattened to a table: one column per dimension (e.g. power, ratio), then one per
+    data variable, one row per grid point."""
+    df = ds.to_dataframe().reset_index()
+    return [str(c) for c in df.columns], list(df.itertuples(index=False, name=None))
+
+
+def write_dataset(ds: xr.Dataset, out_dir: PathLike, stem: str) -> tuple[Path, Path]:
+    """Write ``ds`` as ``out_dir/stem.nc`` and ``out_dir/stem.csv`` (flat table); returns both."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    nc = write_netcdf(ds, out / f"{stem}.nc")
+    header, rows = dataset_table(ds)
+    csv_path = write_csv(out / f"{stem}.csv", header, rows)
+    return nc, csv_path
+
+
+# --------------------------------------------------------------------------- figures
+
+
+def save_figure(fig: Figure, path: PathLike, dpi: int = 150) -> Path:
+    """Save a matplotlib figure atomically; the format follows the suffix (default png)."""
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    with _atomic_open(path, "wb") as fh:
+        fig.savefig(fh, format=fmt, dpi=dpi)
+    return Path(path)
