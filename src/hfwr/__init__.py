@@ -1,6 +1,54 @@
 """hfwr: a model of the Hybrid Flapping Wing Rotor (power, kinematics, blade-element
-aerodynamics, rotor equilibrium, cycle evaluation and hybrid-ratio analyses, Eqs 1-26)."""
+aerodynamics, rotor equilibrium, cycle evaluation and hybrid-ratio analyses, Eqs 1-26).
+
+Public API::
+
+    import hfwr
+    cfg = hfwr.load_config()                      # the paper's prototype
+    op = hfwr.operating_point(cfg, 15.0, 0.7)     # one point: lift_g, omega_rad_s, ...
+    ds = hfwr.sweep(cfg, powers=[10, 15, 20])     # xarray.Dataset (power, ratio)
+    eff = hfwr.efficiency(cfg, lifts=[30, 40])    # constant-lift efficiency (Eq 26)
+    out = hfwr.reproduce(cfg, "reproduce-out")    # figures, claims.json, report.html
+"""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 __version__ = "0.1.0"
+
+__all__ = [
+    "__version__",
+    "efficiency",
+    "load_config",
+    "operating_point",
+    "reproduce",
+    "sweep",
+]
+
+if TYPE_CHECKING:
+    from hfwr.analysis import efficiency, sweep
+    from hfwr.config import load_config
+    from hfwr.point import operating_point
+    from hfwr.report import reproduce
+
+
+def __getattr__(name: str) -> Any:
+    """Import the public functions lazily (keeps ``import hfwr`` and the CLI start fast)."""
+    if name in ("sweep", "efficiency"):
+        from hfwr import analysis
+
+        return getattr(analysis, name)
+    if name == "load_config":
+        from hfwr.config import load_config
+
+        return load_config
+    if name == "operating_point":
+        from hfwr.point import operating_point
+
+        return operating_point
+    if name == "reproduce":
+        from hfwr.report import reproduce
+
+        return reproduce
+    raise AttributeError(f"module 'hfwr' has no attribute {name!r}")

@@ -214,6 +214,24 @@ def _dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
         "reason": b.reason,
     }
     arrays = {k: np.asarray(v).reshape(shape) for k, v in data.items()}
+    ms0 = sol.mu_solution
+    if ms0 is not None:
+        # per power row: does mu satisfy its fixed point? (never an unconverged mu as a result)
+        c_ = cfg.cycle
+        g = np.maximum(c_.mu_floor, upstroke_fraction(arrays["cf_up"], c_.mu_factor))
+        row_res = np.max(np.abs(g - arrays["mu"]), axis=1)
+        bad_row = row_res > cfg.numerics.mu_tol
+        if np.any(bad_row):
+            msg = np.char.add(
+                "self-consistent mu did not converge (row residual ",
+                np.char.add(np.char.mod("%.3g", row_res), ")"),
+            )
+            why = np.broadcast_to(msg[:, None], shape)
+            arrays["reason"] = np.where(
+                bad_row[:, None] & (arrays["reason"] == ""), why, arrays["reason"]
+            ).astype(str)
+            arrays["converged"] = arrays["converged"] & ~bad_row[:, None]
+            arrays["feasible"] = arrays["feasible"] & ~bad_row[:, None]
     for up, down, name in (
         ("cz_up", "cz_down", "cz_mean"),
         ("cx_up", "cx_down", "cx_mean"),
@@ -274,8 +292,11 @@ def sweep(
 
 def _ratio_values(
     model: Model, sol: SweepSolution, power: FloatArray, ratio: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """(C_Z, lift [g]) at off-grid ratios, one per power row, with mu from the solved sweep.
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+    """(C_Z, lift [g], usable) at off-grid ratios, one per power row, mu from the solved sweep.
+
+    ``usable``: the candidate is feasible (throttles, equilibrium, energy) and, in the
+    kinematic reading, its own mu converged.
 
     The candidate's Eq 25 mu is normalised by the sweep's C_f,up range extended by the
     candidate itself (Eq 25 over the grid plus this point); in the kinematic reading the
@@ -287,7 +308,7 @@ def _ratio_values(
     cf_grid = upstroke_force_coefficient(
         sol.batch.detail.means["c_z_up"], sol.batch.detail.means["c_x_up"]
     ).reshape(sol.mu_weight.shape)
-    row = np.searchsorted(sol.powers, power)
+    row = np.array([int(np.flatnonzero(sol.powers == p_)[0]) for p_ in power], dtype=int)
     lo = cf_grid.min(axis=1)[row]
     hi = cf_grid.max(axis=1)[row]
 
@@ -314,19 +335,22 @@ def _ratio_values(
             args=(power, ratio, lo, hi),
             tolerances=dict(xatol=cfg.numerics.mu_tol),
         )
-        mu_w = np.where(res.success, res.x, np.where(res.f_x is not None, res.x, res.x))
+        mu_w = res.x
         b = evaluate_points(model, power, ratio, mu_w)
+        mu_ok = res.success
     m = b.detail.means
     cz = cycle_lift_coefficient(m["c_z_up"], m["c_z_down"], mu_w)
-    return np.asarray(cz), np.asarray(b.lift_g)
+    usable = b.feasible & (mu_ok if cfg.readings.mu_coupling != "weight" else True)
+    return np.asarray(cz), np.asarray(b.lift_g), np.asarray(usable, bool)
 
 
 def optimum(
     cfg: Config, ds: xr.Dataset, model: Model | None = None, sol: SweepSolution | None = None
 ) -> list[dict[str, Any]]:
     """Per power: the ratio of maximum C_Z (the paper's criterion) and of maximum lift, refined
-    to +-0.005 between the grid points with a bounded scalar minimiser, and the gains over
-    ratio 0 (values at the refined optimum divided by the ratio-0 value)."""
+    between the neighbouring grid points by scipy's bracketing minimiser (x tolerance 0.002),
+    among feasible candidates only, and the gains over ratio 0 (value at the refined optimum
+    divided by the ratio-0 value; None where ratio 0 is infeasible)."""
     model = model or build_model(cfg)
     if sol is None:
         sol = solve_sweep(model, ds["power"].values, ds["ratio"].values)
@@ -347,7 +371,10 @@ def optimum(
         index = 0 if key == "cz" else 1
 
         def neg(x: FloatArray, p_: FloatArray, key_index: int = index) -> FloatArray:
-            return -_ratio_values(model, sol, p_, x)[key_index]
+            cz_c, lift_c, usable = _ratio_values(model, sol, p_, x)
+            value = cz_c if key_index == 0 else lift_c
+            # an infeasible candidate can never be the optimum: a value worse than any grid one
+            return np.asarray(np.where(usable, -value, 1e30))
 
         interior = (ib > 0) & (ib < rs.size - 1) & np.isfinite(best_v)
         ref_r, ref_v = best_r.copy(), best_v.copy()
@@ -358,7 +385,7 @@ def optimum(
                 args=(sol.powers[interior],),
                 tolerances=dict(xatol=0.002, xrtol=0.0),
             )
-            better = res.success & (-res.f_x >= best_v[interior])
+            better = res.success & (res.f_x < 1e29) & (-res.f_x >= best_v[interior])
             ref_r[interior] = np.where(better, res.x, best_r[interior])
             ref_v[interior] = np.where(better, -res.f_x, best_v[interior])
         results[key] = (ref_r, ref_v)
@@ -466,8 +493,9 @@ def efficiency(
     lift_t = np.atleast_1d(np.asarray(lifts, float))
     r = np.atleast_1d(np.asarray(ratios, float))
     check_ratio(r)
-    if np.any(~np.isfinite(lift_t) | (lift_t <= 0)):
-        raise InputError(f"lift = {lift_t[~(lift_t > 0)][0]:g} g: lift targets must be > 0")
+    bad = ~np.isfinite(lift_t) | (lift_t <= 0)
+    if np.any(bad):
+        raise InputError(f"lift = {lift_t[bad][0]:g} g: lift targets must be finite and > 0")
     if len(set(r.tolist())) != r.size:
         raise InputError("ratios: values must be distinct")
     ll, rr = np.meshgrid(lift_t, r, indexing="ij")

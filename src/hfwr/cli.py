@@ -25,7 +25,8 @@ from rich.console import Console
 from rich.table import Table
 from typer.core import TyperGroup
 
-from hfwr.analysis import DEFAULT_POWERS, VARIABLES, parse_range, sweep_with_optimum
+from hfwr.analysis import DEFAULT_LIFTS, DEFAULT_POWERS, VARIABLES, parse_range, sweep_with_optimum
+from hfwr.analysis import efficiency as analysis_efficiency
 from hfwr.config import Config, load_config
 from hfwr.errors import ConfigError, HfwrError, InputError
 from hfwr.io import dumps_json, write_csv, write_dataset, write_json
@@ -646,10 +647,121 @@ def sweep(
         _console().print(f"wrote {path}")
 
 
-# --------------------------------------------------------------------------- to come
-# Room for the `efficiency` (constant-lift efficiency, Eq 26 / Fig 21) and `reproduce`
-# (the paper's figures and tables) commands: add them here as `@app.command()` functions
-# following the pattern above (--config, --json, errors raised as HfwrError).
+# --------------------------------------------------------------------------- efficiency
+
+
+@app.command()
+def efficiency(
+    lift: Annotated[
+        str,
+        typer.Option("--lift", "-l", help="Lift targets [g]: comma list or start:stop:step."),
+    ] = ",".join(f"{v:g}" for v in DEFAULT_LIFTS),
+    ratios: Annotated[
+        str,
+        typer.Option(
+            "--ratios", "-r", help="Hybrid ratios: comma list or start:stop:step (stop included)."
+        ),
+    ] = "0:1:0.1",
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out", "-o", help="Folder for efficiency.nc/.csv and targets.json.", file_okay=False
+        ),
+    ] = None,
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress indicator.")] = False,
+) -> None:
+    """Constant-lift efficiency (Eq 26, Fig 21): the power each ratio needs for each lift."""
+    cfg = load_config(config)
+    lifts = parse_range(lift, "--lift")
+    ratio_values = parse_range(ratios, "--ratios")
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+    n = len(lifts) * len(ratio_values)
+    with _delayed_status(f"solving {n} constant-lift points…", enabled=not (quiet or json_out)):
+        sol = analysis_efficiency(cfg, lifts, ratio_values)
+    written: list[Path] = []
+    if out is not None:
+        written += write_dataset(sol.dataset, out, "efficiency")
+        written.append(write_json(out / "targets.json", sol.targets))
+    if json_out:
+        _echo_json(
+            {
+                "targets": sol.targets,
+                "mu_rule": sol.dataset.attrs["mu_rule"],
+                "mu_converged": bool(sol.dataset.attrs["mu_converged"]),
+            }
+        )
+        return
+    console = _console()
+    table = Table(title="Constant-lift efficiency ε = L/P [g/W] (Eq 26)")
+    table.add_column("lift [g]", justify="right")
+    for r in ratio_values:
+        table.add_column(f"{r:g}", justify="right")
+    table.add_column("ϑ opt", justify="right")
+    table.add_column("gain vs ϑ=0", justify="right")
+    for t in sol.targets:
+        cells = [
+            _fmt(p["efficiency_g_per_w"]) + ("" if p["feasible"] else "*") for p in t["points"]
+        ]
+        table.add_row(
+            _fmt(t["lift_g"]), *cells, _fmt(t["ratio_opt"]), _fmt(t["efficiency_ratio_vs_rotor"])
+        )
+    table.caption = "* infeasible: target not reachable inside the motors' range (see --json)"
+    console.print(table)
+    for path in written:
+        console.print(f"wrote {path}")
+
+
+# --------------------------------------------------------------------------- reproduce
+
+
+@app.command()
+def reproduce(
+    out: Annotated[
+        Path,
+        typer.Option(
+            "--out", "-o", help="Folder for figures, data, claims and the report.", file_okay=False
+        ),
+    ] = Path("reproduce-out"),
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress messages.")] = False,
+) -> None:
+    """The paper's analysis in one command: figures 14, 16-19, 21, data, claims, report.html."""
+    from hfwr.report import reproduce as run_reproduce
+
+    cfg = load_config(config)
+    console = Console(stderr=True)
+    say = (lambda _m: None) if (quiet or json_out) else (lambda m: console.print(f"[dim]{m}[/dim]"))
+    result = run_reproduce(cfg, out, progress=say)
+    if json_out:
+        _echo_json(result.claims)
+        return
+    if quiet:
+        return
+    readings = list(dict.fromkeys(k.split(":")[0] for k in result.claims["readings"]))
+    table = Table(
+        title=f"Claims of the paper, per reading: C_Z criterion / lift criterion "
+        f"({result.seconds:.0f} s)",
+        caption="✓ holds  ✗ fails  – not evaluable (no self-consistent μ); why: report.html",
+    )
+    table.add_column("claim", overflow="fold", max_width=34)
+    for name in readings:
+        table.add_column(name, justify="center", overflow="fold")
+
+    def mark(c: dict[str, Any], key: str) -> str:
+        if not c["evaluable"][key]:
+            return "–"
+        return "✓" if c["holds"][key] else "✗"
+
+    for c in result.claims["claims"]:
+        cells = [f"{mark(c, f'{n}:cz')} / {mark(c, f'{n}:lift')}" for n in readings]
+        table.add_row(f"{c['id']} {c['text']}", *cells)
+    out_console = _console()
+    out_console.print(table)
+    out_console.print(f"wrote {len(result.files)} files to {result.out_dir} (open report.html)")
 
 
 def main() -> None:
