@@ -10,6 +10,7 @@ written. JSON never holds NaN: undefined values are ``null``.
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 import threading
@@ -27,6 +28,7 @@ from typer.core import TyperGroup
 
 from hfwr.analysis import DEFAULT_LIFTS, DEFAULT_POWERS, VARIABLES, parse_range, sweep_with_optimum
 from hfwr.analysis import efficiency as analysis_efficiency
+from hfwr.cli_calibrate import calibrate_app
 from hfwr.config import Config, load_config
 from hfwr.errors import ConfigError, HfwrError, InputError
 from hfwr.io import dumps_json, write_csv, write_dataset, write_json
@@ -119,6 +121,7 @@ app = typer.Typer(
 )
 config_app = typer.Typer(no_args_is_help=True, help="Show or check a configuration file.")
 app.add_typer(config_app, name="config")
+app.add_typer(calibrate_app, name="calibrate")
 
 ConfigOpt = Annotated[
     Path | None,
@@ -624,6 +627,22 @@ def sweep(
     config: ConfigOpt = None,
     json_out: JsonOpt = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress indicator.")] = False,
+    workers: Annotated[
+        int, typer.Option("--workers", "-w", help="Local worker processes (chunked sweep).")
+    ] = 1,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler", help="Address of a dask.distributed scheduler (chunked sweep)."
+        ),
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Keep finished chunks in --out and compute the rest.")
+    ] = False,
+    grid: Annotated[
+        Path | None,
+        typer.Option("--grid", help="Design-grid TOML ([grid], [montecarlo]): one sweep per case."),
+    ] = None,
 ) -> None:
     """Sweep total power × hybrid ratio (Eqs 17-25) and find the best ratio per power."""
     cfg = load_config(config)
@@ -632,6 +651,21 @@ def sweep(
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     n = len(powers) * len(ratio_values)
+    chunked = workers > 1 or scheduler is not None or resume or grid is not None or n > 5000
+    if chunked:
+        _chunked_sweep(
+            cfg,
+            powers,
+            ratio_values,
+            out,
+            workers,
+            scheduler,
+            resume,
+            grid,
+            quiet or json_out,
+            json_out,
+        )
+        return
     with _delayed_status(f"solving {n} operating points…", enabled=not (quiet or json_out)):
         ds, optimum = sweep_with_optimum(cfg, powers, ratio_values)
     converged = bool(ds.attrs["converged"])
@@ -645,6 +679,101 @@ def sweep(
     _print_sweep(ds, optimum, converged)
     for path in written:
         _console().print(f"wrote {path}")
+
+
+def _chunked_sweep(
+    cfg: Config,
+    powers: list[float],
+    ratios: list[float],
+    out: Path | None,
+    workers: int,
+    scheduler: str | None,
+    resume: bool,
+    grid: Path | None,
+    silent: bool,
+    json_out: bool,
+) -> None:
+    """The chunked, resumable, parallel path of `hfwr sweep` (hfwr.parallel)."""
+    import tempfile
+
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from hfwr import parallel
+
+    if resume and out is None:
+        raise InputError("--resume needs --out DIR (the folder holding the finished chunks)")
+    cases = parallel.load_grid(grid, cfg) if grid is not None else None
+    n_cases = len(cases) if cases else 1
+    per_task = len(ratios)
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="hfwr-sweep-")
+        out = Path(tmp.name)
+    progress = Progress(
+        TextColumn("sweep"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("chunks · {task.fields[rate]} points/s"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+        disable=silent,
+    )
+    import time as _time
+
+    t0 = _time.perf_counter()
+    start_done: list[int] = []
+    with progress:
+        task = progress.add_task("sweep", total=len(powers) * n_cases, rate="–")
+
+        def report(done: int, total: int) -> None:
+            if not start_done:
+                start_done.append(done)
+            dt = max(_time.perf_counter() - t0, 1e-9)
+            rate = (done - start_done[0]) * per_task / dt
+            progress.update(task, completed=done, total=total, rate=f"{rate:,.0f}")
+
+        ds = parallel.run_sweep(
+            cfg,
+            powers,
+            ratios,
+            out,
+            cases=cases,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            progress=report,
+        )
+    converged = bool(ds.attrs.get("converged", 1))
+    written: list[Path] = []
+    if tmp is None:
+        written += write_dataset(ds, out, "sweep")
+    if json_out:
+        if "case" in ds.dims:
+            _echo_json(
+                {
+                    "cases": json.loads(ds.attrs["cases_json"]),
+                    "points": [_sweep_points(ds.isel(case=i)) for i in range(ds.sizes["case"])],
+                    "converged": converged,
+                }
+            )
+        else:
+            _echo_json({"points": _sweep_points(ds), "converged": converged})
+    else:
+        console = _console()
+        console.print(f"solved {ds['lift_g'].size} operating points in {n_cases} case(s)")
+        for path in written:
+            console.print(f"wrote {path}")
+    if tmp is not None:
+        tmp.cleanup()
 
 
 # --------------------------------------------------------------------------- efficiency

@@ -54,7 +54,13 @@ class Geometry(BaseModel):
         0.03, ge=0, le=1.0, description="flap-hinge distance from the rotation axis [m]"
     )
     pitch_axis_frac: float = Field(
-        0.25, ge=0, le=1, description="pitch-hinge position, fraction of chord from leading edge"
+        0.25,
+        ge=0,
+        le=1,
+        description=(
+            "pitch-hinge position, fraction of chord from leading edge; recorded as the reason "
+            "for pitch.rest_stop, enters no equation (no pitch-moment model)"
+        ),
     )
     n_elements: int = Field(12, ge=1, le=400, description="number of blade elements per wing [-]")
 
@@ -84,7 +90,7 @@ class Flap(BaseModel):
         None,
         ge=-90,
         le=90,
-        description="flap angle of a static wing (f = 0); default: the stroke bottom, beta(t=0)",
+        description="flap angle of a static wing (f = 0); default: beta_INIT - beta_AMP",
     )
 
     @model_validator(mode="after")
@@ -281,7 +287,10 @@ class Readings(BaseModel):
     )
     span_weighting: Literal["dynamic_pressure", "uniform"] = Field(
         "dynamic_pressure",
-        description="how a wing's C_z(t) averages its elements: by q*c*dr, or plainly",
+        description=(
+            "how a wing's C_z(t) averages its elements: by q*c*dr, or by c*dr "
+            "(area; a plain mean for a constant chord)"
+        ),
     )
 
 
@@ -313,6 +322,9 @@ class Numerics(BaseModel):
     )
     omega_scan_ratio: float = Field(
         1.5, gt=1.05, le=4.0, description="ratio between neighbouring scan speeds [-]"
+    )
+    chunk_points: int = Field(
+        64, ge=1, le=10_000_000, description="points solved together in one batch [-]"
     )
     cold_start: Literal["newton", "bracket"] = Field(
         "newton",

@@ -174,7 +174,8 @@ def wing_motion(
     """Flap and pitch motion for frequency ``f`` [Hz] and upstroke fraction ``mu`` (Eqs 3-12).
 
     ``f``, ``mu`` broadcast against ``s`` (give them a trailing axis of length 1 for a time
-    axis). Where f = 0 the wing is static: beta = flap.rest (default: the stroke bottom beta(0)),
+    axis). Where f = 0 the wing is static: beta = flap.rest (default beta_INIT - beta_AMP, the
+    stroke bottom; beta(0) in the periodic reading),
     beta_dot = 0 and phi on the configured rest stop.
     """
     reading = cfg.readings.kinematics

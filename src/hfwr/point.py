@@ -8,7 +8,9 @@ flapping power put into the air may not exceed eta times each motor's Eq 17 elec
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -67,6 +69,21 @@ class PointBatch:
         return upstroke_force_coefficient(m["c_z_up"], m["c_x_up"])
 
 
+def _concat(parts: list[Any]) -> Any:
+    """Concatenate dataclasses of 1-D (or (P, ...)) arrays, dicts of arrays, recursively."""
+    first = parts[0]
+    if dataclasses.is_dataclass(first) and not isinstance(first, type):
+        return type(first)(
+            **{
+                f.name: _concat([getattr(p, f.name) for p in parts])
+                for f in dataclasses.fields(first)
+            }
+        )
+    if isinstance(first, dict):
+        return {k: _concat([p[k] for p in parts]) for k in first}
+    return np.concatenate([np.atleast_1d(p) for p in parts], axis=0)
+
+
 def evaluate_points(
     model: Model,
     power_w: ArrayLike,
@@ -98,6 +115,21 @@ def evaluate_points(
             raise InputError(
                 f"omega = {om[bad][0]:g} rad/s: a prescribed rotation speed must be >= 0"
             )
+    chunk = cfg.numerics.chunk_points
+    if p.size > chunk:
+        # cache-sized batches are faster than one large batch (numpy temporaries stay in L2)
+        parts = [
+            evaluate_points(
+                model,
+                p[s : s + chunk],
+                r[s : s + chunk],
+                m[s : s + chunk],
+                om[s : s + chunk],
+                None if guess is None else (guess[0][s : s + chunk], guess[1][s : s + chunk]),
+            )
+            for s in range(0, p.size, chunk)
+        ]
+        return _concat(parts)
     split = split_power(p, r, cfg.motors)
     eta = cfg.motors.efficiency
     drive = Drive(

@@ -1,8 +1,9 @@
 """Power model of the two 8520 motors and the hybrid split, Eqs 17-22.
 
 Throttle ``thr`` is the ESC PWM duty in percent, as in the paper. All functions broadcast over
-arrays. The quadratic of Eqs 20-22 is derived here from the configured Eq 17 coefficients; the
-paper's printed A, B, C are what these give for its prototype (to 3 significant figures).
+arrays. The quadratic of Eqs 20-22 is derived here from the configured Eq 17 coefficients; for the
+paper's prototype they agree with the printed A, B, C within 0.07 % (A and C to 3 significant
+figures; B = 0.030045 against the printed 0.03006).
 
 References
 ----------

@@ -40,6 +40,11 @@ FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
 
+# Work counter for benchmarks: cycle evaluations of one point, and of one (element, time)
+# sample. Read and reset by benchmarks/run.py; never used by the model itself.
+WORK: dict[str, int] = {"point_evaluations": 0, "sample_evaluations": 0}
+
+
 @dataclass(frozen=True)
 class Model:
     """A configuration made ready to evaluate: the discretised wing and the loaded polar."""
@@ -67,7 +72,7 @@ class CycleLoads:
 
     thrust_n: mean vertical force on the hub [N]; torque_nm: mean aerodynamic torque about the
     rotation axis [N m] (positive resists the rotation); flap_power_w: mean power the flapping
-    motion puts into the air [W]; rotor_power_w = torque * Omega [W].
+    motion puts into the air [W]. The rotor's aerodynamic power is torque * Omega [W].
     """
 
     thrust_n: FloatArray
@@ -79,9 +84,10 @@ class CycleLoads:
 class CycleDetail:
     """Time histories and stroke means for a batch of points.
 
-    Histories have shape ``(P, 2n)`` (n samples per stroke, phases ``s``) and are taken at the
-    reference element nearest 75 % span, except the wing coefficients ``c_z``, ``c_x``, ``c_l``,
-    ``c_d``, which average the elements (readings.span_weighting). Stroke means (``*_up``,
+    Histories have shape ``(P, 2n)`` (n samples per stroke, phases ``s``). ``beta_star`` and
+    ``alpha`` are taken at the reference element nearest 75 % span; the wing coefficients
+    ``c_z``, ``c_x``, ``c_l``, ``c_d`` average the elements (readings.span_weighting);
+    ``thrust_t`` and ``torque_t`` sum all elements and wings. Stroke means (``*_up``,
     ``*_down``) are plain means over each stroke's samples, as Eq 23 writes them.
     """
 
@@ -113,6 +119,8 @@ def _evaluate(
     """Blade-element loads over one cycle for each point (Eqs 1-16); the single code path."""
     cfg, blade = model.cfg, model.blade
     n = model.n_samples
+    WORK["point_evaluations"] += f.size
+    WORK["sample_evaluations"] += f.size * blade.r.size * 2 * n
     s, w = stroke_phases(mu, n)  # (P, 2n)
     motion = wing_motion(cfg, f[:, None], mu[:, None], s)
     beta = motion.beta[:, None, :]

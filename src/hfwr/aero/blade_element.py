@@ -80,8 +80,12 @@ def inflow_velocity(
     ``r`` [m] from the flap hinge, ``omega`` [rad/s], ``beta`` [rad], ``beta_dot`` [rad/s],
     ``v_i`` [m/s] the induced velocity (positive downwards through the disc), ``hub_inflow``
     the air's velocity relative to the hub in hub axes [m/s], ``psi`` the azimuth [rad].
-    The paper's cos[r beta] is read cos beta, its v_beta = -r beta_dot [m/s] (Eq 14 without the
-    dimensionally inconsistent (v_i - V_z) cos beta factor).
+    Differences from the printed Eqs 13-14 (docs/model.md): cos[r beta] is read cos beta; the
+    radius includes the hinge offset e; v_beta = -r beta_dot [m/s] (Eq 14 without its
+    dimensionally inconsistent (v_i - V_z) cos beta factor); the printed (v_i - V_z) cos beta
+    term of W_z has the opposite sign here because v_i is the downwash magnitude (induced flow
+    reduces alpha*); W_z's in-plane term is -(V_x cos Psi + V_y sin Psi) sin beta (printed
+    +V_x cos Psi sin beta); W_y gains (V_z - v_i) sin beta. All hub-inflow terms vanish in hover.
     """
     rr = np.asarray(r, float)
     b = np.asarray(beta, float)

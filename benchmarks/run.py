@@ -1,0 +1,172 @@
+"""Throughput of the batch engine, against a per-point loop and a floating-point floor.
+
+Prints a table (never asserts a time). Run with ``make bench`` or
+``python benchmarks/run.py [--quick]``. Three cases, at the default discretisation:
+
+(a) the paper's 5 x 11 sweep with the mu fixed point (self-consistent reading with the printed
+    kinematics, where the fixed point exists);
+(b) a 10^4-point operating grid: 20 powers x 21 ratios x 24 kinematic mu values (one pass);
+(c) a 10^5-point Monte Carlo over power, ratio and mu (one pass, seeded).
+
+Baseline: a straightforward per-point loop over the same model (one point per call, scipy's
+bracketing root finders, numpy over elements and time), timed on a sample of points in the
+same run and scaled to the case's size. For (a) the loop's cost is its per-point solve time
+times the equilibrium solves the fixed point needs.
+
+Floor: the work the batch engine actually did (cycle evaluations x elements x time samples x
+FLOPS_PER_SAMPLE) divided by the machine's elementwise rate measured in the same run
+(numpy multiply-add on cache-resident arrays of 32,768 doubles, 2 flops per element).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from hfwr import __version__
+from hfwr.analysis import solve_sweep
+from hfwr.config import Config, default_config
+from hfwr.point import evaluate_points
+from hfwr.rotor import WORK, build_model
+
+# Floating-point operations of one (element, time) sample of rotor._evaluate, counting each
+# arithmetic operation, comparison and transcendental call as one: kinematics (beta, beta_dot,
+# phi with its five-way select) ~30, inflow (Eq 13-14) ~14, beta* and alpha* ~3, Dickinson
+# polar with the odd extension ~22, Eq 15 ~8, Eq 16 ~7, projections and three reductions ~9.
+FLOPS_PER_SAMPLE = 93
+
+
+def machine_rate() -> float:
+    """Elementwise floating-point rate of this machine through numpy [flop/s]."""
+    n, reps = 32_768, 200  # 256 kB per array: cache-resident, so this is a compute rate
+    a, b, c = (np.random.default_rng(0).random(n) for _ in range(3))
+    out = np.empty(n)
+    best = np.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        for _ in range(reps):
+            np.multiply(a, b, out=out)
+            np.add(out, c, out=out)
+        best = min(best, time.perf_counter() - t)
+    return 2 * n * reps / best
+
+
+def timed(fn: Callable[[], Any]) -> tuple[float, Any, dict[str, int]]:
+    for k in WORK:
+        WORK[k] = 0
+    t = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - t, out, dict(WORK)
+
+
+def per_point_loop(cfg: Config, p: np.ndarray, r: np.ndarray, mu: np.ndarray) -> float:
+    """Seconds per point of a plain loop: one point per call, bracketing solvers."""
+    ref = build_model(cfg.with_updates({"numerics.cold_start": "bracket"}))
+    t = time.perf_counter()
+    for i in range(p.size):
+        evaluate_points(ref, p[i], r[i], mu[i])
+    return (time.perf_counter() - t) / p.size
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="smaller (c) and baseline samples")
+    args = ap.parse_args()
+    rate = machine_rate()
+    cfg = default_config()
+    rows = []
+    rng = np.random.default_rng(20261214)
+    n_base = 6 if args.quick else 12
+
+    # (a) paper sweep with the mu fixed point
+    cfg_a = cfg.with_updates({"readings.mu_coupling": "kinematic", "readings.kinematics": "paper"})
+    model_a = build_model(cfg_a)
+    powers = np.array([10.0, 15.0, 20.0, 25.0, 30.0])
+    ratios = np.round(np.linspace(0, 1, 11), 10)
+    dt, sol, work = timed(lambda: solve_sweep(model_a, powers, ratios))
+    assert sol.mu_solution is not None
+    pts = powers.size * ratios.size
+    solves = sol.mu_solution.evaluations + 1
+    idx = rng.choice(pts, n_base, replace=False)
+    pp, rr = np.meshgrid(powers, ratios, indexing="ij")
+    loop = per_point_loop(cfg_a, pp.ravel()[idx], rr.ravel()[idx], sol.mu_kinematic.ravel()[idx])
+    rows.append(
+        (
+            "(a) 5x11 sweep, mu fixed point",
+            pts,
+            dt,
+            loop * pts * solves,
+            work,
+            f"{solves} equilibrium solves, mu residual {sol.mu_solution.residual:.1e}",
+        )
+    )
+
+    # (b) 10^4-point grid
+    model = build_model(cfg)
+    gp, gr, gm = np.meshgrid(
+        np.linspace(3, 28, 20), np.linspace(0, 1, 21), np.linspace(0.1, 0.9, 24), indexing="ij"
+    )
+    dt, b, work = timed(lambda: evaluate_points(model, gp.ravel(), gr.ravel(), gm.ravel()))
+    idx = rng.choice(gp.size, n_base, replace=False)
+    loop = per_point_loop(cfg, gp.ravel()[idx], gr.ravel()[idx], gm.ravel()[idx])
+    rows.append(
+        (
+            "(b) 10^4-point grid",
+            gp.size,
+            dt,
+            loop * gp.size,
+            work,
+            f"converged {b.equilibrium.converged.mean():.4f}",
+        )
+    )
+
+    # (c) 10^5-point Monte Carlo, in chunks of 10^4 (bounded memory)
+    n_mc = 20_000 if args.quick else 100_000
+    p_mc = rng.uniform(3, 28, n_mc)
+    r_mc = rng.uniform(0, 1, n_mc)
+    m_mc = rng.uniform(0.1, 0.9, n_mc)
+
+    def mc() -> float:
+        conv = 0
+        for s in range(0, n_mc, 10_000):
+            bb = evaluate_points(
+                model, p_mc[s : s + 10_000], r_mc[s : s + 10_000], m_mc[s : s + 10_000]
+            )
+            conv += int(bb.equilibrium.converged.sum())
+        return conv / n_mc
+
+    dt, conv, work = timed(mc)
+    idx = rng.choice(n_mc, n_base, replace=False)
+    loop = per_point_loop(cfg, p_mc[idx], r_mc[idx], m_mc[idx])
+    rows.append(
+        (f"(c) {n_mc:,}-point Monte Carlo", n_mc, dt, loop * n_mc, work, f"converged {conv:.4f}")
+    )
+
+    print(
+        f"hfwr {__version__} | {platform.processor() or platform.machine()} | {os.cpu_count()} cores"
+        f" | numpy {np.__version__} | machine rate {rate / 1e9:.2f} Gflop/s (elementwise)"
+    )
+    print(
+        f"samples per point-evaluation: {model.blade.r.size} elements x {2 * model.n_samples} times;"
+        f" FLOPS_PER_SAMPLE = {FLOPS_PER_SAMPLE}"
+    )
+    head = f"{'case':34} {'points':>8} {'wall s':>8} {'pts/s':>9} {'loop s':>9} {'speed-up':>9} {'floor s':>8} {'x floor':>8} {'evals/pt':>8}  note"
+    print(head)
+    print("-" * len(head))
+    for name, n, dt, loop_s, work, note in rows:
+        floor = work["sample_evaluations"] * FLOPS_PER_SAMPLE / rate
+        print(
+            f"{name:34} {n:>8,} {dt:>8.2f} {n / dt:>9.0f} {loop_s:>9.1f} {loop_s / dt:>8.0f}x"
+            f" {floor:>8.3f} {dt / floor:>7.1f}x {work['point_evaluations'] / n:>8.1f}  {note}"
+        )
+    print("loop s: per-point loop scaled from a timed sample; one core (no --workers).")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,317 @@
+"""``hfwr calibrate``: fit the motor lines (Eqs 17-18) to bench data and model parameters to
+measured lift (docs/calibration.md).
+
+Mounted in :mod:`hfwr.cli` as ``app.add_typer(calibrate_app, name="calibrate")``. Each command
+turns an :class:`hfwr.errors.HfwrError` into one line on stderr (exit 2 for bad input, a
+:class:`hfwr.errors.ConfigError` such as a malformed data file; 1 otherwise) and never prints a
+traceback, whichever app it is mounted in. ``--json`` prints the fitted values, their
+uncertainties and the fit metrics on stdout (no NaN: undefined values are ``null``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from hfwr.calibrate import (
+    PARAMETERS,
+    ModelFit,
+    MotorFit,
+    fit_model,
+    fit_motor,
+    load_bench_csv,
+    load_lift_csv,
+    model_config_toml,
+    model_fit_figure,
+    motor_config_toml,
+    motor_fit_figure,
+    parse_assignments,
+    parse_parameters,
+)
+from hfwr.config import load_config
+from hfwr.errors import ConfigError, HfwrError, InputError
+from hfwr.io import atomic_write_text, dumps_json, save_figure
+
+calibrate_app = typer.Typer(
+    no_args_is_help=True,
+    help="Fit the model to measurements: motor bench data (Eqs 17-18) and lift tests.",
+)
+
+_FIGURE_FORMATS = ("png", "pdf", "svg")
+
+DataOpt = Annotated[
+    Path, typer.Option("--data", "-d", help="CSV data file (see docs/calibration.md).")
+]
+OutOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--out",
+        "-o",
+        help="Write the whole effective configuration with the fitted values as TOML "
+        "(usable as --config by every command).",
+    ),
+]
+ConfigOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--config",
+        "-c",
+        help="Base TOML configuration (default: the shipped paper prototype).",
+        dir_okay=False,
+    ),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of text.")]
+PlotOpt = Annotated[
+    Path | None,
+    typer.Option("--plot", help="Write a figure of data vs fit (.png, .pdf or .svg)."),
+]
+
+
+@contextmanager
+def _one_line_errors() -> Iterator[None]:
+    """hfwr errors and unwritable files as one line on stderr; exit 2 (bad input) or 1."""
+    try:
+        yield
+    except HfwrError as err:
+        text = "; ".join(err.problems) if isinstance(err, ConfigError) else str(err)
+        typer.echo(f"error: {' '.join(text.split())}", err=True)
+        raise typer.Exit(2 if isinstance(err, ConfigError) else 1) from None
+    except OSError as err:
+        typer.echo(f"error: {' '.join(str(err).split())}", err=True)
+        raise typer.Exit(1) from None
+
+
+def _check_output(path: Path | None, option: str, figure: bool = False) -> None:
+    """Fail before any computation if an output cannot be written where asked."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise InputError(f"{option} = {path}: is a folder, give a file name")
+    if not path.parent.is_dir():
+        raise InputError(f"{option} = {path}: folder {path.parent} does not exist")
+    if figure:
+        fmt = path.suffix.lstrip(".").lower()
+        if fmt not in _FIGURE_FORMATS:
+            raise InputError(
+                f"{option} = {path}: give a figure file ending in "
+                + ", ".join(f".{f}" for f in _FIGURE_FORMATS)
+            )
+
+
+def _console() -> Console:
+    return Console(highlight=False, markup=False)
+
+
+def _g(value: Any, digits: int = 4) -> str:
+    if value is None:
+        return "—"
+    x = float(value)
+    return f"{x:.{digits}g}" if math.isfinite(x) else "—"
+
+
+def _ci(lo: float, hi: float, value: float, se: float | None) -> str:
+    """``[lo, hi]`` with enough digits that the two ends differ."""
+    digits = 4
+    if se is not None and math.isfinite(se) and se > 0 and value != 0:
+        digits = max(4, math.ceil(math.log10(abs(value) / se)) + 2)
+    return f"[{_g(lo, digits)}, {_g(hi, digits)}]"
+
+
+# --------------------------------------------------------------------------- motor
+
+
+def _print_motor(fit: MotorFit) -> None:
+    console = _console()
+    table = Table(title=f"Motor fit (Eqs 17-18) of {fit.data.path}")
+    for col in ("motors field", "value", "± 1 s.e.", "95 % CI"):
+        table.add_column(col, justify="left" if col == "motors field" else "right", no_wrap=True)
+    for f in fit.fits.values():
+        table.add_row(
+            f.slope_field,
+            f"{f.slope:.6g}",
+            _g(f.slope_stderr, 2),
+            _ci(*f.slope_ci95, f.slope, f.slope_stderr),
+        )
+        table.add_row(
+            f.offset_field,
+            f"{f.offset:.6g}",
+            "fixed at 0" if f.offset_fixed else _g(f.offset_stderr, 2),
+            "—" if f.offset_fixed else _ci(*f.offset_ci95, f.offset, f.offset_stderr),
+        )
+    console.print(table)
+    console.print(
+        "R² (rows): " + ", ".join(f"{f.column} {f.r2:.6f} ({f.n})" for f in fit.fits.values())
+    )
+    if fit.kept:
+        console.print("kept from the base configuration (not measured): " + ", ".join(fit.kept))
+    if fit.data.ignored:
+        console.print("ignored columns: " + ", ".join(fit.data.ignored))
+    for w in fit.warnings:
+        console.print(f"warning: {w}")
+
+
+@calibrate_app.command("motor")
+def motor(
+    data: DataOpt,
+    out: OutOpt = None,
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+    plot: PlotOpt = None,
+) -> None:
+    """Fit Eq 17 (I, U vs throttle) and Eq 18 (f, M vs throttle) by least squares.
+
+    CSV columns: throttle_pct, current_a, voltage_v, optionally frequency_hz, torque_nm.
+    Lines that are not measured keep the base configuration's coefficients.
+    """
+    with _one_line_errors():
+        _check_output(out, "--out")
+        _check_output(plot, "--plot", figure=True)
+        cfg = load_config(config)
+        table = load_bench_csv(data)
+        fit = fit_motor(table, cfg)
+        if out is not None:
+            atomic_write_text(out, motor_config_toml(fit))
+        if plot is not None:
+            save_figure(motor_fit_figure(fit), plot)
+        if json_out:
+            record = fit.to_dict()
+            record["config_out"] = str(out) if out is not None else None
+            record["plot"] = str(plot) if plot is not None else None
+            typer.echo(dumps_json(record))
+            return
+        _print_motor(fit)
+        for path in (out, plot):
+            if path is not None:
+                _console().print(f"wrote {path}")
+
+
+# --------------------------------------------------------------------------- model
+
+
+def _print_model(fit: ModelFit, residual_rows: bool) -> None:
+    console = _console()
+    table = Table(title=f"Model fit of {fit.data.path} ({fit.data.n_rows} trials)")
+    for col in ("parameter", "start", "fitted", "± 1 s.e.", "95 % CI", "bounds"):
+        table.add_column(col, justify="left" if col == "parameter" else "right", no_wrap=True)
+    for i, name in enumerate(fit.names):
+        mark = " (at bound)" if fit.at_bound[i] else ""
+        table.add_row(
+            name,
+            _g(fit.start[i]),
+            _g(fit.values[i], 5) + mark,
+            _g(fit.stderr[i], 2),
+            _ci(fit.ci_low[i], fit.ci_high[i], fit.values[i], fit.stderr[i]),
+            f"[{fit.lower[i]:g}, {fit.upper[i]:g}]",
+        )
+    console.print(table)
+    console.print(
+        "config fields: "
+        + ", ".join(f"{n} = {f}" for n, f in zip(fit.names, fit.fields, strict=True))
+    )
+    start_rmse = float(np.sqrt(np.mean((fit.start_prediction.lift_g - fit.data["lift_g"]) ** 2)))
+    rep = fit.replicate_std_g
+    console.print(
+        f"RMSE {fit.rmse_g:.3g} g (start {start_rmse:.3g} g), R² = {fit.r2:.5f}, "
+        f"residual s.d. {fit.residual_std_g:.3g} g ({fit.dof} dof)"
+        + (f", repeat-trial s.d. {rep:.3g} g" if rep is not None else "")
+        + f", {fit.nfev} evaluations"
+    )
+    if len(fit.names) > 1 and np.all(np.isfinite(fit.correlation)):
+        pairs = [
+            f"{fit.names[i]}/{fit.names[j]} {fit.correlation[i, j]:+.3f}"
+            for i in range(len(fit.names))
+            for j in range(i + 1, len(fit.names))
+        ]
+        console.print("correlation: " + ", ".join(pairs))
+    if residual_rows:
+        res = Table(title="Residuals per trial (predicted − measured)")
+        for col in ("row", "P [W]", "ϑ", "lift [g]", "predicted [g]", "residual [g]"):
+            res.add_column(col, justify="right")
+        d = fit.data
+        for i in range(d.n_rows):
+            flag = "" if fit.prediction.feasible[i] else " *"
+            res.add_row(
+                str(i + 1),
+                f"{d['power_w'][i]:g}",
+                f"{d['ratio'][i]:g}",
+                f"{d['lift_g'][i]:.2f}",
+                f"{fit.prediction.lift_g[i]:.2f}{flag}",
+                f"{fit.residuals_g[i]:+.2f}",
+            )
+        if not fit.prediction.feasible.all():
+            res.caption = "* the fitted model calls the point infeasible (see --json for why)"
+        console.print(res)
+    if fit.data.ignored:
+        console.print("ignored columns: " + ", ".join(fit.data.ignored))
+    for w in fit.warnings:
+        console.print(f"warning: {w}")
+
+
+@calibrate_app.command("model")
+def model(
+    data: DataOpt,
+    fit: Annotated[
+        str,
+        typer.Option(
+            "--fit",
+            "-f",
+            help="Comma list of parameters to fit: " + ", ".join(PARAMETERS) + ".",
+        ),
+    ],
+    out: OutOpt = None,
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+    plot: PlotOpt = None,
+    start: Annotated[
+        str | None,
+        typer.Option("--start", help="Start values, e.g. k=0.8,mu_fixed=0.4 (default: config)."),
+    ] = None,
+    bounds: Annotated[
+        str | None,
+        typer.Option("--bounds", help="Bounds, e.g. k=0.5:0.99 (default: per parameter)."),
+    ] = None,
+    max_nfev: Annotated[
+        int, typer.Option("--max-evaluations", min=1, help="Most model evaluations.")
+    ] = 200,
+    residuals: Annotated[
+        bool,
+        typer.Option("--residuals/--no-residuals", help="Print the residual of every trial."),
+    ] = True,
+) -> None:
+    """Fit model parameters to measured lift (bounded least squares, 95 % intervals).
+
+    CSV columns: power_w, ratio, lift_g, optionally rpm, frequency_hz; repeated trials allowed.
+    Parameters: k (pitch.k), mu_fixed, mu_factor (cycle.*), cl_max, cd0, cd90 (aero.*,
+    sinusoidal polar), friction (motors.friction_torque_nm), efficiency (motors.efficiency).
+    """
+    with _one_line_errors():
+        _check_output(out, "--out")
+        _check_output(plot, "--plot", figure=True)
+        names = parse_parameters(fit)
+        starts = parse_assignments(start, "--start")
+        ranges = parse_assignments(bounds, "--bounds", ranges=True)
+        cfg = load_config(config)
+        table = load_lift_csv(data)
+        result = fit_model(cfg, table, names, start=starts, bounds=ranges, max_nfev=max_nfev)
+        if out is not None:
+            atomic_write_text(out, model_config_toml(result))
+        if plot is not None:
+            save_figure(model_fit_figure(result), plot)
+        if json_out:
+            record = result.to_dict()
+            record["config_out"] = str(out) if out is not None else None
+            record["plot"] = str(plot) if plot is not None else None
+            typer.echo(dumps_json(record))
+            return
+        _print_model(result, residuals)
+        for path in (out, plot):
+            if path is not None:
+                _console().print(f"wrote {path}")

@@ -1,0 +1,875 @@
+"""First-order DC motor model of the 8520 coreless motors, with a source and a gear stage.
+
+The motor stage is Drela's QPROP ``motor1`` model (M. Drela, *QPROP Formulation*, MIT, 2006;
+*First-Order DC Electric Motor Model*, MIT, 2007): a back-emf proportional to speed, a torque
+proportional to the current above the no-load current, and a constant winding resistance.
+Ahead of it sits an averaged PWM source (duty D times the supply voltage, through the
+source/ESC resistance); behind it a gear stage (ratio, efficiency, friction torque at the
+output). Every quantity is SI: Kv is in rad/s/V inside the model (rpm/V only in the presets'
+conversions), torques in N m, speeds in rad/s, powers in W.
+
+Equations (all at one operating point; subscript m: motor shaft, no subscript: gear output)::
+
+    D     = Thr / 100                        duty of the PWM source [-]
+    V     = D V_s                            averaged source voltage [V]
+    U     = V - I R_s                        motor terminal voltage [V]
+    E     = U - I R = omega_m / Kv           back-emf [V]
+    Q_m   = (I - I0) / Kv                    motor shaft torque [N m]
+    Q_m   = (Q + Q_f) / (N eta)              gear stage: output torque Q, friction Q_f
+    omega = omega_m / N                      output speed [rad/s]
+
+Power, exactly::
+
+    P_elec = V I                             drawn from the supply (ideal PWM converter)
+           = P_shaft + P_copper + P_no_load + P_gear
+    P_shaft   = Q omega                      at the gear output
+    P_copper  = I^2 (R + R_s)                winding + source/ESC
+    P_no_load = I0 E                         the motor's own drag (I0 = Q0 Kv)
+    P_gear    = (Q + Q_f) omega (1/eta - 1) + Q_f omega     gear mesh + friction
+
+The calibration to the paper's bench (Eqs 17-18) and what it can and cannot identify is in
+:func:`fit_to_bench`, :func:`bench_comparison` and ``docs/motor.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, fields, replace
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import elementwise
+
+from hfwr.errors import InputError
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+StrArray = NDArray[np.str_]
+
+RPM_PER_RAD_S = 30.0 / math.pi
+"""Conversion: 1 rad/s = 30/pi rpm (so Kv [rad/s/V] = Kv [rpm/V] * pi / 30)."""
+
+
+def kv_rad_s_per_v(kv_rpm_per_v: float) -> float:
+    """Speed constant in rad/s/V from rpm/V: ``Kv * pi / 30``."""
+    return float(kv_rpm_per_v) / RPM_PER_RAD_S
+
+
+# ---------------------------------------------------------------------------------------------
+# Parameters
+# ---------------------------------------------------------------------------------------------
+
+#: 8520 speed constant [rpm/V] (assumption): Table 2 gives 60,000 rpm at 4.2 V, which as a
+#: no-load speed implies Kv >= 60000 / 4.2 = 14,286 rpm/V; 15,000 rpm/V is a round value above.
+KV_8520_RPM_PER_V = 15000.0
+#: winding resistance [Ohm]: fit to Eq 17 U and Eq 18 f through the 8:1 crank at Kv = 15,000 rpm/V
+#: (high-throttle slope 0.247, least squares 0.258 over 10-100 %), rounded as in the issue.
+R_8520_OHM = 0.25
+#: no-load current [A] (assumption: typical of 8.5 mm coreless motors; not identified by the
+#: bench, which fixes only I0 + Kv Q_f / (N eta) = 0.515 A).
+I0_8520_A = 0.15
+#: supply voltage [V] (assumption: one fully charged LiPo cell, Table 2's maximum voltage).
+SUPPLY_V = 4.2
+#: source/ESC resistance [Ohm] (assumption: cell + MOSFET + wiring; the bench fixes only
+#: V_s - 9.33 A * R_s = 2.99 V at full throttle, i.e. 0.13 Ohm if its supply was 4.2 V).
+SOURCE_OHM = 0.05
+
+
+@dataclass(frozen=True)
+class DCMotor:
+    """Parameters of one motor with its source and gear stages (all SI).
+
+    Parameters
+    ----------
+    kv_rad_s_per_v : float
+        Speed constant Kv [rad/s/V]; the torque constant is 1/Kv [N m/A].
+        Default 15,000 rpm/V (assumption, see :data:`KV_8520_RPM_PER_V`).
+    resistance_ohm : float
+        Winding resistance R [Ohm] (default 0.25, fitted, see :data:`R_8520_OHM`).
+    no_load_current_a : float
+        No-load current I0 [A] (default 0.15, assumption).
+    supply_voltage_v : float
+        Supply voltage V_s [V] at 100 % duty (default 4.2, assumption: one LiPo cell).
+    source_resistance_ohm : float
+        Source/ESC resistance R_s [Ohm] between the supply and the motor terminals
+        (default 0.05, assumption).
+    gear_ratio : float
+        N, motor turns per output turn [-] (default 1: no gear).
+    gear_efficiency : float
+        eta in (0, 1]: the motor delivers (Q + Q_f) / (N eta) for an output torque Q [-].
+    friction_torque_nm : float
+        Q_f >= 0, friction torque at the output [N m] (default 0).
+    """
+
+    kv_rad_s_per_v: float = KV_8520_RPM_PER_V / RPM_PER_RAD_S
+    resistance_ohm: float = R_8520_OHM
+    no_load_current_a: float = I0_8520_A
+    supply_voltage_v: float = SUPPLY_V
+    source_resistance_ohm: float = SOURCE_OHM
+    gear_ratio: float = 1.0
+    gear_efficiency: float = 1.0
+    friction_torque_nm: float = 0.0
+
+    def __post_init__(self) -> None:
+        problems: list[str] = []
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if not isinstance(v, int | float) or not math.isfinite(v):
+                problems.append(f"motor.{f.name} = {v!r} must be a finite number")
+        if problems:
+            raise InputError(problems)
+        positive = ("kv_rad_s_per_v", "resistance_ohm", "supply_voltage_v", "gear_ratio")
+        for name in positive:
+            if getattr(self, name) <= 0:
+                problems.append(f"motor.{name} = {getattr(self, name)} must be > 0")
+        for name in ("no_load_current_a", "source_resistance_ohm", "friction_torque_nm"):
+            if getattr(self, name) < 0:
+                problems.append(f"motor.{name} = {getattr(self, name)} must be >= 0")
+        if not 0 < self.gear_efficiency <= 1:
+            problems.append(f"motor.gear_efficiency = {self.gear_efficiency} must be in (0, 1]")
+        if problems:
+            raise InputError(problems)
+
+    @property
+    def kv_rpm_per_v(self) -> float:
+        """Speed constant in rpm/V (for display)."""
+        return self.kv_rad_s_per_v * RPM_PER_RAD_S
+
+    @property
+    def torque_constant_nm_per_a(self) -> float:
+        """Torque constant Kt = 1/Kv [N m/A]."""
+        return 1.0 / self.kv_rad_s_per_v
+
+    @property
+    def total_resistance_ohm(self) -> float:
+        """R + R_s [Ohm]: winding plus source, what the averaged source voltage D V_s sees."""
+        return self.resistance_ohm + self.source_resistance_ohm
+
+    @property
+    def free_current_a(self) -> float:
+        """Current at zero output torque, I0 + Kv Q_f / (N eta) [A]."""
+        return self.no_load_current_a + self._amps_per_nm * self.friction_torque_nm
+
+    @property
+    def _amps_per_nm(self) -> float:
+        """Motor current per N m of output torque, Kv / (N eta) [A/(N m)]."""
+        return self.kv_rad_s_per_v / (self.gear_ratio * self.gear_efficiency)
+
+
+#: rotation motor: reduction ratio (assumption; the bench fixes only N eta, not N).
+ROTATION_GEAR_RATIO = 28.0
+#: rotation gear efficiency: N eta = Kv dM/dThr / (dI/dThr) = 25.49 (Eqs 17-18) with N = 28.
+ROTATION_GEAR_EFFICIENCY = 0.91
+#: rotation output friction [N m]: Eq 17's current at Eq 18's zero torque, 0.515 A, minus I0,
+#: times N eta / Kv (fit; assumes I0 = 0.15 A).
+ROTATION_FRICTION_NM = 5.92e-3
+#: flap crank: motor turns per flap cycle (assumption, from the issue: about 8:1).
+FLAP_GEAR_RATIO = 8.0
+#: flap gear efficiency (assumption).
+FLAP_GEAR_EFFICIENCY = 0.9
+#: flap output friction [N m] (assumption: the same drag at the motor shaft as the rotation
+#: motor, 5.92e-3 / 25.48 N m, times 8 * 0.9, so both draw Eq 17's 0.515 A unloaded).
+FLAP_FRICTION_NM = 1.67e-3
+
+
+def rotation_motor(**overrides: float) -> DCMotor:
+    """The rotation motor: an 8520 through a N = 28, eta = 0.91 reduction (N eta = 25.5).
+
+    Keyword arguments override any :class:`DCMotor` field.
+    """
+    base = DCMotor(
+        gear_ratio=ROTATION_GEAR_RATIO,
+        gear_efficiency=ROTATION_GEAR_EFFICIENCY,
+        friction_torque_nm=ROTATION_FRICTION_NM,
+    )
+    return replace(base, **overrides)
+
+
+def flap_motor(**overrides: float) -> DCMotor:
+    """The flap motor: an 8520 through an 8:1 crank (eta = 0.9); output speed = 2 pi f.
+
+    Keyword arguments override any :class:`DCMotor` field.
+    """
+    base = DCMotor(
+        gear_ratio=FLAP_GEAR_RATIO,
+        gear_efficiency=FLAP_GEAR_EFFICIENCY,
+        friction_torque_nm=FLAP_FRICTION_NM,
+    )
+    return replace(base, **overrides)
+
+
+# ---------------------------------------------------------------------------------------------
+# Operating state
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class MotorState:
+    """One operating state per element (all arrays of the broadcast input shape).
+
+    ``power_electrical_w = power_shaft_w + loss_copper_w + loss_no_load_w + loss_gear_w``
+    exactly (to rounding) at every feasible element and at stall. Where the model does not
+    apply (a negative load torque or speed, or a speed above the free-running speed: the load
+    would drive the motor, and there is no regeneration) every number is NaN.
+
+    Attributes
+    ----------
+    throttle : PWM duty [%] (NaN when driven at a terminal voltage).
+    current_a : motor current I [A].
+    voltage_v : motor terminal voltage U = D V_s - I R_s [V].
+    omega_rad_s : output speed omega = omega_m / N [rad/s]; 0 at stall, never negative.
+    torque_nm : output torque Q [N m] (at stall: the stall torque, which the load exceeds).
+    motor_omega_rad_s : motor shaft speed omega_m [rad/s].
+    motor_torque_nm : motor shaft torque Q_m = (I - I0)/Kv [N m].
+    back_emf_v : E = omega_m / Kv [V].
+    power_electrical_w : P_elec = D V_s I, drawn from the supply [W].
+    power_shaft_w : P_shaft = Q omega at the output [W].
+    efficiency : P_shaft / P_elec (0 where P_elec = 0) [-].
+    loss_copper_w : I^2 (R + R_s), winding plus source [W].
+    loss_source_w : I^2 R_s, the source part of ``loss_copper_w`` [W].
+    loss_no_load_w : I0 E [W].
+    loss_gear_w : gear mesh plus friction, (Q + Q_f) omega / eta - Q omega [W].
+    loss_friction_w : Q_f omega, the friction part of ``loss_gear_w`` [W].
+    feasible : the motor turns the load as asked.
+    reason : "" where feasible, else why not.
+    """
+
+    throttle: FloatArray
+    current_a: FloatArray
+    voltage_v: FloatArray
+    omega_rad_s: FloatArray
+    torque_nm: FloatArray
+    motor_omega_rad_s: FloatArray
+    motor_torque_nm: FloatArray
+    back_emf_v: FloatArray
+    power_electrical_w: FloatArray
+    power_shaft_w: FloatArray
+    efficiency: FloatArray
+    loss_copper_w: FloatArray
+    loss_source_w: FloatArray
+    loss_no_load_w: FloatArray
+    loss_gear_w: FloatArray
+    loss_friction_w: FloatArray
+    feasible: BoolArray
+    reason: StrArray
+
+    @property
+    def loss_total_w(self) -> FloatArray:
+        """Sum of the losses [W]: copper + no-load + gear (source and friction included)."""
+        return self.loss_copper_w + self.loss_no_load_w + self.loss_gear_w
+
+
+#: keys of :func:`state_as_dict`, in order (the ``hfwr motor --json`` contract).
+JSON_KEYS = (
+    "throttle",
+    "current_a",
+    "voltage_v",
+    "omega_rad_s",
+    "torque_nm",
+    "power_electrical_w",
+    "power_shaft_w",
+    "efficiency",
+    "loss_copper_w",
+    "loss_no_load_w",
+    "loss_gear_w",
+    "feasible",
+    "reason",
+)
+
+
+def state_as_dict(state: MotorState) -> dict[str, Any]:
+    """The state as plain Python values under :data:`JSON_KEYS` (NaN becomes ``None``).
+
+    Scalars for a 0-d state, nested lists otherwise; omega and torque are at the gear output.
+    """
+
+    def plain(a: NDArray[Any]) -> Any:
+        if a.dtype.kind == "f":
+            obj = np.where(np.isfinite(a), a, np.nan).astype(object)
+            obj[~np.isfinite(a)] = None
+            return obj.tolist() if obj.ndim else obj.item()
+        return a.tolist()
+
+    return {key: plain(np.asarray(getattr(state, key))) for key in JSON_KEYS}
+
+
+# ---------------------------------------------------------------------------------------------
+# Closed forms
+# ---------------------------------------------------------------------------------------------
+
+
+def _indices(mask: BoolArray) -> list[tuple[int, ...]]:
+    """Index tuples of the True elements (works for 0-d arrays too)."""
+    return [tuple(int(j) for j in row) for row in np.argwhere(mask)]
+
+
+def _duty(throttle_pct: ArrayLike) -> FloatArray:
+    thr = np.asarray(throttle_pct, dtype=float)
+    bad = ~np.isfinite(thr) | (thr < 0) | (thr > 100)
+    if np.any(bad):
+        raise InputError(f"throttle = {thr[bad].ravel()[0]!r} % is outside 0..100 % (PWM duty)")
+    return thr / 100.0
+
+
+def stall_current(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
+    """Stall current I_stall = D V_s / (R + R_s) [A] (omega = 0, so E = 0)."""
+    return _duty(throttle_pct) * motor.supply_voltage_v / motor.total_resistance_ohm
+
+
+def stall_torque(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
+    """Output torque at standstill [N m].
+
+    ``Q_stall = (I_stall - I0) / Kv * N eta - Q_f`` with ``I_stall = D V_s / (R + R_s)``.
+    Negative where the throttle cannot overcome the motor's own drag and the friction.
+    """
+    i_stall = stall_current(motor, throttle_pct)
+    return (i_stall - motor.no_load_current_a) / motor._amps_per_nm - motor.friction_torque_nm
+
+
+def no_load_speed(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
+    """Free-running output speed, at zero output torque [rad/s].
+
+    ``omega_free = Kv (D V_s - I_free (R + R_s)) / N`` with ``I_free = I0 + Kv Q_f / (N eta)``;
+    without friction ``Kv (D V_s - I0 (R + R_s)) / N``. The output speed falls linearly with the
+    load torque, ``omega = omega_free (1 - Q / Q_stall)``. Negative where the motor cannot
+    turn even unloaded.
+    """
+    v = _duty(throttle_pct) * motor.supply_voltage_v
+    emf = v - motor.free_current_a * motor.total_resistance_ohm
+    return emf * motor.kv_rad_s_per_v / motor.gear_ratio
+
+
+def max_efficiency_current(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
+    """Current of the motor's best efficiency, ``I* = sqrt(I0 V / R_t)`` [A].
+
+    ``V = D V_s`` (the averaged source voltage, ahead of the source resistance) and
+    ``R_t = R + R_s``: the efficiency maximised is the motor shaft power over the supply power,
+    ``eta_m(I) = (1 - I0 / I)(1 - I R_t / V)``, before the gear stage.
+    """
+    v = _duty(throttle_pct) * motor.supply_voltage_v
+    return np.sqrt(motor.no_load_current_a * v / motor.total_resistance_ohm)
+
+
+def max_efficiency(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
+    """Best motor efficiency ``(1 - sqrt(I0 R_t / V))^2`` at ``I*`` [-].
+
+    Same ``V = D V_s``, ``R_t = R + R_s`` and motor-shaft efficiency as
+    :func:`max_efficiency_current`. The efficiency at the gear output is this times
+    ``eta Q / (Q + Q_f)``. NaN at zero duty.
+    """
+    v = _duty(throttle_pct) * motor.supply_voltage_v
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = motor.no_load_current_a * motor.total_resistance_ohm / v
+        best = np.where(ratio <= 1.0, (1.0 - np.sqrt(np.minimum(ratio, 1.0))) ** 2, 0.0)
+    return np.where(v > 0, best, np.nan)
+
+
+# ---------------------------------------------------------------------------------------------
+# Solvers
+# ---------------------------------------------------------------------------------------------
+
+
+def _state(
+    motor: DCMotor,
+    throttle: FloatArray,
+    drive_v: FloatArray,
+    source_r: float,
+    *,
+    load_torque_nm: ArrayLike | None,
+    omega_rad_s: ArrayLike | None,
+) -> MotorState:
+    """The state for an averaged drive voltage ``drive_v`` behind ``source_r`` [Ohm]."""
+    if (load_torque_nm is None) == (omega_rad_s is None):
+        raise InputError("give exactly one of load_torque_nm and omega_rad_s")
+    kv, n, i0 = motor.kv_rad_s_per_v, motor.gear_ratio, motor.no_load_current_a
+    eta, qf = motor.gear_efficiency, motor.friction_torque_nm
+    r_t = motor.resistance_ohm + source_r
+    k = motor._amps_per_nm
+    given = np.asarray(load_torque_nm if omega_rad_s is None else omega_rad_s, dtype=float)
+    if not np.all(np.isfinite(given)):
+        name = "load_torque_nm" if omega_rad_s is None else "omega_rad_s"
+        raise InputError(f"{name} must be finite")
+    throttle, drive_v, given = np.broadcast_arrays(throttle, drive_v, given)
+    shape = given.shape
+    reason = np.full(shape, "", dtype=object)
+    i_stall = drive_v / r_t
+    q_stall = (i_stall - i0) / k - qf
+    if omega_rad_s is None:
+        q = given.copy()
+        invalid = q < 0
+        current = i0 + k * (q + qf)
+        emf = drive_v - current * r_t
+        stalled = ~invalid & (emf < 0)
+        for idx in _indices(stalled):
+            reason[idx] = (
+                f"stalled: load torque {q[idx]:.6g} N m exceeds stall torque {q_stall[idx]:.6g} N m"
+            )
+        current = np.where(stalled, i_stall, current)
+        emf = np.where(stalled, 0.0, emf)
+        q = np.where(stalled, q_stall, q)
+        omega = emf * kv / n
+        for idx in _indices(invalid):
+            reason[idx] = (
+                f"negative load torque {given[idx]:.6g} N m: the load would drive the motor "
+                "(no regeneration in this model)"
+            )
+    else:
+        omega = given.copy()
+        emf = omega * n / kv
+        current = (drive_v - emf) / r_t
+        q = (current - i0) / k - qf
+        # a speed at the free-running speed to rounding is the free-running state, not overspeed
+        tol = 64 * np.finfo(float).eps * (np.abs(q_stall) + qf + np.abs(q))
+        snap = (q < 0) & (q >= -tol)
+        current = np.where(snap, motor.free_current_a, current)
+        emf = np.where(snap, drive_v - current * r_t, emf)
+        omega = np.where(snap, emf * kv / n, omega)
+        q = np.where(snap, 0.0, q)
+        negative = omega < 0
+        over = ~negative & (q < 0)
+        invalid = negative | over
+        stalled = np.zeros(shape, dtype=bool)
+        omega_free = (drive_v - motor.free_current_a * r_t) * kv / n
+        for idx in _indices(negative):
+            reason[idx] = f"negative speed {omega[idx]:.6g} rad/s (the motor runs one way)"
+        for idx in _indices(over):
+            reason[idx] = (
+                f"overspeed: {omega[idx]:.6g} rad/s exceeds the free-running speed "
+                f"{omega_free[idx]:.6g} rad/s: the load would drive the motor "
+                "(no regeneration in this model)"
+            )
+    nan = np.where(invalid, np.nan, 1.0)
+    current, emf, q, omega = current * nan, emf * nan, q * nan, omega * nan
+    omega_m = omega * n
+    q_m = (current - i0) / kv
+    p_elec = drive_v * current
+    copper = current**2 * r_t
+    source = current**2 * source_r
+    no_load = i0 * emf
+    p_shaft = q * omega
+    friction = qf * omega
+    gear = (q + qf) * omega * (1.0 / eta - 1.0) + friction  # = (I - I0) E - Q omega
+    with np.errstate(divide="ignore", invalid="ignore"):
+        efficiency = np.where(p_elec > 0, p_shaft / p_elec, 0.0) * nan
+    return MotorState(
+        throttle=throttle.astype(float),
+        current_a=current,
+        voltage_v=drive_v - current * source_r,
+        omega_rad_s=omega,
+        torque_nm=q,
+        motor_omega_rad_s=omega_m,
+        motor_torque_nm=q_m,
+        back_emf_v=emf,
+        power_electrical_w=p_elec,
+        power_shaft_w=p_shaft,
+        efficiency=efficiency,
+        loss_copper_w=copper,
+        loss_source_w=source,
+        loss_no_load_w=no_load,
+        loss_gear_w=gear,
+        loss_friction_w=friction,
+        feasible=~(invalid | stalled),
+        reason=reason.astype(str),
+    )
+
+
+def operate(
+    motor: DCMotor,
+    throttle_pct: ArrayLike,
+    *,
+    load_torque_nm: ArrayLike | None = None,
+    omega_rad_s: ArrayLike | None = None,
+) -> MotorState:
+    """Operating state at a throttle and a load (a torque, or a speed), vectorised.
+
+    Parameters
+    ----------
+    motor : DCMotor
+    throttle_pct : array_like
+        PWM duty Thr in 0..100 [%]; the averaged source voltage is ``V = Thr/100 * V_s``.
+    load_torque_nm : array_like, optional
+        Output load torque Q >= 0 [N m]. Then ``I = I0 + Kv (Q + Q_f) / (N eta)``,
+        ``E = V - I (R + R_s)``, ``omega = Kv E / N``. If E < 0 the motor cannot turn the load:
+        the element is not feasible, its reason says so, and the stall state is reported
+        (omega = 0, I = I_stall, torque = the stall torque), never a negative speed.
+    omega_rad_s : array_like, optional
+        Output speed omega >= 0 [rad/s] instead of a torque. Then
+        ``I = (V - omega N / Kv) / (R + R_s)`` and ``Q = (I - I0) N eta / Kv - Q_f``; a speed
+        that needs a negative load torque (above the free-running speed) is not feasible.
+
+    Returns
+    -------
+    MotorState
+        Arrays of the broadcast shape of the throttle and the load.
+
+    Raises
+    ------
+    InputError
+        Throttle outside 0..100 %, a non-finite load, or not exactly one of the two loads.
+    """
+    duty = _duty(throttle_pct)
+    return _state(
+        motor,
+        duty * 100.0,
+        duty * motor.supply_voltage_v,
+        motor.source_resistance_ohm,
+        load_torque_nm=load_torque_nm,
+        omega_rad_s=omega_rad_s,
+    )
+
+
+def operate_at_voltage(
+    motor: DCMotor,
+    voltage_v: ArrayLike,
+    *,
+    load_torque_nm: ArrayLike | None = None,
+    omega_rad_s: ArrayLike | None = None,
+    throttle_pct: ArrayLike = math.nan,
+) -> MotorState:
+    """Operating state with the motor terminals held at ``voltage_v`` [V] (no source stage).
+
+    What a bench measuring at the motor terminals sees: ``V_s`` and ``R_s`` are not used,
+    ``U = voltage_v``, ``P_elec = U I`` and ``loss_source_w = 0``. ``throttle_pct`` is only
+    carried into the state as a label. Otherwise as :func:`operate`.
+    """
+    u = np.asarray(voltage_v, dtype=float)
+    if not np.all(np.isfinite(u)) or np.any(u < 0):
+        raise InputError("voltage_v must be finite and >= 0")
+    return _state(
+        motor,
+        np.asarray(throttle_pct, dtype=float),
+        u,
+        0.0,
+        load_torque_nm=load_torque_nm,
+        omega_rad_s=omega_rad_s,
+    )
+
+
+def _masked(state: MotorState, mask: BoolArray, reasons: StrArray) -> MotorState:
+    """``state`` with every number NaN, ``feasible`` False and ``reason`` set where ``mask``."""
+    out: dict[str, Any] = {}
+    for f in fields(MotorState):
+        a = getattr(state, f.name)
+        if f.name == "feasible":
+            a = a & ~mask
+        elif f.name == "reason":
+            a = np.where(mask, reasons, a)
+        elif f.name != "throttle":
+            a = np.where(mask, np.nan, a)
+        out[f.name] = a
+    return MotorState(**out)
+
+
+def operate_on_load_law(
+    motor: DCMotor,
+    throttle_pct: ArrayLike,
+    load: Callable[[FloatArray], ArrayLike],
+) -> MotorState:
+    """Operating state on a load law Q(omega) [N m, of the output speed in rad/s], vectorised.
+
+    Solves ``Q_motor(omega) = Q(omega)`` on ``0 <= omega <= omega_free`` with scipy's bracketing
+    root finder (:func:`scipy.optimize.elementwise.find_root`), where the motor's output torque
+    line is ``Q_motor(omega) = Q_stall (1 - omega / omega_free)`` (:func:`stall_torque`,
+    :func:`no_load_speed`). The load must be elementwise (it is called with 1-D arrays holding
+    any subset of the elements, and with the throttle's shape) and continuous; it need not be
+    monotonic, but where it crosses the motor line more than once any one crossing may be found.
+
+    Not feasible: a load at standstill above the stall torque (the stall state is reported, as
+    in :func:`operate`), and a load negative at the free-running speed (it would drive the
+    motor; NaN state).
+    """
+    duty = _duty(throttle_pct)
+    thr = np.asarray(duty * 100.0)
+    drive = duty * motor.supply_voltage_v
+    w_free = np.asarray(no_load_speed(motor, thr), dtype=float)
+    q_stall = np.asarray(stall_torque(motor, thr), dtype=float)
+
+    def q_load(w: FloatArray) -> FloatArray:
+        q = np.asarray(load(w), dtype=float)
+        q = np.broadcast_to(q, np.shape(w)).astype(float)
+        if not np.all(np.isfinite(q)):
+            raise InputError("load law: the load torque must be finite")
+        return q
+
+    can_turn = q_stall > 0  # equivalent to w_free > 0
+    q0 = q_load(np.zeros(thr.shape)) + 0.0  # no -0.0 in the reasons
+    q_free = q_load(np.where(can_turn, w_free, 0.0))
+    stalled = q0 > q_stall
+    over = ~stalled & (~can_turn | (q_free < 0))
+    at_zero = ~stalled & ~over & (q0 == q_stall)
+    at_free = ~stalled & ~over & ~at_zero & (q_free == 0)
+    solve = ~stalled & ~over & ~at_zero & ~at_free
+    omega = np.where(at_free, w_free, 0.0)
+    if np.any(solve):
+        ws, qs = w_free[solve], q_stall[solve]
+
+        def residual(w: FloatArray, w_f: FloatArray, q_s: FloatArray) -> FloatArray:
+            return q_s * (1.0 - w / w_f) - q_load(w)
+
+        res = elementwise.find_root(residual, (np.zeros_like(ws), ws), args=(ws, qs))
+        if not np.all(res.success):
+            raise InputError("load law: the root finder failed (is the load continuous?)")
+        omega[solve] = np.clip(res.x, 0.0, ws)
+    running = _state(
+        motor,
+        thr,
+        drive,
+        motor.source_resistance_ohm,
+        load_torque_nm=None,
+        omega_rad_s=omega,
+    )
+    standstill = operate(motor, thr, load_torque_nm=np.where(stalled, q0, 0.0))
+    merged: dict[str, Any] = {
+        f.name: np.where(stalled, getattr(standstill, f.name), getattr(running, f.name))
+        for f in fields(MotorState)
+    }
+    reasons = np.full(thr.shape, "", dtype=object)
+    w_at = np.where(can_turn, w_free, 0.0)
+    q_at = np.where(can_turn, q_free, q0)
+    q_motor_at = np.where(can_turn, 0.0, q_stall)
+    for idx in _indices(over):
+        reasons[idx] = (
+            f"overspeed: at {w_at[idx]:.6g} rad/s the load torque {q_at[idx]:.6g} N m is below "
+            f"the motor's {q_motor_at[idx]:.6g} N m: the load would drive the motor "
+            "(no regeneration in this model)"
+        )
+    return _masked(MotorState(**merged), over, reasons.astype(str))
+
+
+# ---------------------------------------------------------------------------------------------
+# The paper's bench (Eqs 17-18): fit and comparison
+# ---------------------------------------------------------------------------------------------
+
+
+class BenchLike(Protocol):
+    """Eqs 17-18 line coefficients (:class:`BenchLines`, or ``hfwr.config.Motors``)."""
+
+    @property
+    def current_slope_a_per_pct(self) -> float: ...
+    @property
+    def current_offset_a(self) -> float: ...
+    @property
+    def voltage_slope_v_per_pct(self) -> float: ...
+    @property
+    def voltage_offset_v(self) -> float: ...
+    @property
+    def frequency_slope_hz_per_pct(self) -> float: ...
+    @property
+    def frequency_offset_hz(self) -> float: ...
+    @property
+    def torque_slope_nm_per_pct(self) -> float: ...
+    @property
+    def torque_offset_nm(self) -> float: ...
+
+
+@dataclass(frozen=True)
+class BenchLines:
+    """The paper's bench fits, Eq 17 (I, U of one motor) and Eq 18 (f of the flap motor, M of
+    the rotation motor), all linear in the throttle Thr [%]."""
+
+    current_slope_a_per_pct: float = 0.08811
+    current_offset_a: float = 0.5217
+    voltage_slope_v_per_pct: float = 0.02817
+    voltage_offset_v: float = 0.1742
+    frequency_slope_hz_per_pct: float = 0.2
+    frequency_offset_hz: float = 3.386e-16
+    torque_slope_nm_per_pct: float = 0.00143
+    torque_offset_nm: float = 0.000108
+
+
+PAPER_BENCH = BenchLines()
+#: the throttle range the comparison covers [%].
+BENCH_THROTTLE_PCT: FloatArray = np.linspace(10.0, 100.0, 91)
+
+
+def _lines(b: BenchLike, thr: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """(I [A], U [V], f [Hz], M [N m]) of Eqs 17-18 at ``thr`` [%]."""
+    return (
+        b.current_slope_a_per_pct * thr + b.current_offset_a,
+        b.voltage_slope_v_per_pct * thr + b.voltage_offset_v,
+        b.frequency_slope_hz_per_pct * thr + b.frequency_offset_hz,
+        b.torque_slope_nm_per_pct * thr + b.torque_offset_nm,
+    )
+
+
+@dataclass(frozen=True)
+class BenchFit:
+    """What Eqs 17-18 identify, with the assumptions that close the rest (see fit_to_bench).
+
+    Attributes
+    ----------
+    apparent_resistance_ohm : dU/dI of Eq 17, a_U / a_I [Ohm] (0.320): Eq 17 alone.
+    apparent_offset_v : U - R_app I, constant along Eq 17 [V] (0.0074).
+    ui_ratio_min_ohm, ui_ratio_max_ohm : U/I over the throttle range [Ohm] (0.3205-0.3250).
+    kv_rad_s_per_v : the assumed Kv [rad/s/V].
+    crank_ratio : the assumed flap crank ratio [-].
+    resistance_ohm : winding R, least squares of the relative flap current error [Ohm].
+    resistance_slope_ohm : winding R from the slopes alone (the high-throttle limit) [Ohm].
+    resistance_max_error : max relative flap-current error with ``resistance_ohm`` [-].
+    unexplained_offset_v : U - I R at zero throttle (where f = 0) with the slope R [V].
+    gear_ratio_times_efficiency : N eta = Kv a_M / a_I [-].
+    free_current_a : current at zero output torque, I0 + Kv Q_f / (N eta) [A].
+    no_load_current_a : the assumed I0 [A].
+    friction_torque_nm : Q_f at the rotation output for that I0 [N m].
+    full_throttle_voltage_v, full_throttle_current_a : Eq 17 at 100 % [V], [A].
+    supply_voltage_v : the assumed V_s [V].
+    source_resistance_ohm : R_s = (V_s - U_100) / I_100 for that V_s [Ohm].
+    """
+
+    apparent_resistance_ohm: float
+    apparent_offset_v: float
+    ui_ratio_min_ohm: float
+    ui_ratio_max_ohm: float
+    kv_rad_s_per_v: float
+    crank_ratio: float
+    resistance_ohm: float
+    resistance_slope_ohm: float
+    resistance_max_error: float
+    unexplained_offset_v: float
+    gear_ratio_times_efficiency: float
+    free_current_a: float
+    no_load_current_a: float
+    friction_torque_nm: float
+    full_throttle_voltage_v: float
+    full_throttle_current_a: float
+    supply_voltage_v: float
+    source_resistance_ohm: float
+
+
+def fit_to_bench(
+    bench: BenchLike = PAPER_BENCH,
+    *,
+    throttle_pct: ArrayLike = BENCH_THROTTLE_PCT,
+    kv_rpm_per_v: float = KV_8520_RPM_PER_V,
+    crank_ratio: float = FLAP_GEAR_RATIO,
+    no_load_current_a: float = I0_8520_A,
+    supply_voltage_v: float = SUPPLY_V,
+) -> BenchFit:
+    """Fit the DC parameters to the bench lines of Eqs 17-18 over ``throttle_pct``.
+
+    What the lines identify, reading Eq 17's U and I as the motor's terminal voltage and
+    current (``U = I R + omega_m / Kv``):
+
+    * **Eq 17 alone** fixes ``dU/dI = a_U / a_I = 0.320 Ohm`` and ``U/I = 0.320..0.325 Ohm``
+      at every throttle: the bench ran close to stall, so ``I ~ U / R_total`` and the back-emf
+      is a small remainder. It does not split 0.32 Ohm between winding resistance and back-emf
+      (i.e. Kv and the speed), nor the winding from the source.
+    * **A speed** fixes the split. The paper gives no rotor speed; the flap frequency of Eq 18
+      through the crank ratio (assumed 8:1) does: ``a_U = a_I R + 2 pi N_c a_f / Kv``, one
+      equation in R and Kv. With Kv from Table 2 (assumed 15,000 rpm/V) this gives
+      R = 0.247 Ohm from the slopes and 0.258 Ohm by least squares of the relative current
+      error (``resistance_ohm``). No constant R fits all throttles: at f = 0 Eq 17's offsets
+      need U/I = 0.334 Ohm, more than the slopes allow (``unexplained_offset_v``, about 45 mV,
+      what a brush contact drop would supply; motor1 has none).
+    * **Eq 17 I with Eq 18 M** fixes ``N eta = Kv a_M / a_I = 25.5`` (so N eta / Kv, not N or
+      eta, nor Kv) and the current at zero output torque, ``I0 + Kv Q_f / (N eta) = 0.515 A``
+      (not its split: ``friction_torque_nm`` is for the assumed I0).
+    * **The source** is not identified: at full throttle ``V_s - I_100 R_s = U_100 = 2.99 V``
+      only; ``source_resistance_ohm`` is the R_s for the assumed V_s.
+    """
+    thr = np.asarray(throttle_pct, dtype=float)
+    cur, volt, freq, _ = _lines(bench, thr)
+    a_i, b_i = bench.current_slope_a_per_pct, bench.current_offset_a
+    a_u, b_u = bench.voltage_slope_v_per_pct, bench.voltage_offset_v
+    kv = kv_rad_s_per_v(kv_rpm_per_v)
+    r_app = a_u / a_i
+    emf = 2.0 * math.pi * crank_ratio * freq / kv
+    x = (volt - emf) / cur  # I_model / I_bench = x / R
+    g = float(np.sum(x) / np.sum(x * x))  # least squares of (x g - 1), g = 1/R
+    r_fit = 1.0 / g
+    r_slope = (a_u - 2.0 * math.pi * crank_ratio * bench.frequency_slope_hz_per_pct / kv) / a_i
+    n_eta = kv * bench.torque_slope_nm_per_pct / a_i
+    i_free = b_i - a_i * bench.torque_offset_nm / bench.torque_slope_nm_per_pct
+    u100, i100 = a_u * 100.0 + b_u, a_i * 100.0 + b_i
+    return BenchFit(
+        apparent_resistance_ohm=r_app,
+        apparent_offset_v=b_u - b_i * r_app,
+        ui_ratio_min_ohm=float(np.min(volt / cur)),
+        ui_ratio_max_ohm=float(np.max(volt / cur)),
+        kv_rad_s_per_v=kv,
+        crank_ratio=float(crank_ratio),
+        resistance_ohm=r_fit,
+        resistance_slope_ohm=r_slope,
+        resistance_max_error=float(np.max(np.abs(x * g - 1.0))),
+        unexplained_offset_v=b_u - b_i * r_slope,
+        gear_ratio_times_efficiency=n_eta,
+        free_current_a=i_free,
+        no_load_current_a=float(no_load_current_a),
+        friction_torque_nm=(i_free - no_load_current_a) * n_eta / kv,
+        full_throttle_voltage_v=u100,
+        full_throttle_current_a=i100,
+        supply_voltage_v=float(supply_voltage_v),
+        source_resistance_ohm=(supply_voltage_v - u100) / i100,
+    )
+
+
+def _max_dev(model: FloatArray, bench: FloatArray) -> float:
+    dev = np.abs(model / bench - 1.0)
+    return float(np.nanmax(dev)) if np.any(np.isfinite(dev)) else math.nan
+
+
+def _range(a: FloatArray, ok: BoolArray) -> tuple[float, float]:
+    if not np.any(ok):
+        return math.nan, math.nan
+    return float(np.min(a[ok])), float(np.max(a[ok]))
+
+
+def bench_comparison(
+    rotation: DCMotor | None = None,
+    flap: DCMotor | None = None,
+    bench: BenchLike = PAPER_BENCH,
+    *,
+    throttle_pct: ArrayLike = BENCH_THROTTLE_PCT,
+) -> dict[str, dict[str, float]]:
+    """Max relative deviations of the model from Eqs 17-18 at the bench's load.
+
+    The bench's load: the rotation motor carries Eq 18's torque M(Thr) at its output; the flap
+    motor turns its crank at Eq 18's frequency, omega = 2 pi f(Thr). Two drives:
+
+    * ``*_terminal``: the motor terminals at Eq 17's voltage U(Thr) (:func:`operate_at_voltage`);
+      this tests Kv, R, I0, the gear and the friction, which the bench constrains.
+    * ``*_supply``: the full chain at the duty Thr/100 of the motor's supply (:func:`operate`);
+      this also tests the source stage, which the bench does not identify.
+
+    Each case maps a line name to ``max |model / bench - 1|`` over the feasible throttles:
+    ``current`` (Eq 17 I), ``voltage`` (Eq 17 U), ``torque`` (Eq 18 M, rotation),
+    ``frequency`` (Eq 18 f, flap); a line the case imposes is reported as 0. Also
+    ``current_worst_throttle_pct``, ``feasible_fraction``, and the model's predictions without a
+    bench line: ``omega_min_rad_s``/``omega_max_rad_s`` (rotation output speed) or
+    ``torque_min_nm``/``torque_max_nm`` (flap crank torque).
+    """
+    rot = rotation_motor() if rotation is None else rotation
+    flp = flap_motor() if flap is None else flap
+    thr = np.asarray(throttle_pct, dtype=float)
+    cur, volt, freq, torque = _lines(bench, thr)
+    omega_flap = 2.0 * math.pi * freq
+    out: dict[str, dict[str, float]] = {}
+    cases: dict[str, MotorState] = {
+        "rotation_terminal": operate_at_voltage(rot, volt, load_torque_nm=torque, throttle_pct=thr),
+        "flap_terminal": operate_at_voltage(flp, volt, omega_rad_s=omega_flap, throttle_pct=thr),
+        "rotation_supply": operate(rot, thr, load_torque_nm=torque),
+        "flap_supply": operate(flp, thr, omega_rad_s=omega_flap),
+    }
+    for name, st in cases.items():
+        ok = st.feasible
+        c = np.where(ok, st.current_a, np.nan)
+        dev = np.abs(c / cur - 1.0)
+        row: dict[str, float] = {
+            "current": _max_dev(c, cur),
+            "voltage": _max_dev(np.where(ok, st.voltage_v, np.nan), volt),
+            "current_worst_throttle_pct": (
+                float(thr[int(np.nanargmax(dev))]) if np.any(ok) else math.nan
+            ),
+            "feasible_fraction": float(np.mean(ok)),
+        }
+        if name.startswith("rotation"):
+            row["torque"] = _max_dev(np.where(ok, st.torque_nm, np.nan), torque)
+            row["omega_min_rad_s"], row["omega_max_rad_s"] = _range(st.omega_rad_s, ok)
+        else:
+            f_model = np.where(ok, st.omega_rad_s / (2.0 * math.pi), np.nan)
+            row["frequency"] = _max_dev(f_model, freq)
+            row["torque_min_nm"], row["torque_max_nm"] = _range(st.torque_nm, ok)
+        out[name] = row
+    return out

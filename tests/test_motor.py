@@ -1,0 +1,488 @@
+"""Tests of hfwr.motor: closed forms of the motor1 model, energy balance, load sharing, bench.
+
+Expected values are computed here from the equations (or typed in from the paper), not read
+back from the module.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from hfwr.config import default_config
+from hfwr.errors import InputError
+from hfwr.motor import (
+    JSON_KEYS,
+    DCMotor,
+    MotorState,
+    bench_comparison,
+    fit_to_bench,
+    flap_motor,
+    kv_rad_s_per_v,
+    max_efficiency,
+    max_efficiency_current,
+    no_load_speed,
+    operate,
+    operate_at_voltage,
+    operate_on_load_law,
+    rotation_motor,
+    stall_current,
+    stall_torque,
+    state_as_dict,
+)
+
+# Paper Eq 17 / Eq 18 coefficients, typed in from the paper.
+A_I, B_I = 0.08811, 0.5217
+A_U, B_U = 0.02817, 0.1742
+A_F = 0.2
+A_M, B_M = 0.00143, 0.000108
+KV = 15000.0 * math.pi / 30.0  # rad/s/V
+
+# a plain motor with round numbers, for hand calculations
+PLAIN = DCMotor(
+    kv_rad_s_per_v=1000.0,
+    resistance_ohm=0.2,
+    no_load_current_a=0.1,
+    supply_voltage_v=4.0,
+    source_resistance_ohm=0.05,
+    gear_ratio=10.0,
+    gear_efficiency=0.8,
+    friction_torque_nm=0.002,
+)
+
+
+def balance_error(s: MotorState) -> np.ndarray:
+    """|P_elec - (P_shaft + losses)| / P_elec, elementwise (absolute where P_elec = 0)."""
+    p = s.power_electrical_w
+    total = s.power_shaft_w + s.loss_copper_w + s.loss_no_load_w + s.loss_gear_w
+    return np.where(p > 0, np.abs(p - total) / np.where(p > 0, p, 1.0), np.abs(total))
+
+
+# --------------------------------------------------------------------------- parameters
+
+
+def test_kv_conversion_and_defaults() -> None:
+    m = DCMotor()
+    assert m.kv_rad_s_per_v == pytest.approx(KV, rel=1e-15)
+    assert m.kv_rpm_per_v == pytest.approx(15000.0, rel=1e-12)
+    assert kv_rad_s_per_v(60.0 / (2 * math.pi)) == pytest.approx(1.0)  # 1 rev/s per V
+    assert (m.resistance_ohm, m.source_resistance_ohm, m.no_load_current_a) == (0.25, 0.05, 0.15)
+    assert m.supply_voltage_v == 4.2
+    assert m.total_resistance_ohm == pytest.approx(0.30)
+    assert m.torque_constant_nm_per_a == pytest.approx(30.0 / (15000.0 * math.pi))
+
+
+def test_table2_max_speed() -> None:
+    """The bare 8520 at 4.2 V free-runs above Table 2's 60,000 rpm (Kv >= 14,286 rpm/V)."""
+    bare = DCMotor()
+    omega = float(no_load_speed(bare, 100.0))
+    assert omega == pytest.approx(KV * (4.2 - 0.15 * 0.30))
+    assert omega * 30.0 / math.pi > 60000.0
+
+
+def test_presets() -> None:
+    rot, flp = rotation_motor(), flap_motor()
+    assert rot.gear_ratio * rot.gear_efficiency == pytest.approx(25.48)
+    assert flp.gear_ratio == 8.0
+    # both draw the same current unloaded (the bench's Eq 17 is one line for both motors)
+    assert rot.free_current_a == pytest.approx(flp.free_current_a, rel=2e-3)
+    assert rotation_motor(gear_ratio=20.0).gear_ratio == 20.0
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("kv_rad_s_per_v", 0.0),
+        ("resistance_ohm", -0.1),
+        ("no_load_current_a", -1.0),
+        ("supply_voltage_v", 0.0),
+        ("source_resistance_ohm", -0.01),
+        ("gear_ratio", 0.0),
+        ("gear_efficiency", 1.5),
+        ("gear_efficiency", 0.0),
+        ("friction_torque_nm", -1e-3),
+        ("resistance_ohm", math.nan),
+    ],
+)
+def test_invalid_parameters(field: str, value: float) -> None:
+    with pytest.raises(InputError, match=field):
+        DCMotor(**{field: value})
+
+
+def test_invalid_inputs() -> None:
+    with pytest.raises(InputError, match="throttle"):
+        operate(PLAIN, 101.0, load_torque_nm=0.0)
+    with pytest.raises(InputError, match="throttle"):
+        operate(PLAIN, [50.0, -1.0], load_torque_nm=0.0)
+    with pytest.raises(InputError, match="exactly one"):
+        operate(PLAIN, 50.0)
+    with pytest.raises(InputError, match="exactly one"):
+        operate(PLAIN, 50.0, load_torque_nm=0.0, omega_rad_s=1.0)
+    with pytest.raises(InputError, match="finite"):
+        operate(PLAIN, 50.0, load_torque_nm=math.inf)
+    with pytest.raises(InputError, match="voltage"):
+        operate_at_voltage(PLAIN, -1.0, load_torque_nm=0.0)
+
+
+# --------------------------------------------------------------------------- closed forms
+
+
+def test_hand_point() -> None:
+    """One point worked by hand: PLAIN at 50 % and 0.05 N m."""
+    v = 0.5 * 4.0
+    i = 0.1 + 1000.0 * (0.05 + 0.002) / (10.0 * 0.8)  # 6.6 A
+    e = v - i * 0.25  # 0.35 V
+    s = operate(PLAIN, 50.0, load_torque_nm=0.05)
+    assert float(s.current_a) == pytest.approx(i, rel=1e-14)
+    assert float(s.voltage_v) == pytest.approx(v - i * 0.05, rel=1e-14)
+    assert float(s.back_emf_v) == pytest.approx(e, rel=1e-12)
+    assert float(s.omega_rad_s) == pytest.approx(e * 1000.0 / 10.0, rel=1e-12)
+    assert float(s.motor_torque_nm) == pytest.approx((i - 0.1) / 1000.0, rel=1e-14)
+    assert float(s.power_electrical_w) == pytest.approx(v * i, rel=1e-14)
+    assert float(s.loss_copper_w) == pytest.approx(i * i * 0.25, rel=1e-14)
+    assert float(s.loss_source_w) == pytest.approx(i * i * 0.05, rel=1e-14)
+    assert float(s.loss_no_load_w) == pytest.approx(0.1 * e, rel=1e-12)
+    omega = e * 100.0
+    assert float(s.loss_friction_w) == pytest.approx(0.002 * omega, rel=1e-12)
+    assert float(s.loss_gear_w) == pytest.approx(0.052 * omega / 0.8 - 0.05 * omega, rel=1e-12)
+    assert float(s.power_shaft_w) == pytest.approx(0.05 * omega, rel=1e-12)
+    assert float(s.efficiency) == pytest.approx(0.05 * omega / (v * i), rel=1e-12)
+    assert bool(s.feasible) and str(s.reason) == ""
+
+
+def test_no_load_speed() -> None:
+    thr = np.array([20.0, 60.0, 100.0])
+    i_free = 0.1 + 1000.0 * 0.002 / 8.0  # 0.35 A
+    expected = 1000.0 * (thr / 100.0 * 4.0 - i_free * 0.25) / 10.0
+    np.testing.assert_allclose(no_load_speed(PLAIN, thr), expected, rtol=1e-14)
+    s = operate(PLAIN, thr, load_torque_nm=0.0)
+    np.testing.assert_allclose(s.omega_rad_s, expected, rtol=1e-12)
+    np.testing.assert_allclose(s.current_a, i_free, rtol=1e-14)
+    # without friction: Kv (V - I0 R_t) / N
+    bare = DCMotor(kv_rad_s_per_v=1000.0, resistance_ohm=0.2, no_load_current_a=0.1)
+    assert float(no_load_speed(bare, 100.0)) == pytest.approx(1000.0 * (4.2 - 0.1 * 0.25))
+
+
+def test_stall_torque_and_linear_line() -> None:
+    thr = 80.0
+    i_stall = 0.8 * 4.0 / 0.25  # 12.8 A
+    q_stall = (i_stall - 0.1) / 1000.0 * 8.0 - 0.002
+    assert float(stall_current(PLAIN, thr)) == pytest.approx(i_stall)
+    assert float(stall_torque(PLAIN, thr)) == pytest.approx(q_stall, rel=1e-14)
+    w_free = float(no_load_speed(PLAIN, thr))
+    q = np.linspace(0.0, q_stall, 7)
+    s = operate(PLAIN, thr, load_torque_nm=q)
+    np.testing.assert_allclose(s.omega_rad_s, w_free * (1.0 - q / q_stall), atol=1e-12 * w_free)
+    assert np.all(s.feasible)
+    assert float(s.omega_rad_s[-1]) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_stalled_load_is_reported_not_clamped() -> None:
+    q_stall = float(stall_torque(PLAIN, 80.0))
+    s = operate(PLAIN, 80.0, load_torque_nm=2.0 * q_stall)
+    assert not bool(s.feasible)
+    assert str(s.reason).startswith("stalled: load torque ")
+    assert f"exceeds stall torque {q_stall:.6g} N m" in str(s.reason)
+    assert float(s.omega_rad_s) == 0.0  # the stall state, never a negative speed
+    assert float(s.current_a) == pytest.approx(0.8 * 4.0 / 0.25)
+    assert float(s.torque_nm) == pytest.approx(q_stall)
+    assert float(s.power_shaft_w) == 0.0
+    assert float(s.power_electrical_w) == pytest.approx(float(s.loss_copper_w), rel=1e-14)
+    # a throttle too low to overcome the drag stalls even unloaded
+    s0 = operate(PLAIN, 1.0, load_torque_nm=0.0)
+    assert not bool(s0.feasible) and float(s0.omega_rad_s) == 0.0
+    assert float(s0.torque_nm) < 0.0
+
+
+def test_max_efficiency_closed_form() -> None:
+    """At I* = sqrt(I0 V / R_t) the motor efficiency is (1 - sqrt(I0 R_t / V))^2, and maximal.
+
+    A motor without gear stage (N = 1, eta = 1, Q_f = 0), so the output is the motor shaft;
+    V = D V_s and R_t = R + R_s.
+    """
+    m = DCMotor(
+        kv_rad_s_per_v=1000.0,
+        resistance_ohm=0.2,
+        no_load_current_a=0.1,
+        supply_voltage_v=4.0,
+        source_resistance_ohm=0.05,
+    )
+    thr = 75.0
+    v, r_t, i0 = 3.0, 0.25, 0.1
+    i_star = math.sqrt(i0 * v / r_t)
+    eta_star = (1.0 - math.sqrt(i0 * r_t / v)) ** 2
+    assert float(max_efficiency_current(m, thr)) == pytest.approx(i_star, rel=1e-14)
+    assert float(max_efficiency(m, thr)) == pytest.approx(eta_star, rel=1e-14)
+    q_star = (i_star - i0) / 1000.0
+    s = operate(m, thr, load_torque_nm=q_star)
+    assert float(s.current_a) == pytest.approx(i_star, rel=1e-14)
+    assert float(s.efficiency) == pytest.approx(eta_star, rel=1e-12)
+    scan = operate(m, thr, load_torque_nm=np.linspace(0.0, float(stall_torque(m, thr)), 2001))
+    assert float(np.max(scan.efficiency)) <= eta_star * (1 + 1e-12)
+    assert float(np.max(scan.efficiency)) == pytest.approx(eta_star, rel=1e-4)
+    assert math.isnan(float(max_efficiency(m, 0.0)))
+
+
+def test_speed_mode_inverts_torque_mode() -> None:
+    thr = np.array([30.0, 70.0, 100.0])
+    q = np.array([0.01, 0.05, 0.1])
+    a = operate(PLAIN, thr, load_torque_nm=q)
+    b = operate(PLAIN, thr, omega_rad_s=a.omega_rad_s)
+    np.testing.assert_allclose(b.torque_nm, q, rtol=1e-10)
+    np.testing.assert_allclose(b.current_a, a.current_a, rtol=1e-12)
+    np.testing.assert_allclose(b.power_electrical_w, a.power_electrical_w, rtol=1e-12)
+    assert np.all(b.feasible)
+
+
+def test_no_regeneration() -> None:
+    s = operate(PLAIN, 50.0, load_torque_nm=-0.01)
+    assert not bool(s.feasible) and "no regeneration" in str(s.reason)
+    assert math.isnan(float(s.current_a)) and math.isnan(float(s.power_electrical_w))
+    w_free = float(no_load_speed(PLAIN, 50.0))
+    s = operate(PLAIN, 50.0, omega_rad_s=1.1 * w_free)
+    assert not bool(s.feasible) and str(s.reason).startswith("overspeed")
+    assert math.isnan(float(s.torque_nm))
+    s = operate(PLAIN, 50.0, omega_rad_s=-1.0)
+    assert not bool(s.feasible) and "negative speed" in str(s.reason)
+    s = operate(PLAIN, 50.0, omega_rad_s=w_free)  # exactly free-running: fine
+    assert bool(s.feasible) and float(s.torque_nm) == pytest.approx(0.0, abs=1e-15)
+
+
+def test_vectorised_shapes() -> None:
+    thr = np.array([[20.0], [60.0], [100.0]])
+    q = np.array([[0.0, 0.01, 0.1, 10.0]])
+    s = operate(PLAIN, thr, load_torque_nm=q)
+    for name in ("current_a", "omega_rad_s", "efficiency", "loss_gear_w", "feasible", "reason"):
+        assert np.shape(getattr(s, name)) == (3, 4), name
+    assert not np.any(s.feasible[:, 3])
+    one = operate(PLAIN, 50.0, load_torque_nm=0.01)
+    assert np.shape(one.current_a) == () and np.shape(one.reason) == ()
+    # elementwise equals one at a time
+    for i in range(3):
+        for j in range(4):
+            e = operate(PLAIN, float(thr[i, 0]), load_torque_nm=float(q[0, j]))
+            assert float(s.current_a[i, j]) == float(e.current_a)
+            assert str(s.reason[i, j]) == str(e.reason)
+
+
+def test_operate_at_voltage() -> None:
+    """Terminal drive = the full chain with R_s = 0 and D V_s = U."""
+    s = operate_at_voltage(PLAIN, 2.0, load_torque_nm=0.05, throttle_pct=42.0)
+    ref = operate(
+        DCMotor(**{**PLAIN.__dict__, "source_resistance_ohm": 0.0, "supply_voltage_v": 4.0}),
+        50.0,
+        load_torque_nm=0.05,
+    )
+    assert float(s.current_a) == pytest.approx(float(ref.current_a), rel=1e-14)
+    assert float(s.omega_rad_s) == pytest.approx(float(ref.omega_rad_s), rel=1e-12)
+    assert float(s.voltage_v) == 2.0 and float(s.loss_source_w) == 0.0
+    assert float(s.power_electrical_w) == pytest.approx(2.0 * float(s.current_a), rel=1e-14)
+    assert float(s.throttle) == 42.0
+
+
+def test_state_as_dict_is_json() -> None:
+    s = operate(PLAIN, [50.0, 50.0], load_torque_nm=[0.01, -1.0])
+    d = state_as_dict(s)
+    assert tuple(d) == JSON_KEYS
+    assert d["feasible"] == [True, False] and d["current_a"][1] is None
+    json.dumps(d, allow_nan=False)
+    one = state_as_dict(operate(PLAIN, 50.0, load_torque_nm=0.01))
+    assert isinstance(one["current_a"], float) and one["reason"] == ""
+
+
+# --------------------------------------------------------------------------- energy balance
+
+
+def zero_or(lo: float, hi: float) -> st.SearchStrategy[float]:
+    """0, or a value in [lo, hi]: no subnormal magnitudes, where relative error is undefined."""
+    return st.one_of(st.just(0.0), st.floats(lo, hi))
+
+
+motors = st.builds(
+    DCMotor,
+    kv_rad_s_per_v=st.floats(100.0, 5000.0),
+    resistance_ohm=st.floats(0.01, 3.0),
+    no_load_current_a=zero_or(1e-4, 1.0),
+    supply_voltage_v=st.floats(1.0, 25.0),
+    source_resistance_ohm=zero_or(1e-4, 1.0),
+    gear_ratio=st.floats(1.0, 60.0),
+    gear_efficiency=st.floats(0.3, 1.0),
+    friction_torque_nm=zero_or(1e-7, 0.05),
+)
+throttles = zero_or(0.01, 100.0)
+
+
+@settings(max_examples=300, deadline=None)
+@given(motors, throttles, zero_or(1e-9, 1.3))
+def test_energy_balance_torque(m: DCMotor, thr: float, frac: float) -> None:
+    q_stall = float(stall_torque(m, thr))
+    q = frac * q_stall if q_stall > 0 else frac * 0.01
+    s = operate(m, thr, load_torque_nm=q)
+    assert float(s.omega_rad_s) >= 0.0
+    assert float(balance_error(s)) <= 1e-12  # feasible and stall states alike
+    if bool(s.feasible):
+        assert float(s.loss_copper_w) >= 0 and float(s.loss_no_load_w) >= 0
+        assert float(s.loss_gear_w) >= 0 and 0 <= float(s.efficiency) <= 1
+
+
+@settings(max_examples=300, deadline=None)
+@given(motors, throttles, zero_or(1e-9, 1.0))
+def test_energy_balance_speed(m: DCMotor, thr: float, frac: float) -> None:
+    w_free = float(no_load_speed(m, thr))
+    assume(w_free > 0)
+    s = operate(m, thr, omega_rad_s=frac * w_free)
+    assume(bool(s.feasible))
+    assert float(balance_error(s)) <= 1e-12
+
+
+@settings(max_examples=100, deadline=None)
+@given(motors, st.floats(1.0, 100.0), zero_or(1e-9, 1e-4), zero_or(1e-7, 0.05))
+def test_energy_balance_load_law(m: DCMotor, thr: float, c: float, q_c: float) -> None:
+    s = operate_on_load_law(m, thr, lambda w: q_c + c * w**2)
+    assert float(balance_error(s)) <= 1e-12
+    if bool(s.feasible):
+        w = float(s.omega_rad_s)
+        scale = abs(float(stall_torque(m, thr)))  # Q from omega: a difference of O(Q_stall) terms
+        assert float(s.torque_nm) == pytest.approx(q_c + c * w * w, rel=1e-9, abs=1e-13 * scale)
+
+
+# --------------------------------------------------------------------------- load law
+
+
+def test_load_law_quadratic_closed_form() -> None:
+    """Q = c omega^2 on the line Q_s (1 - omega / omega_f): a quadratic in omega."""
+    thr = np.array([30.0, 60.0, 100.0])
+    c = 2e-6
+    s = operate_on_load_law(PLAIN, thr, lambda w: c * w**2)
+    w_f, q_s = no_load_speed(PLAIN, thr), stall_torque(PLAIN, thr)
+    a = c * w_f / q_s  # a w^2 + w - w_f = 0
+    w = (-1.0 + np.sqrt(1.0 + 4.0 * a * w_f)) / (2.0 * a)
+    np.testing.assert_allclose(s.omega_rad_s, w, rtol=1e-12)
+    np.testing.assert_allclose(s.torque_nm, c * w**2, rtol=1e-10)
+    assert np.all(s.feasible)
+
+
+def test_load_law_stall_and_overspeed() -> None:
+    q_stall = float(stall_torque(PLAIN, 50.0))
+    s = operate_on_load_law(PLAIN, 50.0, lambda w: np.full_like(w, 2 * q_stall))
+    assert not bool(s.feasible) and str(s.reason).startswith("stalled")
+    assert float(s.omega_rad_s) == 0.0
+    s = operate_on_load_law(PLAIN, 50.0, lambda w: -1e-3 + 0 * w)
+    assert not bool(s.feasible) and str(s.reason).startswith("overspeed")
+    s = operate_on_load_law(PLAIN, 50.0, lambda w: 0 * w)  # no load: the free speed
+    assert float(s.omega_rad_s) == pytest.approx(float(no_load_speed(PLAIN, 50.0)))
+    s = operate_on_load_law(PLAIN, 50.0, lambda w: q_stall + 0 * w)  # exactly the stall torque
+    assert bool(s.feasible) and float(s.omega_rad_s) == 0.0
+
+
+# --------------------------------------------------------------------------- load sharing
+
+
+def test_two_motors_share_one_load() -> None:
+    """Two motors on one shaft, each carrying Q, against one motor carrying 2Q.
+
+    Per motor I = I_f + k Q with k = Kv / (N eta), I_f = I0 + k Q_f: the pair draws
+    2 (I_f + k Q), the single motor I_f + 2 k Q; copper 2 R_t (I_f + k Q)^2 against
+    R_t (I_f + 2 k Q)^2 (half when I_f = 0); speeds omega_f (1 - Q/Q_s) and omega_f (1 - 2Q/Q_s).
+    """
+    thr, q = 90.0, 0.04
+    k, i_f, r_t = 1000.0 / 8.0, 0.1 + 1000.0 * 0.002 / 8.0, 0.25
+    one = operate(PLAIN, thr, load_torque_nm=2 * q)
+    each = operate(PLAIN, thr, load_torque_nm=q)
+    assert bool(one.feasible) and bool(each.feasible)
+    assert float(one.current_a) == pytest.approx(i_f + 2 * k * q, rel=1e-14)
+    assert 2 * float(each.current_a) == pytest.approx(2 * (i_f + k * q), rel=1e-14)
+    assert 2 * float(each.loss_copper_w) == pytest.approx(2 * r_t * (i_f + k * q) ** 2)
+    assert float(one.loss_copper_w) == pytest.approx(r_t * (i_f + 2 * k * q) ** 2)
+    w_f, q_s = float(no_load_speed(PLAIN, thr)), float(stall_torque(PLAIN, thr))
+    assert float(each.omega_rad_s) == pytest.approx(w_f * (1 - q / q_s), rel=1e-12)
+    assert float(one.omega_rad_s) == pytest.approx(w_f * (1 - 2 * q / q_s), rel=1e-12)
+    # without drag (I0 = Q_f = 0) the pair's copper loss is exactly half the single motor's
+    ideal = DCMotor(kv_rad_s_per_v=1000.0, resistance_ohm=0.2, no_load_current_a=0.0)
+    a = operate(ideal, thr, load_torque_nm=2 * q / 10)
+    b = operate(ideal, thr, load_torque_nm=q / 10)
+    assert bool(a.feasible) and bool(b.feasible)
+    assert 2 * float(b.loss_copper_w) == pytest.approx(0.5 * float(a.loss_copper_w), rel=1e-14)
+    # on a load law Q(omega) = c omega^2, each of the pair carries half of it
+    c = 1e-5
+    pair = operate_on_load_law(PLAIN, thr, lambda w: 0.5 * c * w**2)
+    aa = c * w_f / (2 * q_s)
+    w = (-1.0 + math.sqrt(1.0 + 4.0 * aa * w_f)) / (2.0 * aa)
+    assert float(pair.omega_rad_s) == pytest.approx(w, rel=1e-12)
+    single = operate_on_load_law(PLAIN, thr, lambda w: c * w**2)
+    assert float(single.omega_rad_s) < float(pair.omega_rad_s)
+
+
+# --------------------------------------------------------------------------- the paper's bench
+
+
+def test_fit_identifies_what_eq17_fixes() -> None:
+    fit = fit_to_bench()
+    assert fit.apparent_resistance_ohm == pytest.approx(A_U / A_I, rel=1e-12)  # 0.3197 Ohm
+    assert fit.apparent_offset_v == pytest.approx(B_U - B_I * A_U / A_I)  # 7.4 mV
+    thr = np.linspace(10, 100, 91)
+    ui = (A_U * thr + B_U) / (A_I * thr + B_I)
+    assert fit.ui_ratio_min_ohm == pytest.approx(ui.min()) and 0.320 < ui.min()
+    assert fit.ui_ratio_max_ohm == pytest.approx(ui.max()) and ui.max() < 0.326
+    r_slope = (A_U - 2 * math.pi * 8 * A_F / KV) / A_I
+    assert fit.resistance_slope_ohm == pytest.approx(r_slope) and r_slope == pytest.approx(
+        0.2471, abs=1e-4
+    )
+    assert 0.25 < fit.resistance_ohm < 0.26
+    assert fit.gear_ratio_times_efficiency == pytest.approx(KV * A_M / A_I)  # 25.49
+    i_free = B_I - A_I * B_M / A_M
+    assert fit.free_current_a == pytest.approx(i_free)  # 0.515 A
+    assert fit.friction_torque_nm == pytest.approx((i_free - 0.15) * KV * A_M / A_I / KV)
+    u100, i100 = 100 * A_U + B_U, 100 * A_I + B_I
+    assert fit.source_resistance_ohm == pytest.approx((4.2 - u100) / i100)  # 0.13 Ohm
+    assert fit.unexplained_offset_v == pytest.approx(B_U - B_I * r_slope)  # 45 mV
+    # the config's Motors carries the same lines
+    assert fit_to_bench(default_config().motors) == fit
+
+
+def test_presets_match_the_fit() -> None:
+    fit, rot = fit_to_bench(), rotation_motor()
+    assert rot.gear_ratio * rot.gear_efficiency == pytest.approx(
+        fit.gear_ratio_times_efficiency, rel=1e-3
+    )
+    assert rot.friction_torque_nm == pytest.approx(fit.friction_torque_nm, rel=2e-3)
+    assert rot.resistance_ohm == pytest.approx(fit.resistance_slope_ohm, rel=0.02)
+
+
+def test_bench_comparison() -> None:
+    """What the defaults achieve against Eqs 17-18 over 10-100 % (numbers in docs/motor.md)."""
+    r = bench_comparison()
+    # rotation motor, terminals at Eq 17's U, output torque Eq 18's M: the current line
+    rt = r["rotation_terminal"]
+    assert rt["current"] < 1e-3 and rt["torque"] == 0.0 and rt["feasible_fraction"] == 1.0
+    assert rt["omega_min_rad_s"] == pytest.approx(5.90, abs=0.01)
+    assert rt["omega_max_rad_s"] == pytest.approx(36.85, abs=0.01)
+    # flap motor, terminals at Eq 17's U, crank at Eq 18's f: 11.7 % at 10 %, <= 3 % above 45 %
+    ft = r["flap_terminal"]
+    assert ft["current"] == pytest.approx(0.1175, abs=5e-4)
+    assert ft["current_worst_throttle_pct"] == 10.0
+    assert ft["frequency"] < 1e-12
+    hi = bench_comparison(throttle_pct=np.linspace(45, 100, 56))["flap_terminal"]
+    assert hi["current"] < 0.03
+    # the full chain from a 4.2 V, 0.05 Ohm supply does not give Eq 17's voltage line
+    rs, fs = r["rotation_supply"], r["flap_supply"]
+    assert rs["current"] < 1e-3
+    assert rs["voltage"] == pytest.approx(0.248, abs=1e-3)
+    assert rs["feasible_fraction"] == pytest.approx(90 / 91)  # stalled at 10 %
+    assert fs["current"] == pytest.approx(0.2715, abs=5e-4)
+    assert fs["voltage"] == pytest.approx(0.209, abs=1e-3)
+
+
+def test_bench_current_and_torque_lines() -> None:
+    """Eq 17's I and Eq 18's M from the rotation preset: each within 3 % over 10-100 %."""
+    thr = np.linspace(10, 100, 91)
+    u, m_bench, i_bench = A_U * thr + B_U, A_M * thr + B_M, A_I * thr + B_I
+    s = operate_at_voltage(rotation_motor(), u, load_torque_nm=m_bench)
+    assert np.max(np.abs(s.current_a / i_bench - 1)) < 0.03
+    back = operate_at_voltage(rotation_motor(), u, omega_rad_s=s.omega_rad_s)
+    assert np.max(np.abs(back.torque_nm / m_bench - 1)) < 1e-9
