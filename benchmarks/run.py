@@ -149,14 +149,18 @@ def main() -> None:
     )
 
     print(
-        f"hfwr {__version__} | {platform.processor() or platform.machine()} | {os.cpu_count()} cores"
-        f" | numpy {np.__version__} | machine rate {rate / 1e9:.2f} Gflop/s (elementwise)"
+        f"hfwr {__version__} | {platform.processor() or platform.machine()} | "
+        f"{os.cpu_count()} cores | numpy {np.__version__} | "
+        f"machine rate {rate / 1e9:.2f} Gflop/s (elementwise, cache-resident)"
     )
     print(
-        f"samples per point-evaluation: {model.blade.r.size} elements x {2 * model.n_samples} times;"
-        f" FLOPS_PER_SAMPLE = {FLOPS_PER_SAMPLE}"
+        f"samples per point-evaluation: {model.blade.r.size} elements x "
+        f"{2 * model.n_samples} times; FLOPS_PER_SAMPLE = {FLOPS_PER_SAMPLE}"
     )
-    head = f"{'case':34} {'points':>8} {'wall s':>8} {'pts/s':>9} {'loop s':>9} {'speed-up':>9} {'floor s':>8} {'x floor':>8} {'evals/pt':>8}  note"
+    cols = ("points", "wall s", "pts/s", "loop s", "speed-up", "floor s", "x floor", "evals/pt")
+    widths = (8, 8, 9, 9, 9, 8, 8, 8)
+    head = f"{'case':34} " + " ".join(f"{c:>{w}}" for c, w in zip(cols, widths, strict=True))
+    head += "  note"
     print(head)
     print("-" * len(head))
     for name, n, dt, loop_s, work, note in rows:

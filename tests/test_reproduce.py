@@ -22,8 +22,9 @@ FIGURES = [
     "fig19_coefficients",
     "fig21_efficiency",
     "lift_vs_power",
+    "gain_decomposition",
 ]
-CLAIM_IDS = [f"C{i}" for i in range(1, 9)]
+CLAIM_IDS = [f"C{i}" for i in range(1, 10)]
 
 
 @pytest.fixture(scope="module")

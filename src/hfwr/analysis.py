@@ -666,3 +666,113 @@ def efficiency(
             }
         )
     return EfficiencySolution(dataset=ds, targets=targets)
+
+
+# --------------------------------------------------------------------------- gain decomposition
+
+
+def shared_rotor(
+    model: Model, power_w: ArrayLike
+) -> tuple[FloatArray, NDArray[np.bool_], FloatArray]:
+    """Counterfactual: both motors geared onto the rotor, no flapping (issue: load sharing).
+
+    Each motor draws P_total / 2 (Eq 17 solved per motor), the rotor gets the sum of their
+    Eq 18 torques, capped at eta P_total of shaft power; the wing is static (f = 0) as at
+    ratio 0. Returns (lift [g], feasible, per-motor throttle [%]).
+    """
+    from hfwr.point import G0
+    from hfwr.rotor import Drive, solve_equilibrium
+
+    cfg = model.cfg
+    m = cfg.motors
+    p = np.atleast_1d(np.asarray(power_w, float))
+    check_power(p, m)
+    a = m.current_slope_a_per_pct * m.voltage_slope_v_per_pct
+    b = (
+        m.current_slope_a_per_pct * m.voltage_offset_v
+        + m.voltage_slope_v_per_pct * m.current_offset_a
+    )
+    c = m.current_offset_a * m.voltage_offset_v - p / 2.0
+    thr = -2.0 * c / (b + np.sqrt(b**2 - 4.0 * a * c))
+    torque = 2.0 * (m.torque_slope_nm_per_pct * thr + m.torque_offset_nm)
+    drive = Drive(
+        f=np.zeros_like(p),
+        mu=np.full_like(p, cfg.cycle.mu_fixed),
+        torque_fit_nm=torque,
+        power_limit_w=m.efficiency * p,
+        omega_prescribed=np.full_like(p, np.nan),
+    )
+    eq = solve_equilibrium(model, drive)
+    feasible = (thr <= m.throttle_max_pct) & eq.converged
+    return eq.loads.thrust_n / G0 * 1000.0, feasible, thr
+
+
+def decompose_gain(
+    cfg: Config,
+    lifts: ArrayLike = DEFAULT_LIFTS,
+    ratios: ArrayLike = DEFAULT_RATIOS,
+    model: Model | None = None,
+    eff: EfficiencySolution | None = None,
+) -> list[dict[str, Any]]:
+    """Split each lift target's efficiency gain eps(ratio_opt) / eps(0) into load sharing and
+    flapping aerodynamics.
+
+    At constant lift eps = L / P, so the gain is P_0 / P_opt = (P_0 / P_shared) (P_shared / P_opt)
+    with P_shared the power at which the shared-rotor counterfactual (:func:`shared_rotor`)
+    makes the same lift: the first factor is what two motors sharing the rotor's load gain
+    without any flapping, the second what flapping adds beyond it.
+    """
+    model = model or build_model(cfg)
+    eff = eff or efficiency(cfg, lifts, ratios, model=model)
+    lift_t = np.array([t["lift_g"] for t in eff.targets])
+    p_lo = idle_power(cfg.motors) * 1.001
+    p_hi = 2.0 * float(_motor_power_max(cfg))
+
+    def resid(p: FloatArray, target: FloatArray) -> FloatArray:
+        return np.asarray(shared_rotor(model, p)[0] - target)
+
+    top = resid(np.full(lift_t.shape, p_hi), lift_t)
+    ok = top >= 0
+    p_shared = np.full(lift_t.shape, np.nan)
+    if np.any(ok):
+        res = elementwise.find_root(
+            resid,
+            (np.full(int(ok.sum()), p_lo), np.full(int(ok.sum()), p_hi)),
+            args=(lift_t[ok],),
+            tolerances=dict(xatol=1e-9, xrtol=1e-12, fatol=1e-6),
+        )
+        p_shared[ok] = np.where(res.success, res.x, np.nan)
+    out = []
+    for i, t in enumerate(eff.targets):
+        pts = {pt["ratio"]: pt for pt in t["points"]}
+        p0 = pts.get(0.0, {}).get("power_w") if pts.get(0.0, {}).get("feasible") else None
+        ro = t["ratio_opt"]
+        popt = pts[ro]["power_w"] if ro is not None else None
+        ps = float(p_shared[i]) if np.isfinite(p_shared[i]) else None
+        total = p0 / popt if p0 and popt else None
+        share = p0 / ps if p0 and ps else None
+        flap = ps / popt if ps and popt else None
+        out.append(
+            {
+                "lift_g": t["lift_g"],
+                "ratio_opt": ro,
+                "power_rotor_w": p0,
+                "power_shared_rotor_w": ps,
+                "power_opt_w": popt,
+                "gain_total": total,
+                "gain_load_sharing": share,
+                "gain_flapping": flap,
+                "share_of_log_gain_load_sharing": (
+                    float(np.log(share) / np.log(total))
+                    if share and total and total != 1.0
+                    else None
+                ),
+            }
+        )
+    return out
+
+
+def _motor_power_max(cfg: Config) -> float:
+    from hfwr.power import motor_power
+
+    return float(motor_power(cfg.motors.throttle_max_pct, cfg.motors))

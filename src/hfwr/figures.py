@@ -202,3 +202,28 @@ def _title(name: str, ds: xr.Dataset) -> str:
     if not int(ds.attrs.get("mu_converged", 1)):
         label += ", μ NOT converged"
     return f"{name}\n({label})" if name else label
+
+
+def gain_decomposition(decs: Mapping[str, Sequence[Mapping[str, Any]]]) -> Figure:
+    """C9: total efficiency gain = load-sharing factor x flapping factor, per lift target."""
+    with plt.rc_context(STYLE):
+        n = len(decs)
+        fig, axes = plt.subplots(
+            1, max(n, 1), figsize=(4.2 * max(n, 1), 3.8), sharey=True, squeeze=False
+        )
+        for ax, (name, rows) in zip(axes[0], decs.items(), strict=False):
+            x = np.arange(len(rows))
+            tot = [r["gain_total"] or np.nan for r in rows]
+            ls = [r["gain_load_sharing"] or np.nan for r in rows]
+            fl = [r["gain_flapping"] or np.nan for r in rows]
+            ax.bar(x - 0.25, tot, 0.25, label="total ε(ϑ_opt)/ε(0)", color="tab:gray")
+            ax.bar(x, ls, 0.25, label="load sharing P₀/P_shared", color="tab:blue")
+            ax.bar(x + 0.25, fl, 0.25, label="flapping P_shared/P_opt", color="tab:orange")
+            ax.axhline(1.0, color="k", lw=0.8)
+            ax.set_xticks(x, [f"{r['lift_g']:g} g" for r in rows])
+            ax.set_title(name, fontsize=8)
+        axes[0, 0].set_ylabel("efficiency gain factor [-]")
+        axes[0, -1].legend(fontsize=7)
+        fig.suptitle("C9 — where the gain over the plain rotor comes from", fontsize=10)
+        fig.tight_layout()
+    return fig

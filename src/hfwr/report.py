@@ -27,7 +27,7 @@ import numpy as np
 import xarray as xr
 
 from hfwr import __version__
-from hfwr.analysis import efficiency, sweep_with_optimum
+from hfwr.analysis import decompose_gain, efficiency, sweep_with_optimum
 from hfwr.config import Config
 from hfwr.kinematics import wing_motion
 from hfwr.point import evaluate_points
@@ -106,6 +106,13 @@ CLAIMS: list[dict[str, Any]] = [
         "paper": "significantly higher (no number given)",
         "criterion": "the smallest gain over powers with a feasible ratio-0 point is >= 1.5",
     },
+    {
+        "id": "C9",
+        "figure": "gain_decomposition",
+        "text": "The efficiency gain comes from flapping aerodynamics, not from two motors sharing the load",
+        "paper": "attributed to flapping aerodynamics (Sec 5.2)",
+        "criterion": "at every lift target the flapping factor P_shared/P_opt carries more than half of log(gain); P_shared: both motors on a non-flapping rotor at the same lift",
+    },
 ]
 
 
@@ -120,6 +127,7 @@ class ReadingResult:
     efficiency: xr.Dataset | None
     targets: list[dict[str, Any]] | None
     fig18: dict[str, Any] = field(default_factory=dict)
+    decomposition: list[dict[str, Any]] | None = None
     seconds: float = 0.0
 
     @property
@@ -157,6 +165,7 @@ def run_reading(name: str, base: Config, updates: dict[str, Any]) -> ReadingResu
     if res.converged:
         e = efficiency(cfg)
         res.efficiency, res.targets = e.dataset, e.targets
+        res.decomposition = decompose_gain(cfg, eff=e)
     res.fig18 = _fig18_data(res)
     res.seconds = time.perf_counter() - t0
     return res
@@ -292,6 +301,30 @@ def _claim_values(res: ReadingResult, crit: str) -> dict[str, tuple[Any, bool | 
             else f"the model's gains are {_fmt(g30)} (30 g) and {_fmt(g40)} (40 g); they are set "
             "mostly by the ratio-0 baseline, a static wing resting on the "
             f"φ_{res.cfg.pitch.rest_stop} stop",
+        )
+    # C9
+    if res.decomposition is None:
+        out["C9"] = (None, None, "constant-lift efficiency was not evaluated under this reading")
+    else:
+        shares = {
+            f"{d['lift_g']:g}": d["share_of_log_gain_load_sharing"] for d in res.decomposition
+        }
+        factors = {
+            f"{d['lift_g']:g}": {
+                "load_sharing": d["gain_load_sharing"],
+                "flapping": d["gain_flapping"],
+            }
+            for d in res.decomposition
+        }
+        ok9 = all(v is not None and v < 0.5 for v in shares.values())
+        out["C9"] = (
+            {"load_sharing_share_of_log_gain": shares, "factors": factors},
+            ok9,
+            ""
+            if ok9
+            else "two motors sharing the rotor (no flapping) already recover "
+            + ", ".join(f"{_fmt(v)}" for v in shares.values())
+            + " of the log-gain: the copper-loss saving of splitting the load, not flapping",
         )
     # C8
     gains8 = [o[gain_key] for o in res.optimum if o[gain_key] is not None]
@@ -486,6 +519,11 @@ def reproduce(
     effs = {n: r.efficiency for n, r in converged.items() if r.efficiency is not None}
     save(figures.fig21_efficiency(effs), "fig21_efficiency")
     save(figures.lift_vs_power({n: r.sweep for n, r in results.items()}), "lift_vs_power")
+    decs = {n: r.decomposition for n, r in results.items() if r.decomposition}
+    save(figures.gain_decomposition(decs), "gain_decomposition")
+    p = out / "gain_decomposition.json"
+    io.write_json(p, decs)
+    files.append(p)
     doc = claims_document(results, cfg)
     doc["timing_s"] = {n: round(r.seconds, 2) for n, r in results.items()}
     p = out / "claims.json"
@@ -547,6 +585,10 @@ def render_html(doc: dict[str, Any], results: dict[str, ReadingResult], out: Pat
         ("fig19_coefficients", "Fig 19: stroke-mean coefficients at 15 W (one-pass)."),
         ("fig21_efficiency", "Fig 21: constant-lift efficiency ε = L/P."),
         ("fig14_kinematics", "Fig 14: wing kinematics, f = 4 Hz, μ = 0.3, k = 0.9."),
+        (
+            "gain_decomposition",
+            "C9: the efficiency gain over ϑ = 0 split into load sharing (both motors on a non-flapping rotor at the same lift) and the flapping rest; the gain is their product.",
+        ),
     ]
     fig_html = "".join(
         f"<figure>{_img(out / (s + '.png'))}<figcaption>{html.escape(cap)}</figcaption></figure>"
