@@ -73,6 +73,7 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "power_flap_w": ("W", "flap-motor electrical power (Eq 17)"),
     "power_rot_w": ("W", "rotation-motor electrical power (Eq 17)"),
     "power_rot_aero_w": ("W", "rotation shaft power Omega (Q + friction)"),
+    "power_rot_electrical_w": ("W", "rotation motor's electrical power under readings.motor_model"),
     "power_flap_aero_w": ("W", "mean flapping power put into the air"),
     "iterations": ("1", "torque-balance iterations"),
     "residual_nm": ("N m", "torque-balance residual"),
@@ -205,6 +206,7 @@ def _dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
         "power_flap_w": b.split.power_flap_w,
         "power_rot_w": b.split.power_rot_w,
         "power_rot_aero_w": b.power_rot_aero_w,
+        "power_rot_electrical_w": b.power_rot_electrical_w,
         "power_flap_aero_w": b.power_flap_aero_w,
         "iterations": b.equilibrium.iterations,
         "residual_nm": b.equilibrium.residual_nm,
@@ -569,19 +571,27 @@ def efficiency(
         (reason == "") & ~grid_ok, "self-consistent mu did not converge on the power grid", reason
     )
     feasible = (reason == "") & reachable
-    eps = np.where(reachable, lf / power, 0.0)
+    # the electrical power the motor model says is drawn: P_total under the Eq 17 fits; under
+    # readings.motor_model = "dc" the DC rotation motor's own draw plus the flap motor's Eq 17
+    p_el = final.power_rot_electrical_w + final.split.power_flap_w
+    eps = np.where(reachable, lf / p_el, 0.0)
     shape = ll.shape
     ds = xr.Dataset(
         {
             "power_w": (
                 ("lift", "ratio"),
                 power.reshape(shape),
-                {"units": "W", "long_name": "total power for the target lift"},
+                {"units": "W", "long_name": "total power for the target lift (Eqs 17-22)"},
+            ),
+            "power_electrical_w": (
+                ("lift", "ratio"),
+                p_el.reshape(shape),
+                {"units": "W", "long_name": "electrical power drawn under readings.motor_model"},
             ),
             "efficiency_g_per_w": (
                 ("lift", "ratio"),
                 eps.reshape(shape),
-                {"units": "g/W", "long_name": "epsilon = L / P_total (Eq 26)"},
+                {"units": "g/W", "long_name": "epsilon = L / P (Eq 26), P = power_electrical_w"},
             ),
             "lift_g_model": (
                 ("lift", "ratio"),
@@ -651,6 +661,9 @@ def efficiency(
                         "power_w": float(power.reshape(shape)[i, k])
                         if reachable.reshape(shape)[i, k]
                         else None,
+                        "power_electrical_w": float(p_el.reshape(shape)[i, k])
+                        if reachable.reshape(shape)[i, k]
+                        else None,
                         "efficiency_g_per_w": float(eps.reshape(shape)[i, k])
                         if reachable.reshape(shape)[i, k]
                         else None,
@@ -676,11 +689,13 @@ def shared_rotor(
 ) -> tuple[FloatArray, NDArray[np.bool_], FloatArray]:
     """Counterfactual: both motors geared onto the rotor, no flapping (issue: load sharing).
 
-    Each motor draws P_total / 2 (Eq 17 solved per motor), the rotor gets the sum of their
-    Eq 18 torques, capped at eta P_total of shaft power; the wing is static (f = 0) as at
-    ratio 0. Returns (lift [g], feasible, per-motor throttle [%]).
+    Each motor runs at the throttle where it draws P_total / 2 (Eq 17 solved per motor); the
+    rotor gets the sum of their torques (:func:`hfwr.point.rotation_drive` with two motors,
+    under readings.motor_model); the wing is static (f = 0) as at ratio 0.
+    Returns (lift [g], feasible, electrical power drawn [W]: P_total under the fits, the two
+    DC motors' draw under "dc").
     """
-    from hfwr.point import G0
+    from hfwr.point import G0, rotation_drive
     from hfwr.rotor import Drive, solve_equilibrium
 
     cfg = model.cfg
@@ -694,17 +709,29 @@ def shared_rotor(
     )
     c = m.current_offset_a * m.voltage_offset_v - p / 2.0
     thr = -2.0 * c / (b + np.sqrt(b**2 - 4.0 * a * c))
-    torque = 2.0 * (m.torque_slope_nm_per_pct * thr + m.torque_offset_nm)
+    torque, limit, slope = rotation_drive(cfg, thr, n_motors=2)
     drive = Drive(
         f=np.zeros_like(p),
         mu=np.full_like(p, cfg.cycle.mu_fixed),
         torque_fit_nm=torque,
-        power_limit_w=m.efficiency * p,
+        power_limit_w=limit,
         omega_prescribed=np.full_like(p, np.nan),
+        torque_slope_nm_s=slope,
     )
     eq = solve_equilibrium(model, drive)
     feasible = (thr <= m.throttle_max_pct) & eq.converged
-    return eq.loads.thrust_n / G0 * 1000.0, feasible, thr
+    if cfg.readings.motor_model == "dc":
+        from hfwr.motor import motors_from_config, operate
+
+        rot = motors_from_config(cfg.motor)["rotation"]
+        in_range = thr <= 100.0  # past it the point is infeasible (flagged below)
+        st = operate(
+            rot, np.where(in_range, thr, 0.0), omega_rad_s=np.where(in_range, eq.omega, 0.0)
+        )
+        p_el = np.where(in_range, 2.0 * np.nan_to_num(np.asarray(st.power_electrical_w, float)), p)
+    else:
+        p_el = p.copy()
+    return eq.loads.thrust_n / G0 * 1000.0, feasible, p_el
 
 
 def decompose_gain(
@@ -720,7 +747,9 @@ def decompose_gain(
     At constant lift eps = L / P, so the gain is P_0 / P_opt = (P_0 / P_shared) (P_shared / P_opt)
     with P_shared the power at which the shared-rotor counterfactual (:func:`shared_rotor`)
     makes the same lift: the first factor is what two motors sharing the rotor's load gain
-    without any flapping, the second what flapping adds beyond it.
+    without any flapping, the second what flapping adds beyond it. Every P is the electrical
+    power the motor model says is drawn (readings.motor_model: Eq 17, or the DC model for the
+    rotation motor plus Eq 17 for the flap motor).
     """
     model = model or build_model(cfg)
     eff = eff or efficiency(cfg, lifts, ratios, model=model)
@@ -742,13 +771,19 @@ def decompose_gain(
             tolerances=dict(xatol=1e-9, xrtol=1e-12, fatol=1e-6),
         )
         p_shared[ok] = np.where(res.success, res.x, np.nan)
+    # every power in the decomposition is the electrical draw of the motor model in use
+    p_shared_el = np.full(lift_t.shape, np.nan)
+    if np.any(np.isfinite(p_shared)):
+        fin = np.isfinite(p_shared)
+        p_shared_el[fin] = shared_rotor(model, p_shared[fin])[2]
     out = []
     for i, t in enumerate(eff.targets):
         pts = {pt["ratio"]: pt for pt in t["points"]}
-        p0 = pts.get(0.0, {}).get("power_w") if pts.get(0.0, {}).get("feasible") else None
+        key = "power_electrical_w"
+        p0 = pts.get(0.0, {}).get(key) if pts.get(0.0, {}).get("feasible") else None
         ro = t["ratio_opt"]
-        popt = pts[ro]["power_w"] if ro is not None else None
-        ps = float(p_shared[i]) if np.isfinite(p_shared[i]) else None
+        popt = pts[ro][key] if ro is not None else None
+        ps = float(p_shared_el[i]) if np.isfinite(p_shared_el[i]) else None
         total = p0 / popt if p0 and popt else None
         share = p0 / ps if p0 and ps else None
         flap = ps / popt if ps and popt else None

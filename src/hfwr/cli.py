@@ -26,7 +26,14 @@ from rich.console import Console
 from rich.table import Table
 from typer.core import TyperGroup
 
-from hfwr.analysis import DEFAULT_LIFTS, DEFAULT_POWERS, VARIABLES, parse_range, sweep_with_optimum
+from hfwr.analysis import (
+    DEFAULT_LIFTS,
+    DEFAULT_POWERS,
+    VARIABLES,
+    decompose_gain,
+    parse_range,
+    sweep_with_optimum,
+)
 from hfwr.analysis import efficiency as analysis_efficiency
 from hfwr.cli_calibrate import calibrate_app
 from hfwr.config import Config, load_config
@@ -776,6 +783,46 @@ def _chunked_sweep(
         tmp.cleanup()
 
 
+# --------------------------------------------------------------------------- motor
+
+
+@app.command()
+def motor(
+    throttle: Annotated[float, typer.Option("--throttle", help="ESC duty [%], 0-100.")],
+    load_torque: Annotated[
+        float | None, typer.Option("--load-torque", help="Load torque at the gear output [N m].")
+    ] = None,
+    omega: Annotated[
+        float | None, typer.Option("--omega", help="Speed at the gear output [rad/s].")
+    ] = None,
+    which: Annotated[
+        str, typer.Option("--motor", help="Which motor: rotation (rotor gear) or flap (crank).")
+    ] = "rotation",
+    config: ConfigOpt = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """DC motor model (QPROP motor1 with source and gear stages): currents, powers, losses."""
+    from hfwr.motor import motors_from_config, operate, state_as_dict
+
+    cfg = load_config(config)
+    motors = motors_from_config(cfg.motor)
+    if which not in motors:
+        raise InputError(f"--motor = {which!r}: allowed values are rotation, flap")
+    if (load_torque is None) == (omega is None):
+        raise InputError("give exactly one of --load-torque NM or --omega RAD_S")
+    state = operate(motors[which], throttle, load_torque_nm=load_torque, omega_rad_s=omega)
+    record = state_as_dict(state)
+    if json_out:
+        _echo_json(record)
+        return
+    table = Table(title=f"{which} motor at {throttle:g} % throttle")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    for key, value in record.items():
+        table.add_row(key, _fmt(value))
+    _console().print(table)
+
+
 # --------------------------------------------------------------------------- efficiency
 
 
@@ -800,9 +847,23 @@ def efficiency(
     config: ConfigOpt = None,
     json_out: JsonOpt = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress indicator.")] = False,
+    decompose: Annotated[
+        bool,
+        typer.Option(
+            "--decompose",
+            help="Split each gain over ratio 0 into load sharing (both motors on a "
+            "non-flapping rotor) and flapping.",
+        ),
+    ] = False,
+    motor_model: Annotated[
+        str | None,
+        typer.Option("--motor-model", help="Override readings.motor_model: fit or dc."),
+    ] = None,
 ) -> None:
     """Constant-lift efficiency (Eq 26, Fig 21): the power each ratio needs for each lift."""
     cfg = load_config(config)
+    if motor_model is not None:
+        cfg = cfg.with_updates({"readings.motor_model": motor_model})
     lifts = parse_range(lift, "--lift")
     ratio_values = parse_range(ratios, "--ratios")
     if out is not None:
@@ -810,18 +871,23 @@ def efficiency(
     n = len(lifts) * len(ratio_values)
     with _delayed_status(f"solving {n} constant-lift points…", enabled=not (quiet or json_out)):
         sol = analysis_efficiency(cfg, lifts, ratio_values)
+        decomposition = decompose_gain(cfg, eff=sol) if decompose else None
     written: list[Path] = []
     if out is not None:
         written += write_dataset(sol.dataset, out, "efficiency")
         written.append(write_json(out / "targets.json", sol.targets))
+        if decomposition is not None:
+            written.append(write_json(out / "decomposition.json", decomposition))
     if json_out:
-        _echo_json(
-            {
-                "targets": sol.targets,
-                "mu_rule": sol.dataset.attrs["mu_rule"],
-                "mu_converged": bool(sol.dataset.attrs["mu_converged"]),
-            }
-        )
+        doc: dict[str, Any] = {
+            "targets": sol.targets,
+            "mu_rule": sol.dataset.attrs["mu_rule"],
+            "mu_converged": bool(sol.dataset.attrs["mu_converged"]),
+            "motor_model": cfg.readings.motor_model,
+        }
+        if decomposition is not None:
+            doc["decomposition"] = decomposition
+        _echo_json(doc)
         return
     console = _console()
     table = Table(title="Constant-lift efficiency ε = L/P [g/W] (Eq 26)")
@@ -839,6 +905,27 @@ def efficiency(
         )
     table.caption = "* infeasible: target not reachable inside the motors' range (see --json)"
     console.print(table)
+    if decomposition is not None:
+        dec = Table(
+            title=f"Gain over ratio 0 = load sharing × flapping ({cfg.readings.motor_model})"
+        )
+        for col in ("lift [g]", "ϑ opt", "total", "load sharing", "flapping", "share of log-gain"):
+            dec.add_column(col, justify="right")
+        for d in decomposition:
+            dec.add_row(
+                *(
+                    _fmt(d[k])
+                    for k in (
+                        "lift_g",
+                        "ratio_opt",
+                        "gain_total",
+                        "gain_load_sharing",
+                        "gain_flapping",
+                        "share_of_log_gain_load_sharing",
+                    )
+                )
+            )
+        console.print(dec)
     for path in written:
         console.print(f"wrote {path}")
 

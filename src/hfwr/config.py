@@ -221,6 +221,31 @@ class Motors(BaseModel):
         return self
 
 
+class DCMotors(BaseModel):
+    """First-order DC model of the two 8520 motors (Drela's QPROP motor1), issue: motor physics.
+
+    Defaults: docs/motor.md (Kv from 60,000 rpm at 4.2 V; R, I0, gearing: assumptions fitted
+    to the Eq 17-18 bench lines). Used by ``hfwr motor`` and readings.motor_model = "dc".
+    """
+
+    model_config = _STRICT
+    kv_rpm_per_v: float = Field(15000.0, gt=0, le=1e6, description="speed constant Kv [rpm/V]")
+    resistance_ohm: float = Field(0.25, gt=0, le=100, description="winding resistance [ohm]")
+    no_load_current_a: float = Field(0.15, ge=0, le=100, description="no-load current I0 [A]")
+    supply_voltage_v: float = Field(4.2, gt=0, le=100, description="supply (battery) [V]")
+    source_resistance_ohm: float = Field(0.05, ge=0, le=100, description="ESC + wiring [ohm]")
+    rotation_gear_ratio: float = Field(28.0, gt=0, le=1000, description="rotor reduction N [-]")
+    rotation_gear_efficiency: float = Field(0.91, gt=0, le=1, description="rotor gear eta [-]")
+    rotation_friction_torque_nm: float = Field(
+        5.92e-3, ge=0, le=10, description="rotor output friction [N m]"
+    )
+    flap_gear_ratio: float = Field(8.0, gt=0, le=1000, description="flap crank reduction [-]")
+    flap_gear_efficiency: float = Field(0.9, gt=0, le=1, description="flap crank eta [-]")
+    flap_friction_torque_nm: float = Field(
+        1.67e-3, ge=0, le=10, description="crank output friction [N m]"
+    )
+
+
 class Aero(BaseModel):
     """Aerofoil coefficient model (C_L, C_D of alpha*) and its parameters."""
 
@@ -284,6 +309,14 @@ class Readings(BaseModel):
     )
     inflow: Literal["momentum", "none"] = Field(
         "momentum", description="induced velocity: uniform momentum theory, or none (literal)"
+    )
+    motor_model: Literal["fit", "dc"] = Field(
+        "fit",
+        description=(
+            "rotation motor: fit = Eq 18 torque capped at eta*P_rot (Eq 17), the paper's bench "
+            "fits; dc = the [motor] DC model's torque-speed line through its gear (energy "
+            "conserved by the model); the flapping frequency stays Eq 18 in both"
+        ),
     )
     span_weighting: Literal["dynamic_pressure", "uniform"] = Field(
         "dynamic_pressure",
@@ -350,6 +383,7 @@ class Config(BaseModel):
     pitch: Pitch = Pitch()
     motors: Motors = Motors()
     aero: Aero = Aero()
+    motor: DCMotors = DCMotors()
     environment: Environment = Environment()
     readings: Readings = Readings()
     cycle: Cycle = Cycle()

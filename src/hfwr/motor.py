@@ -873,3 +873,28 @@ def bench_comparison(
             row["torque_min_nm"], row["torque_max_nm"] = _range(st.torque_nm, ok)
         out[name] = row
     return out
+
+
+def motors_from_config(params: Any) -> dict[str, DCMotor]:
+    """The rotation and flap motors from a ``config.DCMotors`` section."""
+    common = dict(
+        kv_rad_s_per_v=kv_rad_s_per_v(params.kv_rpm_per_v),
+        resistance_ohm=params.resistance_ohm,
+        no_load_current_a=params.no_load_current_a,
+        supply_voltage_v=params.supply_voltage_v,
+        source_resistance_ohm=params.source_resistance_ohm,
+    )
+    return {
+        "rotation": rotation_motor(
+            **common,
+            gear_ratio=params.rotation_gear_ratio,
+            gear_efficiency=params.rotation_gear_efficiency,
+            friction_torque_nm=params.rotation_friction_torque_nm,
+        ),
+        "flap": flap_motor(
+            **common,
+            gear_ratio=params.flap_gear_ratio,
+            gear_efficiency=params.flap_gear_efficiency,
+            friction_torque_nm=params.flap_friction_torque_nm,
+        ),
+    }

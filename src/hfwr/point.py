@@ -19,7 +19,14 @@ from hfwr.config import Config
 from hfwr.cycle import cycle_lift_coefficient, upstroke_force_coefficient
 from hfwr.errors import InputError
 from hfwr.kinematics import check_mu
-from hfwr.power import PowerSplit, check_power, check_ratio, split_power
+from hfwr.power import (
+    PowerSplit,
+    check_power,
+    check_ratio,
+    motor_power,
+    rotor_torque,
+    split_power,
+)
 from hfwr.rotor import (
     CycleDetail,
     Drive,
@@ -46,6 +53,8 @@ class PointBatch:
     power_flap_aero_w: FloatArray
     feasible: NDArray[np.bool_]
     reason: NDArray[np.str_]
+    power_rot_electrical_w: FloatArray
+    rotation_motor: Any = None  # hfwr.motor.MotorState under readings.motor_model = "dc"
 
     @property
     def lift_n(self) -> FloatArray:
@@ -72,6 +81,8 @@ class PointBatch:
 def _concat(parts: list[Any]) -> Any:
     """Concatenate dataclasses of 1-D (or (P, ...)) arrays, dicts of arrays, recursively."""
     first = parts[0]
+    if first is None:
+        return None
     if dataclasses.is_dataclass(first) and not isinstance(first, type):
         return type(first)(
             **{
@@ -82,6 +93,34 @@ def _concat(parts: list[Any]) -> Any:
     if isinstance(first, dict):
         return {k: _concat([p[k] for p in parts]) for k in first}
     return np.concatenate([np.atleast_1d(p) for p in parts], axis=0)
+
+
+def rotation_drive(
+    cfg: Config, throttle_rot: ArrayLike, n_motors: int = 1
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(torque at rest [N m], shaft-power limit [W], torque slope [N m s/rad]) of the rotor drive.
+
+    ``n_motors`` identical motors at the same throttle on one rotor gear add their torques.
+    readings.motor_model "fit": Eq 18's torque, capped at eta times Eq 17's power, no slope.
+    "dc": the [motor] DC model through its gear, a torque line falling with speed,
+    T(Omega) = n (N eta ((D V_s / R_t - I0) / Kv) - friction) - n N^2 eta / (Kv^2 R_t) Omega,
+    with no separate cap (the DC model conserves energy). Motor off (throttle 0): no torque.
+    """
+    thr = np.atleast_1d(np.asarray(throttle_rot, float))
+    if cfg.readings.motor_model == "fit":
+        m = cfg.motors
+        torque = n_motors * rotor_torque(thr, m)
+        return torque, n_motors * m.efficiency * motor_power(thr, m), np.zeros_like(thr)
+    from hfwr.motor import motors_from_config
+
+    rot = motors_from_config(cfg.motor)["rotation"]
+    r_t = rot.resistance_ohm + rot.source_resistance_ohm
+    kv, n_g, eta_g = rot.kv_rad_s_per_v, rot.gear_ratio, rot.gear_efficiency
+    duty = thr / 100.0
+    stall = n_g * eta_g * (duty * rot.supply_voltage_v / r_t - rot.no_load_current_a) / kv
+    stall = np.where(thr > 0, np.maximum(stall - rot.friction_torque_nm, 0.0), 0.0)
+    slope = np.full(thr.shape, n_g**2 * eta_g / (kv**2 * r_t))
+    return n_motors * stall, np.full(thr.shape, np.inf), n_motors * slope
 
 
 def evaluate_points(
@@ -132,19 +171,37 @@ def evaluate_points(
         return _concat(parts)
     split = split_power(p, r, cfg.motors)
     eta = cfg.motors.efficiency
+    dc = cfg.readings.motor_model == "dc"
+    torque, limit, slope = rotation_drive(cfg, split.throttle_rot)
     drive = Drive(
         f=split.frequency_hz,
         mu=m,
-        torque_fit_nm=split.torque_nm,
-        power_limit_w=eta * split.power_rot_w,
+        torque_fit_nm=torque,
+        power_limit_w=limit,
         omega_prescribed=om,
+        torque_slope_nm_s=slope,
     )
     eq = solve_equilibrium(model, drive, guess=guess)
+    rot_state = None
+    p_rot_el = split.power_rot_w
+    if dc:
+        from hfwr.motor import motors_from_config, operate
+
+        rot = motors_from_config(cfg.motor)["rotation"]
+        # the DC state only inside the throttle range: a point past it is already infeasible
+        # (split.reason) and keeps its Eq 17 power
+        in_range = (split.throttle_rot >= 0.0) & (split.throttle_rot <= 100.0)
+        thr_dc = np.where(in_range, split.throttle_rot, 0.0)
+        rot_state = operate(rot, thr_dc, omega_rad_s=np.where(in_range, eq.omega, 0.0))
+        p_dc = np.nan_to_num(np.asarray(rot_state.power_electrical_w, float))
+        p_on = np.where(split.throttle_rot > 0, p_dc, 0.0)
+        p_rot_el = np.where(in_range, p_on, split.power_rot_w)
     detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
     p_rot_aero = eq.omega * (eq.loads.torque_nm + cfg.motors.friction_torque_nm)
     p_flap_aero = eq.loads.flap_power_w
     tol = 1e-9
-    rot_over = p_rot_aero > eta * split.power_rot_w * (1 + tol) + tol
+    rot_cap = p_rot_el if dc else eta * split.power_rot_w
+    rot_over = p_rot_aero > rot_cap * (1 + tol) + tol
     flap_over = p_flap_aero > eta * split.power_flap_w * (1 + tol) + tol
     reason = split.reason.astype(object)
     reason = np.where(reason == "", eq.reason, reason)
@@ -179,6 +236,8 @@ def evaluate_points(
         power_flap_aero_w=p_flap_aero,
         feasible=reason == "",
         reason=reason,
+        power_rot_electrical_w=np.asarray(p_rot_el, float),
+        rotation_motor=rot_state,
     )
 
 

@@ -6,7 +6,9 @@ Readings evaluated side by side (on top of the user's configuration):
 - ``self-consistent``: mu_coupling "kinematic", periodic kinematics;
 - ``self-consistent-printed``: mu_coupling "kinematic", the printed Eqs 3-4 and 10;
 - ``one-pass-rest-max``: as one-pass, but a static wing (ratio 0) rests on phi_max, a
-  sensitivity of the ratio-0 baseline every gain is measured against.
+  sensitivity of the ratio-0 baseline every gain is measured against;
+- ``one-pass-dc``: as one-pass, with the rotation motor's DC model (readings.motor_model
+  "dc") instead of the Eq 18 torque fit.
 
 Each is judged by the paper's coefficient criterion (C_Z, Eq 23) and by physical lift, so the
 claims table has keys ``READING:cz`` and ``READING:lift``.
@@ -44,6 +46,11 @@ READINGS: dict[str, dict[str, Any]] = {
         "readings.mu_coupling": "weight",
         "readings.kinematics": "periodic",
         "pitch.rest_stop": "max",
+    },
+    "one-pass-dc": {
+        "readings.mu_coupling": "weight",
+        "readings.kinematics": "periodic",
+        "readings.motor_model": "dc",
     },
 }
 CRITERIA = {"cz": "max C_Z (Eq 23, the paper's criterion)", "lift": "max mean lift [g]"}
@@ -389,6 +396,7 @@ def claims_document(results: dict[str, ReadingResult], cfg: Config) -> dict[str,
                 "inflow": res.cfg.readings.inflow,
                 "span_weighting": res.cfg.readings.span_weighting,
                 "rest_stop": res.cfg.pitch.rest_stop,
+                "motor_model": res.cfg.readings.motor_model,
                 "criterion": CRITERIA[crit],
                 "mu_converged": res.converged,
                 "mu_residual": float(res.sweep.attrs.get("mu_residual", 0.0)),

@@ -293,14 +293,21 @@ def solve_inflow(model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray)
 
 @dataclass(frozen=True)
 class Drive:
-    """What the motors give each point: f [Hz], mu, torque fit [N m] (0: motor off), the
-    rotation motor's shaft-power limit eta P_rot [W], and a prescribed Omega (NaN: solve)."""
+    """What the motors give each point: f [Hz], mu, torque at rest [N m] (0: motor off), the
+    rotation motor's shaft-power limit [W], a prescribed Omega (NaN: solve), and the fall of
+    the torque with speed [N m s/rad] (0 for the Eq 18 fit; the DC model's N^2 eta / (Kv^2 R)).
+    The motor's torque at speed Omega is torque_fit - torque_slope * Omega."""
 
     f: FloatArray
     mu: FloatArray
     torque_fit_nm: FloatArray
     power_limit_w: FloatArray
     omega_prescribed: FloatArray
+    torque_slope_nm_s: FloatArray = None  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        if self.torque_slope_nm_s is None:
+            object.__setattr__(self, "torque_slope_nm_s", np.zeros_like(self.f))
 
 
 @dataclass(frozen=True)
@@ -319,10 +326,20 @@ class Equilibrium:
 
 
 def available_torque(drive: Drive, omega: FloatArray, friction: float) -> FloatArray:
-    """Net driving torque [N m]: min(M_fit, eta P_rot / Omega) less bearing friction."""
+    """Net driving torque [N m]: min(M - slope Omega, P_limit / Omega) less bearing friction.
+
+    Eq 18 fit: slope 0, P_limit = eta P_rot (the energy cap). DC model: the linear torque-speed
+    line of the motor through its gear, P_limit = inf (the model conserves energy itself); the
+    torque never goes negative (no regeneration) and is 0 with the motor off.
+    """
     om = np.asarray(omega, float)
     cap = np.divide(drive.power_limit_w, om, out=np.full_like(om, np.inf), where=om > 0)
-    return np.minimum(drive.torque_fit_nm, cap) - friction
+    line = np.where(
+        drive.torque_fit_nm > 0,
+        np.maximum(drive.torque_fit_nm - drive.torque_slope_nm_s * om, 0.0),
+        0.0,
+    )
+    return np.minimum(line, cap) - friction
 
 
 def _newton_equilibrium(
@@ -469,9 +486,14 @@ def solve_equilibrium(
         return Drive(*(getattr(d, k)[m] for k in d.__dataclass_fields__))
 
     def h(
-        om: FloatArray, f_: FloatArray, mu_: FloatArray, m_: FloatArray, p_: FloatArray
+        om: FloatArray,
+        f_: FloatArray,
+        mu_: FloatArray,
+        m_: FloatArray,
+        p_: FloatArray,
+        s_: FloatArray,
     ) -> FloatArray:
-        d = Drive(f_, mu_, m_, p_, np.full_like(om, np.nan))
+        d = Drive(f_, mu_, m_, p_, np.full_like(om, np.nan), s_)
         inflow = solve_inflow(model, f_, mu_, om)
         q = _evaluate(model, f_, mu_, om, inflow.v_i)[0].torque_nm
         return np.asarray(available_torque(d, om, friction) - q)
@@ -498,7 +520,7 @@ def solve_equilibrium(
         free[fi[c_n]] = False
     if np.any(free):
         d = sub(drive, free)
-        args = (d.f, d.mu, d.torque_fit_nm, d.power_limit_w)
+        args = (d.f, d.mu, d.torque_fit_nm, d.power_limit_w, d.torque_slope_nm_s)
         om_max = cfg.numerics.omega_max_rad_s
         # spin-up rule: the rotor starts from rest and settles at the FIRST crossing of
         # h = M_avail - Q (the lowest stable equilibrium); flapping-driven rotors can have
@@ -561,8 +583,10 @@ def solve_equilibrium(
     loads = _evaluate(model, f, mu, omega, inflow.v_i)[0]
     m_fit = drive.torque_fit_nm
     m_motor = np.where(passive, 0.0, np.minimum(m_fit, available_torque(drive, omega, 0.0)))
-    power_bound = (m_fit * omega > drive.power_limit_w) & ~passive
+    line = m_fit - drive.torque_slope_nm_s * omega
+    power_bound = (line * omega > drive.power_limit_w) & ~passive
     closure[:] = np.where(passive, "passive", np.where(power_bound, "power", "torque"))
+    closure[(drive.torque_slope_nm_s > 0) & ~passive & ~power_bound] = "dc"
     closure[(omega == 0.0) & ~prescribed & conv] = "stalled"
     closure[prescribed] = "prescribed"
     balance = np.where(prescribed, 0.0, available_torque(drive, omega, friction) - loads.torque_nm)
