@@ -324,11 +324,15 @@ def _claim_values(res: ReadingResult, crit: str) -> dict[str, tuple[Any, bool | 
             for d in res.decomposition
         }
         ok9 = all(v is not None and v < 0.5 for v in shares.values())
+        no_gain = all((d["gain_total"] or 0.0) <= 1.0 + 1e-9 for d in res.decomposition)
         out["C9"] = (
             {"load_sharing_share_of_log_gain": shares, "factors": factors},
             ok9,
             ""
             if ok9
+            else "there is no gain over ratio 0 to attribute: the plain rotor (ratio 0) is already "
+            "the most efficient under this reading"
+            if no_gain
             else "two motors sharing the rotor (no flapping) already recover "
             + ", ".join(f"{_fmt(v)}" for v in shares.values())
             + " of the log-gain: the copper-loss saving of splitting the load, not flapping",
