@@ -98,9 +98,15 @@ def lift_vs_power(sweeps: Mapping[str, xr.Dataset]) -> Figure:
 
 
 def fig17_15w(sweeps: Mapping[str, xr.Dataset], power: float = 15.0) -> Figure:
-    """Fig 17: mu, C_L, C_D and C_Z vs ratio at one power, readings overlaid."""
+    """Fig 17: mu, C_L, C_D and C_Z vs ratio at one power, readings overlaid.
+
+    Each reading has its own line style and marker (readings that coincide stay visible); a
+    reading whose mu did not converge is drawn faded and labelled so.
+    """
+    styles = ["-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (3, 2))]
+    markers = ["o", "s", "^", "D", "v", "x"]
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(2, 2, figsize=(8.4, 6.0), sharex=True)
+        fig, axes = plt.subplots(2, 2, figsize=(8.4, 6.8), sharex=True)
         panels = (
             ("mu", "(a) upstroke fraction μ [-]"),
             ("cl_mean", "(b) μ-weighted C̄_L [-]"),
@@ -108,16 +114,28 @@ def fig17_15w(sweeps: Mapping[str, xr.Dataset], power: float = 15.0) -> Figure:
             ("cz_mean", "(d) C̄_Z (Eq 23) [-]"),
         )
         for ax, (var, lab) in zip(axes.ravel(), panels, strict=True):
-            for name, ds in sweeps.items():
+            for i, (name, ds) in enumerate(sweeps.items()):
                 d = ds.sel(power=power, method="nearest")
-                ax.plot(d["ratio"], d[var], marker="o", ms=3, label=_title(name, ds))
-            ax.axvline(0.7, color="tab:orange", ls=":", label="paper optimum 0.7")
+                ok = bool(int(ds.attrs.get("mu_converged", 1)))
+                ax.plot(
+                    d["ratio"],
+                    d[var],
+                    ls=styles[i % len(styles)],
+                    marker=markers[i % len(markers)],
+                    ms=4,
+                    alpha=1.0 if ok else 0.45,
+                    label=_title(name, ds).replace("\n", " "),
+                )
+            ax.axvline(0.7, color="tab:orange", ls=":", lw=1.0)
             ax.set_ylabel(lab)
         for ax in axes[1]:
             ax.set_xlabel("hybrid ratio ϑ [-]")
-        axes[0, 0].legend(fontsize=7)
-        fig.suptitle(f"Fig 17 — aerodynamic parameters vs ϑ at P = {power:g} W")
-        fig.tight_layout()
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
+        fig.suptitle(
+            f"Fig 17 — aerodynamic parameters vs ϑ at P = {power:g} W (dotted: paper's 0.7)"
+        )
+        fig.tight_layout(rect=(0, 0.11, 1, 1))
     return fig
 
 
