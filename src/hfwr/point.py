@@ -191,11 +191,22 @@ def evaluate_points(
         # the DC state only inside the throttle range: a point past it is already infeasible
         # (split.reason) and keeps its Eq 17 power
         in_range = (split.throttle_rot >= 0.0) & (split.throttle_rot <= 100.0)
+        on = in_range & (split.throttle_rot > 0)
+        # overrun: flapping drives the rotor faster than the motor's torque line reaches zero
+        # (or the motor cannot beat its own drag). No regeneration: the drive freewheels
+        # (assumption: a one-way clutch), the motor free-runs behind it at its own no-load
+        # point and draws that power; it gives the rotor no torque.
+        overrun = on & (torque - slope * eq.omega <= 0.0)
         thr_dc = np.where(in_range, split.throttle_rot, 0.0)
-        rot_state = operate(rot, thr_dc, omega_rad_s=np.where(in_range, eq.omega, 0.0))
-        p_dc = np.nan_to_num(np.asarray(rot_state.power_electrical_w, float))
-        p_on = np.where(split.throttle_rot > 0, p_dc, 0.0)
-        p_rot_el = np.where(in_range, p_on, split.power_rot_w)
+        om_dc = np.where(in_range & ~overrun, eq.omega, 0.0)
+        rot_state = operate(rot, thr_dc, omega_rad_s=om_dc)
+        free = operate(rot, thr_dc, load_torque_nm=np.zeros_like(thr_dc))
+        p_driving = np.nan_to_num(np.asarray(rot_state.power_electrical_w, float))
+        p_free = np.nan_to_num(np.asarray(free.power_electrical_w, float))
+        p_on = np.where(overrun, p_free, p_driving)
+        p_rot_el = np.where(in_range, np.where(on, p_on, 0.0), split.power_rot_w)
+        closure = np.where(overrun & (eq.closure != "prescribed"), "overrun", eq.closure)
+        eq = dataclasses.replace(eq, closure=closure.astype(str))
     detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
     p_rot_aero = eq.omega * (eq.loads.torque_nm + cfg.motors.friction_torque_nm)
     p_flap_aero = eq.loads.flap_power_w

@@ -378,6 +378,21 @@ def _why_optimum(res: ReadingResult, crit: str, opts: list[Any]) -> str:
     )
 
 
+def _compact(v: Any) -> str:
+    """JSON with floats to 3 significant figures, for the report's table."""
+
+    def r(x: Any) -> Any:
+        if isinstance(x, float):
+            return float(f"{x:.3g}")
+        if isinstance(x, dict):
+            return {k: r(y) for k, y in x.items()}
+        if isinstance(x, list):
+            return [r(y) for y in x]
+        return x
+
+    return json.dumps(r(v), ensure_ascii=False)
+
+
 def _fmt(v: Any) -> str:
     if v is None:
         return "n/a"
@@ -567,27 +582,42 @@ def _img(path: Path) -> str:
 
 def render_html(doc: dict[str, Any], results: dict[str, ReadingResult], out: Path) -> str:
     """A self-contained page: figures embedded, configuration, claims, assumptions."""
-    keys = list(doc["readings"].keys())
-    head = "".join(f"<th>{html.escape(k)}</th>" for k in keys)
+    readings = list(dict.fromkeys(k.split(":")[0] for k in doc["readings"]))
+    head = "".join(f"<th>{html.escape(n)}</th>" for n in readings)
+    not_eval = [n for n in readings if not doc["readings"][f"{n}:cz"]["mu_converged"]]
     rows = []
     for c in doc["claims"]:
         cells = []
-        for k in keys:
-            val = c["model"][k]
-            ok = c["holds"][k]
-            ev = c["evaluable"][k]
-            cls = "ok" if ok else ("na" if not ev else "no")
-            mark = "holds" if ok else ("n/a" if not ev else "fails")
-            why = c["why_not"].get(k, "")
-            cells.append(
-                f'<td class="{cls}"><b>{mark}</b><br><code>{html.escape(json.dumps(val))}</code>'
-                + (f'<div class="why">{html.escape(why)}</div>' if why else "")
-                + "</td>"
-            )
+        for n in readings:
+            if not c["evaluable"][f"{n}:cz"]:
+                cells.append('<td class="na"><b>n/a</b> (see note)</td>')
+                continue
+            parts, whys = [], []
+            for crit, label in (("cz", "C̄_Z"), ("lift", "lift")):
+                k = f"{n}:{crit}"
+                mark = "✓" if c["holds"][k] else "✗"
+                parts.append(
+                    f"<div><b>{label} {mark}</b> <code>{html.escape(_compact(c['model'][k]))}</code></div>"
+                )
+                why = c["why_not"].get(k, "")
+                if why and why not in whys:
+                    whys.append(why)
+            both = c["holds"][f"{n}:cz"] and c["holds"][f"{n}:lift"]
+            either = c["holds"][f"{n}:cz"] or c["holds"][f"{n}:lift"]
+            cls = "ok" if both else ("mixed" if either else "no")
+            why_html = "".join(f'<div class="why">{html.escape(w)}</div>' for w in whys)
+            cells.append(f'<td class="{cls}">{"".join(parts)}{why_html}</td>')
         rows.append(
             f"<tr><td><b>{c['id']}</b> ({html.escape(c['figure'])})<br>{html.escape(c['text'])}"
-            f"<div class='crit'>paper: {html.escape(json.dumps(c['paper']))}<br>criterion: "
+            f"<div class='crit'>paper: {html.escape(_compact(c['paper']))}<br>criterion: "
             f"{html.escape(c['criterion'])}</div></td>{''.join(cells)}</tr>"
+        )
+    note = ""
+    if not_eval:
+        first = next(c for c in doc["claims"] if not c["evaluable"][f"{not_eval[0]}:cz"])
+        note = (
+            f"<p class='note'><b>Note — not evaluable: {html.escape(', '.join(not_eval))}.</b> "
+            f"{html.escape(first['why_not'][f'{not_eval[0]}:cz'])}.</p>"
         )
     figs = [
         ("fig16_cz_vs_ratio", "Fig 16: C̄_Z vs ϑ at constant power, each reading."),
@@ -649,17 +679,22 @@ def render_html(doc: dict[str, Any], results: dict[str, ReadingResult], out: Pat
 <style>
 body{{font-family:system-ui,sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}}
 table{{border-collapse:collapse;font-size:12px}} td,th{{border:1px solid #ccc;padding:4px;vertical-align:top}}
-td.ok{{background:#e6f4e6}} td.no{{background:#fbe9e7}} td.na{{background:#eee}}
+td.ok{{background:#e6f4e6}} td.no{{background:#fbe9e7}} td.na{{background:#eee}} td.mixed{{background:#fff6dd}}
+table.claims td{{width:17%}} table.claims td:first-child{{width:15%}}
+.note{{background:#f3f3f3;padding:.6em;font-size:13px}}
+table.claims td{{width:17%}} table.claims td:first-child{{width:15%}} .note{{background:#f3f3f3;padding:.6em;font-size:13px}}
 .why{{color:#555;font-size:11px;margin-top:3px}} .crit{{color:#555;font-size:11px}}
 figure{{margin:1.5em 0}} img{{max-width:100%;border:1px solid #ddd}} code{{font-size:11px}}
 pre{{background:#f6f6f6;padding:1em;font-size:11px;max-height:30em;overflow:auto}}
 </style></head><body>
 <h1>Hybrid Flapping Wing Rotor — reproduction of the paper's analysis</h1>
 <p>hfwr {html.escape(doc["version"])}. Every claim of the paper is evaluated under each reading of the
-model ({len(results)} readings × 2 criteria). A claim <b>holds</b> by the stated criterion, computed from
-the model's own numbers; where it fails, the cell says why. Compute time per reading: {html.escape(timing)}.</p>
+model ({len(results)} readings), each by the paper's coefficient criterion (C̄_Z, Eq 23) and by physical
+lift. ✓: the claim holds by the stated criterion, computed from the model's own numbers; ✗: it does not,
+and the cell says why. Green: holds under both criteria; yellow: under one; red: under neither.
+Compute time per reading: {html.escape(timing)}.</p>
 <h2>Claims</h2>
-<table><tr><th>claim</th>{head}</tr>{"".join(rows)}</table>
+{note}<table class="claims"><tr><th>claim</th>{head}</tr>{"".join(rows)}</table>
 <h2>Optimal ratio per power</h2>
 <table><tr><th>reading</th><th>P [W]</th><th>ϑ max C̄_Z</th><th>C̄_Z gain vs ϑ=0</th><th>ϑ max lift</th><th>lift gain vs ϑ=0</th></tr>{"".join(opt_rows)}</table>
 <h2>Constant-lift efficiency (Eq 26)</h2>
