@@ -367,10 +367,15 @@ def _why_optimum(res: ReadingResult, crit: str, opts: list[Any]) -> str:
             "is near the rotor end once the pitch flips onto φ_max for the upstroke"
         )
     if res.cfg.readings.mu_coupling == "weight":
+        d15 = res.sweep.sel(power=FIG_POWER, method="nearest")
+        r = d15["ratio"].values
+        cf = d15["cf_up"].values
+        at = float(r[r > 0][int(np.argmin(cf[r > 0]))])
         return (
             f"C_Z peaks at ϑ = {where}: with fixed kinematics Eq 25 sets μ ≈ 0 where C_f,up is "
-            "smallest, so C_Z there is the large downstroke mean; that minimum sits where the "
-            "upstroke α* crosses zero, which this geometry puts near ϑ = 0.9, not 0.7"
+            "smallest, so C_Z there is the large downstroke mean; at 15 W that minimum is at "
+            f"ϑ = {at:g} on the grid, where the upstroke α* crosses zero, and the refined peak "
+            "lies next to it"
         )
     return (
         f"C_Z peaks at ϑ = {where}: under the self-consistent μ the stroke split and the forces "
