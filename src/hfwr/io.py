@@ -9,7 +9,6 @@ become ``null`` in JSON and empty cells in CSV: a value that is undefined is nev
 from __future__ import annotations
 
 import csv
-import io
 import json
 import math
 import os
@@ -130,16 +129,20 @@ def _csv_cell(value: Any) -> Any:
 
 
 def write_csv(path: PathLike, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> Path:
-    """Write a CSV table with ``header``, atomically; undefined (NaN, None) cells stay empty."""
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(header)
-    for row in rows:
-        cells = list(row)
-        if len(cells) != len(header):
-            raise ValueError(f"CSV row has {len(cells)} cells, the header {len(header)}")
-        writer.writerow([_csv_cell(c) for c in cells])
-    return atomic_write_text(path, buf.getvalue())
+    """Write a CSV table with ``header``, atomically; undefined (NaN, None) cells stay empty.
+
+    Rows are streamed into the temporary file, so a generator of rows keeps memory bounded.
+    """
+    target = Path(path)
+    with _atomic_open(target, "w", encoding="utf-8", newline="") as fh:
+        writer = csv.writer(fh, lineterminator="\n")
+        writer.writerow(header)
+        for row in rows:
+            cells = list(row)
+            if len(cells) != len(header):
+                raise ValueError(f"CSV row has {len(cells)} cells, the header {len(header)}")
+            writer.writerow([_csv_cell(c) for c in cells])
+    return target
 
 
 # --------------------------------------------------------------------------- datasets
@@ -161,9 +164,22 @@ def read_dataset(path: PathLike) -> xr.Dataset:
 
 def dataset_table(ds: xr.Dataset) -> tuple[list[str], list[tuple[Any, ...]]]:
     """``ds`` flattened to a table: one column per dimension (e.g. power, ratio), then one per
-    data variable, one row per grid point."""
-    df = ds.to_dataframe().reset_index()
-    return [str(c) for c in df.columns], list(df.itertuples(index=False, name=None))
+    data variable, one row per grid point. Rows are generated one slice of the leading
+    dimension at a time, so a large (lazy) Dataset is never materialised whole."""
+    dims = list(ds.dims)
+    if not dims:
+        df = ds.to_dataframe().reset_index()
+        return [str(c) for c in df.columns], list(df.itertuples(index=False, name=None))
+    lead = dims[0]
+    first = ds.isel({lead: slice(0, 1)}).to_dataframe().reset_index()
+    header = [str(c) for c in first.columns]
+
+    def rows() -> Iterator[tuple[Any, ...]]:
+        for i in range(ds.sizes[lead]):
+            df = ds.isel({lead: slice(i, i + 1)}).to_dataframe().reset_index()
+            yield from df[header].itertuples(index=False, name=None)
+
+    return header, rows()  # type: ignore[return-value]
 
 
 def write_dataset(ds: xr.Dataset, out_dir: PathLike, stem: str) -> tuple[Path, Path]:

@@ -318,11 +318,37 @@ def _run_dask(
             client.close()
 
 
+def _lazy_merge(store: Path, tasks: list[Task]) -> xr.Dataset | None:
+    """Open the chunks lazily (dask) so memory stays bounded; None without dask."""
+    try:
+        import dask  # noqa: F401
+    except ImportError:
+        return None
+    paths = [str(store / t.name) for t in tasks]
+    ds = xr.open_mfdataset(
+        paths, combine="nested", concat_dim="power", engine="h5netcdf", combine_attrs="override"
+    )
+    conv, res, allc = 1, 0.0, 1
+    for t in tasks:
+        with xr.open_dataset(store / t.name, engine="h5netcdf") as part:
+            conv &= int(part.attrs["mu_converged"])
+            res = max(res, float(part.attrs["mu_residual"]))
+            allc &= int(part.attrs["converged"])
+    ds.attrs["mu_converged"] = conv
+    ds.attrs["mu_residual"] = res
+    ds.attrs["converged"] = allc
+    return ds
+
+
 def merge(
     store: Path, tasks: Iterable[Task], cases: Sequence[dict[str, Any]], cfg: Config
 ) -> xr.Dataset:
     """Merge chunk files into one Dataset: dims (power, ratio), or (case, power, ratio)."""
     tasks = list(tasks)
+    if len(cases) == 1 and not cases[0]:
+        lazy = _lazy_merge(store, tasks)
+        if lazy is not None:
+            return lazy
     by_case: dict[int, list[xr.Dataset]] = {}
     for t in tasks:
         ds = read_dataset(store / t.name)
