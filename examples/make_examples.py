@@ -8,8 +8,14 @@
   at 4 powers x 5 hybrid ratios with the "true" parameters k = 0.85 and mu_fixed = 0.45 (the
   shipped prototype has 0.9 and 0.5), 3 repeated trials per point with Gaussian noise 0.5 g on
   the lift, 20 rpm on the rotation speed and 0.1 Hz on the flapping frequency.
+- ``bench_motor_speed.csv``: a known first-order DC motor (``hfwr.motor``: Kv = 16,000 rpm/V,
+  winding R = 0.22 Ohm, I0 = 0.12 A) through the default ``[motor]`` rotation gear (N = 28,
+  eta = 0.91, Q_f = 5.92e-3 N m) at throttle 10, 15, ..., 100 %: chosen terminal voltages
+  U = 0.25 V + 0.0375 V/% Thr and rotor torques M = 0.001 N m + 0.0003 N m/% Thr, the current
+  and the motor shaft speed from the model, plus Gaussian noise (current 0.005 A, voltage
+  0.002 V, torque 2e-5 N m, speed 20 rpm); seed SEED + 1.
 
-The seed is fixed (SEED below): running the script again rewrites identical files.
+The seeds are fixed (SEED below): running the script again rewrites identical files.
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ import numpy as np
 
 from hfwr.config import default_config
 from hfwr.io import write_csv
+from hfwr.motor import DCMotor, kv_rad_s_per_v, operate_at_voltage
 from hfwr.point import evaluate_points
 from hfwr.rotor import build_model
 
@@ -40,6 +47,12 @@ EQ17_18 = {
     "torque_nm": (0.00143, 0.000108, 2e-5),
 }
 
+# bench_motor_speed.csv: the "true" DC motor (not the [motor] defaults, so a fit is visible) and
+# the default [motor] rotation gear, which `hfwr calibrate motor --dc` refers torque_nm through
+DC_TRUTH = {"kv_rpm_per_v": 16000.0, "resistance_ohm": 0.22, "no_load_current_a": 0.12}
+DC_GEAR = {"gear_ratio": 28.0, "gear_efficiency": 0.91, "friction_torque_nm": 5.92e-3}
+DC_NOISE = {"current_a": 0.005, "voltage_v": 0.002, "torque_nm": 2e-5, "rpm": 20.0}
+
 
 def bench_rows(rng: np.random.Generator) -> tuple[list[str], list[list[float]]]:
     """Eq 17-18 at throttle 10..100 % with noise; values rounded to the bench's resolution."""
@@ -51,6 +64,36 @@ def bench_rows(rng: np.random.Generator) -> tuple[list[str], list[list[float]]]:
         cols[name] = np.round(np.maximum(y, 0.0), digits[name])
     header = ["throttle_pct", *EQ17_18]
     rows = [[float(t), *(float(cols[c][i]) for c in EQ17_18)] for i, t in enumerate(thr)]
+    return header, rows
+
+
+def bench_speed_rows(rng: np.random.Generator) -> tuple[list[str], list[list[float]]]:
+    """The DC motor at chosen terminal voltages and rotor torques, with measured speed."""
+    motor = DCMotor(
+        kv_rad_s_per_v=kv_rad_s_per_v(DC_TRUTH["kv_rpm_per_v"]),
+        resistance_ohm=DC_TRUTH["resistance_ohm"],
+        no_load_current_a=DC_TRUTH["no_load_current_a"],
+        **DC_GEAR,
+    )
+    thr = np.arange(10.0, 100.0 + 1e-9, 5.0)
+    voltage = 0.25 + 0.0375 * thr
+    torque = 0.001 + 0.0003 * thr
+    state = operate_at_voltage(motor, voltage, load_torque_nm=torque, throttle_pct=thr)
+    if not np.all(state.feasible):
+        raise SystemExit(f"an example bench point is infeasible: {state.reason[0]}")
+    true = {
+        "current_a": state.current_a,
+        "voltage_v": voltage,
+        "torque_nm": torque,
+        "rpm": state.motor_omega_rad_s * 30.0 / np.pi,
+    }
+    digits = {"current_a": 4, "voltage_v": 4, "torque_nm": 7, "rpm": 0}
+    cols = {
+        name: np.round(np.maximum(y + rng.normal(0.0, DC_NOISE[name], thr.size), 0.0), digits[name])
+        for name, y in true.items()
+    }
+    header = ["throttle_pct", *true]
+    rows = [[float(t), *(float(cols[c][i]) for c in true)] for i, t in enumerate(thr)]
     return header, rows
 
 
@@ -82,12 +125,13 @@ def main() -> None:
     args = parser.parse_args()
     rng = np.random.default_rng(SEED)
     args.out.mkdir(parents=True, exist_ok=True)
-    for name, (header, rows) in (
-        ("bench_motor.csv", bench_rows(rng)),
-        ("lift_trials.csv", lift_rows(rng)),
+    for name, (header, rows), seed in (
+        ("bench_motor.csv", bench_rows(rng), SEED),
+        ("lift_trials.csv", lift_rows(rng), SEED),
+        ("bench_motor_speed.csv", bench_speed_rows(np.random.default_rng(SEED + 1)), SEED + 1),
     ):
         path = write_csv(args.out / name, header, rows)
-        print(f"wrote {path} ({len(rows)} rows, seed {SEED})")
+        print(f"wrote {path} ({len(rows)} rows, seed {seed})")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 """Tests of hfwr.calibrate and ``hfwr calibrate``: CSV validation, the Eq 17-18 motor fit, the
-model fit (known parameters plus seeded noise fitted back within their intervals) and the CLI."""
+DC motor fit from bench data with speed, the model fit (known parameters plus seeded noise fitted
+back within their intervals) and the CLI."""
 
 from __future__ import annotations
 
@@ -21,7 +22,9 @@ from hfwr.calibrate import (
     BENCH_COLUMNS,
     LIFT_COLUMNS,
     PARAMETERS,
+    Table,
     config_toml,
+    fit_dc_motor,
     fit_line,
     fit_model,
     fit_motor,
@@ -160,6 +163,14 @@ BAD_BENCH = {
         "throttle_pct,current_a,voltage_v\n\n10,1.4,0.46\n\n20,x,1\n",
         ["row 2 (line 5)", "column current_a"],
     ),
+    "speed as omega": (
+        "throttle_pct,current_a,voltage_v,omega_rad_s\n10,1.4,0.46,700\n",
+        ["header (line 1)", "omega_rad_s", "rpm"],
+    ),
+    "negative rpm": (
+        "throttle_pct,current_a,voltage_v,rpm\n10,1.4,0.46,-5\n",
+        ["row 1 (line 2)", "column rpm", "negative"],
+    ),
 }
 
 BAD_LIFT = {
@@ -269,6 +280,7 @@ def test_schemas_carry_units_in_names() -> None:
         "voltage_v",
     ]
     assert [c.name for c in LIFT_COLUMNS if c.required] == ["power_w", "ratio", "lift_g"]
+    assert [c.name for c in BENCH_COLUMNS if not c.required] == ["frequency_hz", "torque_nm", "rpm"]
 
 
 # --------------------------------------------------------------------------- motor fit
@@ -566,7 +578,7 @@ def test_examples_are_reproducible_from_the_committed_script(tmp_path: Path) -> 
         env=env,
         capture_output=True,
     )
-    for name in ("bench_motor.csv", "lift_trials.csv"):
+    for name in ("bench_motor.csv", "lift_trials.csv", "bench_motor_speed.csv"):
         assert (tmp_path / name).read_text() == (EXAMPLES / name).read_text(), name
     assert load_lift_csv(EXAMPLES / "lift_trials.csv").n_rows <= 60
 
@@ -784,3 +796,278 @@ def test_cli_missing_data_file_exits_2(tmp_path: Path) -> None:
     result = runner.invoke(app, ["calibrate", "motor", "--data", str(tmp_path / "none.csv")])
     assert result.exit_code == 2
     assert "no such" in result.stderr
+
+
+# --------------------------------------------------------------------------- DC motor fit
+
+# The "true" DC motor of examples/bench_motor_speed.csv (typed in from examples/make_examples.py)
+# and the default [motor] rotation gear its torque_nm is referred through.
+DC_KV_RPM, DC_R, DC_I0 = 16000.0, 0.22, 0.12
+DC_GEAR = (28.0, 0.91, 5.92e-3)  # N, eta, Q_f [N m]
+DC_THR = np.arange(10.0, 100.1, 5.0)
+
+
+def dc_columns(
+    gear: tuple[float, float, float] = DC_GEAR,
+    noise: dict[str, float] | None = None,
+    rng: np.random.Generator | None = None,
+    torque: bool = True,
+) -> dict[str, np.ndarray]:
+    """Closed-form motor1 bench rows: chosen terminal U and output torque, I and rpm from the
+    model (U = R I + omega_m/Kv, I = I0 + Kv (Q + Q_f)/(N eta)), plus Gaussian noise."""
+    n_ratio, eta, q_f = gear
+    kv = DC_KV_RPM * math.pi / 30.0
+    u = 0.25 + 0.0375 * DC_THR
+    q = 0.001 + 0.0003 * DC_THR
+    i = DC_I0 + kv * (q + q_f) / (n_ratio * eta)
+    rpm = kv * (u - i * DC_R) * 30.0 / math.pi
+    cols = {"throttle_pct": DC_THR, "current_a": i, "voltage_v": u, "torque_nm": q, "rpm": rpm}
+    if not torque:
+        del cols["torque_nm"]
+    for name, sigma in (noise or {}).items():
+        assert rng is not None
+        cols[name] = cols[name] + rng.normal(0.0, sigma, DC_THR.size)
+    return cols
+
+
+def dc_table(cols: dict[str, np.ndarray]) -> Table:
+    return Table(path="synthetic.csv", columns=cols, lines=np.arange(2, 2 + DC_THR.size))
+
+
+def dc_file(path: Path, cols: dict[str, np.ndarray]) -> Path:
+    names = list(cols)
+    rows = [[cols[c][k] for c in names] for k in range(DC_THR.size)]
+    return write_rows(path, names, rows)
+
+
+DC_NOISE = {"current_a": 0.005, "voltage_v": 0.002, "torque_nm": 2e-5, "rpm": 20.0}
+
+
+def test_noiseless_dc_data_return_kv_r_i0_to_1e6(tmp_path: Path) -> None:
+    data = load_bench_csv(dc_file(tmp_path / "b.csv", dc_columns()))
+    fit = fit_dc_motor(data, *DC_GEAR)
+    assert fit.kv.value == pytest.approx(DC_KV_RPM, rel=1e-6)
+    assert fit.resistance.value == pytest.approx(DC_R, rel=1e-6)
+    assert fit.kv_torque is not None and fit.no_load_current is not None
+    assert fit.kv_torque.value == pytest.approx(DC_KV_RPM, rel=1e-6)
+    assert fit.no_load_current.value == pytest.approx(DC_I0, rel=1e-6)
+    assert fit.voltage_r2 == pytest.approx(1.0, abs=1e-12)
+    assert fit.current_r2 == pytest.approx(1.0, abs=1e-12)
+    assert fit.kv_consistency is not None and fit.kv_consistency["consistent"]
+    assert fit.kv_consistency["gear_product_implied"] == pytest.approx(28.0 * 0.91, rel=1e-6)
+    assert fit.warnings == ()
+    assert fit.kv_rad_s_per_v == pytest.approx(DC_KV_RPM * math.pi / 30.0, rel=1e-6)
+    # torque at the motor shaft: the default gear (N = 1, eta = 1, no friction)
+    bare = fit_dc_motor(dc_table(dc_columns(gear=(1.0, 1.0, 0.0))))
+    assert bare.no_load_current is not None and bare.kv_torque is not None
+    assert bare.no_load_current.value == pytest.approx(DC_I0, rel=1e-6)
+    assert bare.kv_torque.value == pytest.approx(DC_KV_RPM, rel=1e-6)
+
+
+def test_dc_fit_without_torque_says_i0_is_not_identifiable() -> None:
+    fit = fit_dc_motor(dc_table(dc_columns(torque=False)))
+    assert fit.kv.value == pytest.approx(DC_KV_RPM, rel=1e-6)
+    assert fit.resistance.value == pytest.approx(DC_R, rel=1e-6)
+    assert fit.no_load_current is None and fit.kv_torque is None and fit.kv_consistency is None
+    notes = [n for n in fit.identifiable if n.startswith("no_load_current_a")]
+    assert len(notes) == 1 and "not identifiable" in notes[0] and "torque_nm" in notes[0]
+    d = fit.to_dict()
+    assert d["parameters"]["no_load_current_a"] is None and d["current_fit"] is None
+
+
+def test_noisy_dc_fit_covers_the_truth_with_its_95pct_intervals(tmp_path: Path) -> None:
+    rng = np.random.default_rng(20261214 + 1)
+    path = dc_file(tmp_path / "b.csv", dc_columns(noise=DC_NOISE, rng=rng))
+    fit = fit_dc_motor(load_bench_csv(path), *DC_GEAR)
+    assert fit.kv_torque is not None and fit.no_load_current is not None
+    for est, true in (
+        (fit.kv, DC_KV_RPM),
+        (fit.resistance, DC_R),
+        (fit.kv_torque, DC_KV_RPM),
+        (fit.no_load_current, DC_I0),
+    ):
+        assert est.covers(true), (est, true)
+        assert est.ci95[0] < est.value < est.ci95[1]
+    assert fit.kv_consistency is not None and fit.kv_consistency["consistent"]
+    # the intervals are calibrated: about 95 % of 400 seeded replicates cover the truth
+    hits = np.zeros(4)
+    for _ in range(400):
+        f = fit_dc_motor(dc_table(dc_columns(noise=DC_NOISE, rng=rng)), *DC_GEAR)
+        assert f.kv_torque is not None and f.no_load_current is not None
+        hits += [
+            f.kv.covers(DC_KV_RPM),
+            f.resistance.covers(DC_R),
+            f.kv_torque.covers(DC_KV_RPM),
+            f.no_load_current.covers(DC_I0),
+        ]
+    assert np.all((hits / 400 > 0.92) & (hits / 400 < 0.98)), hits / 400
+
+
+def test_dc_fit_errors_name_the_column() -> None:
+    cols = dc_columns()
+    no_rpm = {k: v for k, v in cols.items() if k != "rpm"}
+    with pytest.raises(DataError, match="column rpm"):
+        fit_dc_motor(dc_table(no_rpm))
+    few = dict(cols, rpm=np.where(DC_THR < 20, cols["rpm"], np.nan))
+    with pytest.raises(DataError, match="at least 3"):
+        fit_dc_motor(dc_table(few))
+    proportional = dict(cols, rpm=1000.0 * cols["current_a"])
+    with pytest.raises(DataError, match="proportional") as err:
+        fit_dc_motor(dc_table(proportional))
+    one_line(err)
+    backwards = dict(cols, rpm=cols["rpm"][::-1].copy())
+    with pytest.raises(DataError, match="not positive"):
+        fit_dc_motor(dc_table(backwards))
+    flat = dict(cols, torque_nm=np.full(DC_THR.size, 0.01))
+    with pytest.raises(DataError, match="two torques"):
+        fit_dc_motor(dc_table(flat))
+    with pytest.raises(InputError, match="voltage_at"):
+        fit_dc_motor(dc_table(cols), voltage_at="battery")
+    with pytest.raises(InputError, match="gear_efficiency"):
+        fit_dc_motor(dc_table(cols), gear_efficiency=1.5)
+
+
+def test_dc_toml_loads_and_the_motor_model_reproduces_the_bench(tmp_path: Path) -> None:
+    from hfwr import cli
+    from hfwr.motor import motors_from_config, operate_at_voltage
+
+    cols = dc_columns()
+    fit = fit_motor(load_bench_csv(dc_file(tmp_path / "b.csv", cols)), CFG, dc=True)
+    assert fit.dc is not None
+    out = write(tmp_path / "motor.toml", motor_config_toml(fit))
+    cfg = load_config(out)
+    assert cfg.motor.kv_rpm_per_v == pytest.approx(DC_KV_RPM, rel=1e-6)
+    assert cfg.motor.resistance_ohm == pytest.approx(DC_R, rel=1e-6)
+    assert cfg.motor.no_load_current_a == pytest.approx(DC_I0, rel=1e-6)
+    assert cfg.motor.source_resistance_ohm == CFG.motor.source_resistance_ohm
+    skip = {"motors", "motor", "source_dir"}
+    assert cfg.model_dump(exclude=skip) == CFG.model_dump(exclude=skip)
+    # the fitted rotation motor at the bench's terminal voltage and torque gives its current, rpm
+    rot = motors_from_config(cfg.motor)["rotation"]
+    state = operate_at_voltage(rot, cols["voltage_v"], load_torque_nm=cols["torque_nm"])
+    np.testing.assert_allclose(state.current_a, cols["current_a"], rtol=1e-6)
+    np.testing.assert_allclose(state.motor_omega_rad_s * 30 / math.pi, cols["rpm"], rtol=1e-6)
+    text = out.read_text()
+    assert "fitted (DC, from the speed)" in text and "not identified" in text
+    r = runner.invoke(
+        cli.app,
+        ["motor", "--config", str(out), "--throttle", "50", "--load-torque", "0.01", "--json"],
+    )
+    assert r.exit_code == 0, r.stderr
+    assert strict_json(r.stdout)["current_a"] > 0
+    # voltage read at the source: the fit is R + R_s, the base R_s is subtracted
+    src = {**cols, "voltage_v": cols["voltage_v"] + 0.05 * cols["current_a"]}
+    fit_s = fit_motor(
+        load_bench_csv(dc_file(tmp_path / "s.csv", src)), CFG, voltage_at="source", dc=True
+    )
+    assert fit_s.dc is not None
+    assert fit_s.dc.resistance.value == pytest.approx(DC_R + 0.05, rel=1e-6)
+    assert fit_s.config.motor.resistance_ohm == pytest.approx(DC_R, rel=1e-6)
+    assert any("source_resistance_ohm 0.05" in n for n in fit_s.dc_notes)
+    assert load_config(write(tmp_path / "s.toml", motor_config_toml(fit_s))).motor == (
+        fit_s.config.motor
+    )
+    with pytest.raises(DataError, match="source_resistance_ohm"):
+        fit_motor(
+            dc_table(cols),
+            CFG.with_updates({"motor.source_resistance_ohm": 0.5}),
+            dc=True,
+            voltage_at="source",
+        )
+
+
+def test_dc_torque_at_the_wrong_place_is_flagged_and_i0_kept() -> None:
+    # rotor torques read as motor-shaft torques: the two Kv disagree by N eta = 25.5
+    fit = fit_motor(dc_table(dc_columns()), CFG, dc=True, torque_at="motor")
+    assert fit.dc is not None and fit.dc.kv_consistency is not None
+    c = fit.dc.kv_consistency
+    assert not c["consistent"] and c["gear_product_implied"] == pytest.approx(25.48, rel=1e-6)
+    assert "motor.no_load_current_a" not in fit.dc_fields
+    assert fit.config.motor.no_load_current_a == CFG.motor.no_load_current_a
+    assert fit.config.motor.kv_rpm_per_v == pytest.approx(DC_KV_RPM, rel=1e-6)
+    assert any("Kv estimates differ" in w for w in fit.warnings)
+    # a motor-shaft torque is not Eq 18's rotor torque: that line is kept
+    assert "torque" not in fit.fits and "torque_slope_nm_per_pct" in fit.kept
+
+
+def test_cli_motor_dc_json_on_the_example_file(tmp_path: Path) -> None:
+    out = tmp_path / "motor.toml"
+    data = str(EXAMPLES / "bench_motor_speed.csv")
+    result = runner.invoke(
+        app, ["calibrate", "motor", "--data", data, "--dc", "--out", str(out), "--json"]
+    )
+    assert result.exit_code == 0, result.stderr
+    d = strict_json(result.stdout)
+    assert {"fits", "motors", "dc", "config_out"} <= set(d)
+    dc = d["dc"]
+    assert {
+        "model",
+        "voltage_at",
+        "torque_at",
+        "gear",
+        "parameters",
+        "voltage_fit",
+        "current_fit",
+        "kv_consistency",
+        "identifiable",
+        "config_fields",
+        "kept_from_config",
+        "motor",
+        "confidence",
+        "warnings",
+    } <= set(dc)
+    assert dc["voltage_at"] == "terminals" and dc["torque_at"] == "rotor"
+    params = dc["parameters"]
+    assert set(params) == {
+        "kv_rpm_per_v",
+        "resistance_ohm",
+        "kv_torque_rpm_per_v",
+        "no_load_current_a",
+    }
+    # examples/make_examples.py: Kv 16,000 rpm/V, R 0.22 ohm, I0 0.12 A
+    for name, true in (
+        ("kv_rpm_per_v", DC_KV_RPM),
+        ("resistance_ohm", DC_R),
+        ("kv_torque_rpm_per_v", DC_KV_RPM),
+        ("no_load_current_a", DC_I0),
+    ):
+        p = params[name]
+        assert {"value", "stderr", "ci95", "unit"} <= set(p)
+        assert p["ci95"][0] <= true <= p["ci95"][1], (name, p)
+    for key in ("voltage_fit", "current_fit"):
+        assert {"r2", "n", "dof", "residuals"} <= set(dc[key]) and dc[key]["r2"] > 0.999
+        assert dc[key]["n"] == 19
+    assert {"z", "p_value", "consistent", "gear_product_implied"} <= set(dc["kv_consistency"])
+    assert dc["kv_consistency"]["consistent"] is True
+    assert set(dc["config_fields"]) == {"kv_rpm_per_v", "resistance_ohm", "no_load_current_a"}
+    assert "source_resistance_ohm" in dc["kept_from_config"]
+    assert any(n.startswith("resistance_ohm") for n in dc["identifiable"])
+    cfg = load_config(out)
+    for name, value in dc["config_fields"].items():
+        assert getattr(cfg.motor, name) == pytest.approx(value, rel=1e-9)
+        assert dc["motor"][name] == pytest.approx(value, rel=1e-9)
+    assert cfg.motor.kv_rpm_per_v == pytest.approx(params["kv_rpm_per_v"]["value"], rel=1e-9)
+    text = runner.invoke(app, ["calibrate", "motor", "--data", data, "--dc"])
+    assert text.exit_code == 0, text.stderr
+    assert "DC motor fit" in text.stdout and "no_load_current_a" in text.stdout
+    plain = runner.invoke(app, ["calibrate", "motor", "--data", data, "--json"])
+    assert plain.exit_code == 0 and "dc" not in strict_json(plain.stdout)
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--dc"], ["--dc", "rpm"]),
+        (["--torque-at", "motor"], ["--torque-at", "--dc"]),
+        (["--dc", "--voltage-at", "battery"], ["--voltage-at", "terminals"]),
+    ],
+)
+def test_cli_dc_bad_use_exits_2_with_one_line(extra: list[str], words: list[str]) -> None:
+    data = str(EXAMPLES / "bench_motor.csv")  # no rpm column
+    result = runner.invoke(app, ["calibrate", "motor", "--data", data, *extra])
+    assert result.exit_code == 2, (result.stdout, result.stderr)
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr
+    assert "Traceback" not in result.stdout + result.stderr
+    for w in words:
+        assert w in lines[0], (w, lines[0])

@@ -3,15 +3,17 @@
 Two CSV formats, their column names carrying the unit as a suffix (docs/calibration.md):
 
 - motor bench data: ``throttle_pct, current_a, voltage_v`` and optionally ``frequency_hz``,
-  ``torque_nm``: one row per throttle setting of one motor.
+  ``torque_nm``, ``rpm`` (the motor shaft speed): one row per throttle setting of one motor.
 - lift tests: ``power_w, ratio, lift_g`` and optionally ``rpm``, ``frequency_hz``: one row per
   trial; repeated trials at one (power, ratio) are allowed.
 
 Loading validates every cell and raises :class:`hfwr.errors.DataError` with one line that names
 the file, the data row (and file line) and the column. :func:`fit_motor` fits the Eq 17 and
 Eq 18 lines by ordinary least squares with standard errors, 95 % confidence intervals (t
-distribution) and R²; :func:`fit_model` fits chosen model parameters (``k``, ``mu_fixed``,
-``mu_factor``, polar parameters, friction, efficiency) to the measured lift with
+distribution) and R²; with a measured speed, :func:`fit_dc_motor` fits the first-order DC motor
+(Kv, R and, with a torque, I0) by linear least squares; :func:`fit_model` fits chosen model
+parameters (``k``, ``mu_fixed``, ``mu_factor``, polar parameters, friction, efficiency) to the
+measured lift with
 :func:`scipy.optimize.least_squares` within bounds, its covariance from the Jacobian at the
 solution, ``s² (JᵀJ)⁻¹``. :func:`config_toml` writes a whole configuration as TOML that
 :func:`hfwr.config.load_config` reads back. Figures are built lazily (matplotlib imported
@@ -36,6 +38,7 @@ from scipy import optimize, stats
 
 from hfwr.config import Config
 from hfwr.errors import ConfigError, DataError, InputError
+from hfwr.motor import RPM_PER_RAD_S
 from hfwr.point import evaluate_points
 from hfwr.power import idle_power
 from hfwr.rotor import build_model
@@ -83,6 +86,16 @@ BENCH_COLUMNS: tuple[Column, ...] = (
     Column("voltage_v", "voltage", "V", True, 0.0, None, "motor voltage U (Eq 17)"),
     Column("frequency_hz", "frequency", "Hz", False, 0.0, None, "flapping frequency f (Eq 18)"),
     Column("torque_nm", "torque", "N m", False, 0.0, None, "rotation-motor torque M (Eq 18)"),
+    Column(
+        "rpm",
+        "rpm",
+        "rpm",
+        False,
+        0.0,
+        None,
+        "motor shaft speed [rev/min] (DC fit, --dc)",
+        ("omega", "speed"),
+    ),
 )
 
 LIFT_COLUMNS: tuple[Column, ...] = (
@@ -270,7 +283,7 @@ def read_table(path: str | Path, columns: Sequence[Column], kind: str) -> Table:
 
 
 def load_bench_csv(path: str | Path) -> Table:
-    """Motor bench data: ``throttle_pct, current_a, voltage_v[, frequency_hz, torque_nm]``."""
+    """Motor bench data: ``throttle_pct, current_a, voltage_v[, frequency_hz, torque_nm, rpm]``."""
     return read_table(path, BENCH_COLUMNS, "motor bench data")
 
 
@@ -445,20 +458,572 @@ def fit_line(data: Table, quantity: str) -> LineFit:
     )
 
 
+# --------------------------------------------------------------------------- DC motor fit
+
+#: how ``voltage_v`` is read by the DC fit: at the motor terminals (the fitted resistance is the
+#: winding's), or as the averaged source voltage D V_s ahead of the source/ESC resistance R_s
+#: (the fitted resistance is R + R_s).
+VOLTAGE_AT = ("terminals", "source")
+#: where ``torque_nm`` is measured: at the rotation motor's gear output (Eq 18's rotor torque M;
+#: referred to the motor shaft through the ``[motor]`` rotation gear), or at the motor shaft.
+TORQUE_AT = ("rotor", "motor")
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A fitted value with its standard error (1 s.e.) and 95 % confidence interval."""
+
+    value: float
+    stderr: float
+    ci95: tuple[float, float]
+    unit: str
+
+    def covers(self, x: float) -> bool:
+        return self.ci95[0] <= x <= self.ci95[1]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "value": self.value,
+            "stderr": self.stderr,
+            "ci95": list(self.ci95),
+            "unit": self.unit,
+        }
+
+
+def _ols(design: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, int]:
+    """Least squares ``y = design @ coef``: (coef, covariance s² (XᵀX)⁻¹, residuals y - Xc, dof)."""
+    coef = np.asarray(np.linalg.lstsq(design, y, rcond=None)[0], dtype=float)
+    resid = np.asarray(y - design @ coef, dtype=float)
+    dof = int(y.size - design.shape[1])
+    s2 = float(resid @ resid) / dof
+    cov = np.asarray(s2 * np.linalg.inv(design.T @ design), dtype=float)
+    return coef, cov, resid, dof
+
+
+def _r2(y: FloatArray, resid: FloatArray) -> float:
+    sst = float(np.sum((y - y.mean()) ** 2))
+    return 1.0 - float(resid @ resid) / sst if sst > 0 else float("nan")
+
+
+@dataclass(frozen=True)
+class DCMotorFit:
+    """First-order DC motor (Drela's motor1, :mod:`hfwr.motor`) fitted to bench data with speed.
+
+    Voltage equation, rows with ``rpm``: ``U = R I + omega_m / Kv`` (no intercept), linear in
+    (R, 1/Kv), ``omega_m = rpm * pi / 30`` the motor shaft speed. ``resistance`` is the winding
+    resistance if ``voltage_at == "terminals"``, winding plus source (R + R_s) if ``"source"``.
+    ``kv`` [rpm/V] is ``30 / (pi b)`` for the fitted ``b = 1/Kv`` [V s/rad]; its interval is
+    ``b``'s t interval mapped through ``1/b`` (exact, not symmetric), its standard error the
+    delta-method ``30 se_b / (pi b²)``.
+
+    Current equation, rows with ``torque_nm`` (if any): ``I = I0 + Kv Q_m`` with the motor
+    shaft torque ``Q_m = (torque + Q_f) / (N eta)``: its slope is a second Kv estimate
+    (``kv_torque``), its intercept the no-load current ``no_load_current``. ``kv_consistency``
+    compares the two Kv estimates.
+    """
+
+    data: Table
+    voltage_at: str
+    gear_ratio: float
+    gear_efficiency: float
+    friction_torque_nm: float
+    kv: Estimate  # rpm/V, from the voltage equation (the speed)
+    resistance: Estimate  # ohm
+    correlation: float  # between R and 1/Kv in the voltage fit
+    voltage_r2: float
+    voltage_rmse_v: float
+    voltage_n: int
+    voltage_dof: int
+    current_a: FloatArray  # rows of the voltage fit
+    motor_omega_rad_s: FloatArray
+    voltage_v: FloatArray
+    voltage_lines: IntArray
+    voltage_fitted_v: FloatArray
+    kv_torque: Estimate | None = None  # rpm/V, from the current-torque line
+    no_load_current: Estimate | None = None  # A
+    current_r2: float | None = None
+    current_rmse_a: float | None = None
+    current_n: int = 0
+    current_dof: int = 0
+    torque_nm: FloatArray | None = None  # rows of the current fit (as measured)
+    motor_torque_nm: FloatArray | None = None  # Q_m = (torque + Q_f) / (N eta)
+    measured_current_a: FloatArray | None = None
+    current_lines: IntArray | None = None
+    current_fitted_a: FloatArray | None = None
+    kv_consistency: dict[str, Any] | None = None
+    identifiable: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def kv_rad_s_per_v(self) -> float:
+        """The voltage-equation Kv in rad/s/V (what :class:`hfwr.motor.DCMotor` takes)."""
+        return self.kv.value / RPM_PER_RAD_S
+
+    def to_dict(self) -> dict[str, Any]:
+        params: dict[str, Any] = {
+            "kv_rpm_per_v": {
+                **self.kv.to_dict(),
+                "from": "voltage equation U = R I + omega_m/Kv (speed)",
+            },
+            "resistance_ohm": {
+                **self.resistance.to_dict(),
+                "from": "voltage equation U = R I + omega_m/Kv",
+                "meaning": "winding resistance R"
+                if self.voltage_at == "terminals"
+                else "winding + source resistance R + R_s",
+            },
+            "kv_torque_rpm_per_v": None,
+            "no_load_current_a": None,
+        }
+        if self.kv_torque is not None and self.no_load_current is not None:
+            params["kv_torque_rpm_per_v"] = {
+                **self.kv_torque.to_dict(),
+                "from": "current equation I = I0 + Kv Q_m (torque)",
+            }
+            params["no_load_current_a"] = {
+                **self.no_load_current.to_dict(),
+                "from": "current equation I = I0 + Kv Q_m (torque)",
+            }
+        voltage_rows = [
+            {
+                "line": int(ln),
+                "current_a": i,
+                "rpm": w * RPM_PER_RAD_S,
+                "measured_voltage_v": u,
+                "fitted_voltage_v": f,
+                "residual_v": f - u,
+            }
+            for ln, i, w, u, f in zip(
+                self.voltage_lines,
+                self.current_a,
+                self.motor_omega_rad_s,
+                self.voltage_v,
+                self.voltage_fitted_v,
+                strict=True,
+            )
+        ]
+        current_fit: dict[str, Any] | None = None
+        if (
+            self.torque_nm is not None
+            and self.motor_torque_nm is not None
+            and self.measured_current_a is not None
+            and self.current_lines is not None
+            and self.current_fitted_a is not None
+        ):
+            current_fit = {
+                "equation": "I = I0 + Kv Q_m, Q_m = (torque_nm + Q_f) / (N eta)",
+                "r2": self.current_r2,
+                "rmse_a": self.current_rmse_a,
+                "n": self.current_n,
+                "dof": self.current_dof,
+                "residuals": [
+                    {
+                        "line": int(ln),
+                        "torque_nm": q,
+                        "motor_torque_nm": qm,
+                        "measured_current_a": i,
+                        "fitted_current_a": f,
+                        "residual_a": f - i,
+                    }
+                    for ln, q, qm, i, f in zip(
+                        self.current_lines,
+                        self.torque_nm,
+                        self.motor_torque_nm,
+                        self.measured_current_a,
+                        self.current_fitted_a,
+                        strict=True,
+                    )
+                ],
+            }
+        return {
+            "model": "first-order DC motor (motor1): U = R I + omega_m/Kv, I = I0 + Kv Q_m",
+            "voltage_at": self.voltage_at,
+            "gear": {
+                "ratio": self.gear_ratio,
+                "efficiency": self.gear_efficiency,
+                "friction_torque_nm": self.friction_torque_nm,
+            },
+            "parameters": params,
+            "voltage_fit": {
+                "equation": "U = R I + omega_m / Kv, omega_m = rpm * pi / 30",
+                "r2": self.voltage_r2,
+                "rmse_v": self.voltage_rmse_v,
+                "n": self.voltage_n,
+                "dof": self.voltage_dof,
+                "correlation_r_inv_kv": self.correlation,
+                "residuals": voltage_rows,
+            },
+            "current_fit": current_fit,
+            "kv_consistency": self.kv_consistency,
+            "identifiable": list(self.identifiable),
+            "confidence": CONFIDENCE,
+            "warnings": list(self.warnings),
+        }
+
+
+def fit_dc_motor(
+    data: Table,
+    gear_ratio: float = 1.0,
+    gear_efficiency: float = 1.0,
+    friction_torque_nm: float = 0.0,
+    voltage_at: str = "terminals",
+) -> DCMotorFit:
+    """Fit the first-order DC motor to bench rows with ``rpm`` (the motor shaft speed).
+
+    ``U = R I + omega_m / Kv`` over the rows with ``rpm`` gives R and Kv (``U = voltage_v``,
+    ``I = current_a``, ``omega_m = rpm * pi / 30``); if ``torque_nm`` is measured,
+    ``I = I0 + Kv Q_m`` over its rows, with ``Q_m = (torque_nm + friction_torque_nm) /
+    (gear_ratio * gear_efficiency)`` (the torque referred to the motor shaft; the defaults take
+    it as measured at the motor shaft), gives I0 and a second Kv. Without a torque I0 is not
+    identifiable and is not fitted (``identifiable`` says so). Ordinary least squares with
+    standard errors ``s² (XᵀX)⁻¹``, 95 % t intervals and R² (``1 - SSR / SST``, SST about the
+    mean). Raises DataError for fewer than 3 rows, a current proportional to the speed (R and
+    Kv then cannot be separated), or a non-positive R or 1/Kv.
+    """
+    if voltage_at not in VOLTAGE_AT:
+        raise InputError(f"voltage_at = {voltage_at!r}: allowed values are {', '.join(VOLTAGE_AT)}")
+    bad_gear = [
+        f"{name} = {value!r} must be {rule}"
+        for name, value, ok, rule in (
+            ("gear_ratio", gear_ratio, math.isfinite(gear_ratio) and gear_ratio > 0, "> 0"),
+            (
+                "gear_efficiency",
+                gear_efficiency,
+                math.isfinite(gear_efficiency) and 0 < gear_efficiency <= 1,
+                "in (0, 1]",
+            ),
+            (
+                "friction_torque_nm",
+                friction_torque_nm,
+                math.isfinite(friction_torque_nm) and friction_torque_nm >= 0,
+                ">= 0",
+            ),
+        )
+        if not ok
+    ]
+    if bad_gear:
+        raise InputError(bad_gear)
+    where = f"{data.path}, column rpm"
+    if not data.has("rpm"):
+        raise DataError(
+            f"{where}: no motor shaft speed; the DC motor fit needs an rpm column with values"
+        )
+    ok = np.isfinite(data["rpm"])
+    current, voltage = data["current_a"][ok], data["voltage_v"][ok]
+    omega_m = data["rpm"][ok] / RPM_PER_RAD_S
+    lines = data.lines[ok]
+    n = int(ok.sum())
+    if n < 3:
+        raise DataError(
+            f"{where}: {n} rows with a value; U = R I + omega_m/Kv with standard errors needs at "
+            "least 3"
+        )
+    design = np.column_stack([current, omega_m])
+    norms = np.linalg.norm(design, axis=0)
+    if np.any(norms == 0.0):
+        what = "current_a" if norms[0] == 0.0 else "rpm"
+        raise DataError(f"{data.path}, column {what}: every row is 0; R and Kv cannot be fitted")
+    sing = np.linalg.svd(design / norms, compute_uv=False)
+    if sing[-1] < 1e-9 * sing[0]:
+        raise DataError(
+            f"{where}: rpm is proportional to current_a over the {n} rows, so U = R I + "
+            "omega_m/Kv cannot separate R from Kv; vary the load at a fixed voltage (or the "
+            "voltage at a fixed load)"
+        )
+    coef, cov, resid, dof = _ols(design, voltage)
+    r_fit, b = float(coef[0]), float(coef[1])
+    se_r, se_b = math.sqrt(max(cov[0, 0], 0.0)), math.sqrt(max(cov[1, 1], 0.0))
+    tq = _t_quantile(dof)
+    if b <= 0.0:
+        raise DataError(
+            f"{where}: the fitted back-emf per speed 1/Kv = {b:.4g} V s/rad (± {se_b:.2g}) is not "
+            "positive; check that rpm is the motor shaft speed and voltage_v the motor voltage"
+        )
+    if r_fit <= 0.0:
+        raise DataError(
+            f"{data.path}, column current_a: the fitted resistance {r_fit:.4g} ohm (± "
+            f"{se_r:.2g}) is not positive; check that voltage_v and current_a are the motor's"
+        )
+    b_lo, b_hi = b - tq * se_b, b + tq * se_b
+    kv = Estimate(
+        value=RPM_PER_RAD_S / b,
+        stderr=RPM_PER_RAD_S * se_b / b**2,
+        ci95=(RPM_PER_RAD_S / b_hi, RPM_PER_RAD_S / b_lo if b_lo > 0 else math.inf),
+        unit="rpm/V",
+    )
+    resistance = Estimate(r_fit, se_r, (r_fit - tq * se_r, r_fit + tq * se_r), "ohm")
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = float(cov[0, 1] / (se_r * se_b)) if se_r > 0 and se_b > 0 else float("nan")
+    notes: list[str] = []
+    warnings: list[str] = []
+    if voltage_at == "terminals":
+        notes.append(
+            "resistance_ohm: the winding resistance R (voltage_v read at the motor terminals); "
+            "the source/ESC resistance R_s lies outside the terminals and is not identifiable "
+            "from these data"
+        )
+    else:
+        notes.append(
+            "resistance_ohm: the data give the winding plus source resistance R + R_s "
+            f"= {r_fit:.4g} ohm (voltage_v read as the averaged source voltage D V_s ahead of "
+            "R_s); winding and source cannot be separated"
+        )
+    notes.append(
+        "supply_voltage_v is not identified (the fit uses the measured voltage, not the throttle)"
+    )
+    n_eta = gear_ratio * gear_efficiency
+    extra: dict[str, Any] = {}
+    consistency: dict[str, Any] | None = None
+    if data.has("torque_nm"):
+        okq = np.isfinite(data["torque_nm"])
+        torque = data["torque_nm"][okq]
+        q_m = (torque + friction_torque_nm) / n_eta
+        i_meas = data["current_a"][okq]
+        nq = int(okq.sum())
+        where_q = f"{data.path}, column torque_nm"
+        if nq < 3:
+            raise DataError(
+                f"{where_q}: {nq} rows with a value; I = I0 + Kv Q_m with standard errors needs "
+                "at least 3"
+            )
+        if np.ptp(torque) <= 0.0:
+            raise DataError(
+                f"{where_q}: every row has torque_nm = {torque[0]:g}; I = I0 + Kv Q_m needs two "
+                "torques"
+            )
+        design_q = np.column_stack([q_m, np.ones(nq)])
+        coef_q, cov_q, resid_q, dof_q = _ols(design_q, i_meas)
+        k, i0 = float(coef_q[0]), float(coef_q[1])
+        se_k, se_i0 = math.sqrt(max(cov_q[0, 0], 0.0)), math.sqrt(max(cov_q[1, 1], 0.0))
+        tq_q = _t_quantile(dof_q)
+        kv_torque = Estimate(
+            k * RPM_PER_RAD_S,
+            se_k * RPM_PER_RAD_S,
+            ((k - tq_q * se_k) * RPM_PER_RAD_S, (k + tq_q * se_k) * RPM_PER_RAD_S),
+            "rpm/V",
+        )
+        no_load = Estimate(i0, se_i0, (i0 - tq_q * se_i0, i0 + tq_q * se_i0), "A")
+        diff = kv.value - kv_torque.value
+        se_diff = math.hypot(kv.stderr, kv_torque.stderr)
+        z = diff / se_diff if se_diff > 0 else (0.0 if diff == 0 else math.inf)
+        p_value = float(2.0 * stats.norm.sf(abs(z)))
+        # agreement within the combined 95 % normal interval (or to rounding, for exact data)
+        consistent = bool(
+            abs(z) <= stats.norm.ppf(0.5 + CONFIDENCE / 2.0) or abs(diff) <= 1e-9 * kv.value
+        )
+        implied = n_eta * kv.value / kv_torque.value if kv_torque.value > 0 else math.nan
+        consistency = {
+            "kv_rpm_per_v": kv.value,
+            "kv_torque_rpm_per_v": kv_torque.value,
+            "difference_rpm_per_v": diff,
+            "difference_stderr_rpm_per_v": se_diff,
+            "relative_difference": diff / kv.value,
+            "z": z,
+            "p_value": p_value,
+            "consistent": consistent,
+            "gear_product_assumed": n_eta,
+            "gear_product_implied": implied,
+        }
+        if not consistent:
+            warnings.append(
+                f"the two Kv estimates differ: {kv.value:.5g} rpm/V from the speed, "
+                f"{kv_torque.value:.5g} rpm/V from the torque (z = {z:.3g}, p = {p_value:.2g}); "
+                f"the torque line implies a gear product N eta = {implied:.4g} instead of "
+                f"{n_eta:.4g} (check the gear ratio and efficiency, and where torque_nm is "
+                "measured)"
+            )
+        notes.append(
+            "no_load_current_a: the intercept of I = I0 + Kv Q_m with Q_m = (torque_nm + "
+            f"{friction_torque_nm:g} N m) / ({gear_ratio:g} * {gear_efficiency:g}); it is I0 "
+            "only if the gear ratio, efficiency and friction are right (the data fix the free "
+            "current I0 + Kv Q_f / (N eta), not I0 and Q_f apart)"
+        )
+        if n_eta != 1.0 or friction_torque_nm != 0.0:
+            notes.append(
+                "gear: N, eta and Q_f are inputs, not fitted; the data test only N eta, through "
+                "the agreement of the two Kv estimates (kv_consistency)"
+            )
+        if i0 < 0.0:
+            warnings.append(
+                f"no_load_current_a: fitted I0 = {i0:.4g} A (± {se_i0:.2g}) is negative"
+                + (
+                    ", consistent with zero"
+                    if i0 >= -tq_q * se_i0
+                    else "; check the gear efficiency and friction"
+                )
+            )
+        extra = {
+            "kv_torque": kv_torque,
+            "no_load_current": no_load,
+            "current_r2": _r2(i_meas, resid_q),
+            "current_rmse_a": math.sqrt(float(resid_q @ resid_q) / nq),
+            "current_n": nq,
+            "current_dof": dof_q,
+            "torque_nm": torque,
+            "motor_torque_nm": q_m,
+            "measured_current_a": i_meas,
+            "current_lines": data.lines[okq],
+            "current_fitted_a": design_q @ coef_q,
+        }
+    else:
+        notes.append(
+            "no_load_current_a: not identifiable without torque_nm (I0 does not enter "
+            "U = R I + omega_m/Kv); not fitted"
+        )
+    return DCMotorFit(
+        data=data,
+        voltage_at=voltage_at,
+        gear_ratio=float(gear_ratio),
+        gear_efficiency=float(gear_efficiency),
+        friction_torque_nm=float(friction_torque_nm),
+        kv=kv,
+        resistance=resistance,
+        correlation=corr,
+        voltage_r2=_r2(voltage, resid),
+        voltage_rmse_v=math.sqrt(float(resid @ resid) / n),
+        voltage_n=n,
+        voltage_dof=dof,
+        current_a=current,
+        motor_omega_rad_s=omega_m,
+        voltage_v=voltage,
+        voltage_lines=lines,
+        voltage_fitted_v=design @ coef,
+        kv_consistency=consistency,
+        identifiable=tuple(notes),
+        warnings=tuple(warnings),
+        **extra,
+    )
+
+
+def dc_motor_updates(
+    fit: DCMotorFit, base: Config
+) -> tuple[dict[str, float], dict[str, str], tuple[str, ...]]:
+    """The ``[motor]`` fields the DC fit sets: (updates by dotted field, TOML comments, notes).
+
+    ``motor.kv_rpm_per_v`` (the voltage-equation Kv); ``motor.resistance_ohm`` = the fitted R
+    (terminal voltage) or the fitted R + R_s minus the base ``motor.source_resistance_ohm``
+    (source voltage); ``motor.no_load_current_a`` when a torque identifies it and its Kv agrees
+    with the speed's (a negative I0 consistent with zero is written as 0; a significantly
+    negative one, or one from a torque line whose Kv disagrees, is not written).
+    """
+    m = base.motor
+    kv, r = fit.kv, fit.resistance
+    updates: dict[str, float] = {"motor.kv_rpm_per_v": _sig(kv.value)}
+    comments = {
+        "motor.kv_rpm_per_v": f"fitted (DC, from the speed), ± {kv.stderr:.3g} (1 s.e.), 95 % CI "
+        f"[{kv.ci95[0]:.6g}, {kv.ci95[1]:.6g}], R² = {fit.voltage_r2:.6f}, n = {fit.voltage_n}"
+    }
+    notes: list[str] = []
+    if fit.voltage_at == "terminals":
+        updates["motor.resistance_ohm"] = _sig(r.value)
+        comments["motor.resistance_ohm"] = (
+            f"fitted winding resistance (DC), ± {r.stderr:.3g} (1 s.e.), 95 % CI "
+            f"[{r.ci95[0]:.4g}, {r.ci95[1]:.4g}]"
+        )
+        comments["motor.source_resistance_ohm"] = (
+            "not identified by terminal-voltage data: kept from the base configuration"
+        )
+        notes.append(
+            f"source_resistance_ohm kept from the base configuration ({m.source_resistance_ohm:g} "
+            "ohm)"
+        )
+    else:
+        winding = r.value - m.source_resistance_ohm
+        if winding <= 0.0:
+            raise DataError(
+                f"{fit.data.path}: the fitted R + R_s = {r.value:.4g} ohm is not above the base "
+                f"configuration's motor.source_resistance_ohm = {m.source_resistance_ohm:g} ohm; "
+                "lower it in --config, or read voltage_v at the motor terminals"
+            )
+        updates["motor.resistance_ohm"] = _sig(winding)
+        comments["motor.resistance_ohm"] = (
+            f"fitted R + R_s = {r.value:.6g} ± {r.stderr:.3g} ohm (1 s.e.) minus "
+            f"source_resistance_ohm {m.source_resistance_ohm:g} (base configuration; winding and "
+            "source not separable)"
+        )
+        comments["motor.source_resistance_ohm"] = (
+            "not identified: kept from the base configuration, subtracted from the fitted total"
+        )
+        notes.append(
+            f"resistance_ohm = fitted R + R_s {r.value:.6g} ohm - source_resistance_ohm "
+            f"{m.source_resistance_ohm:g} ohm of the base configuration = {winding:.6g} ohm"
+        )
+    i0 = fit.no_load_current
+    if i0 is None:
+        comments["motor.no_load_current_a"] = (
+            "not identifiable without torque_nm: kept from the base configuration"
+        )
+        notes.append(
+            f"no_load_current_a kept from the base configuration ({m.no_load_current_a:g} A): "
+            "not identifiable without torque_nm"
+        )
+    elif fit.kv_consistency is not None and not fit.kv_consistency["consistent"]:
+        comments["motor.no_load_current_a"] = (
+            f"fitted I0 = {i0.value:.4g} A not used (the two Kv estimates disagree): kept from "
+            "the base configuration"
+        )
+        notes.append(
+            f"no_load_current_a kept from the base configuration ({m.no_load_current_a:g} A): "
+            "the Kv from the torque disagrees with the Kv from the speed, so the torque's "
+            "referral to the motor shaft (gear ratio, efficiency, friction) is in doubt"
+        )
+    elif i0.value >= 0.0 or i0.covers(0.0):
+        updates["motor.no_load_current_a"] = _sig(max(i0.value, 0.0))
+        comments["motor.no_load_current_a"] = (
+            f"fitted (DC, from the torque), ± {i0.stderr:.3g} (1 s.e.), 95 % CI "
+            f"[{i0.ci95[0]:.4g}, {i0.ci95[1]:.4g}]"
+            + (", negative value written as 0" if i0.value < 0.0 else "")
+        )
+    else:
+        comments["motor.no_load_current_a"] = (
+            f"fitted I0 = {i0.value:.4g} A is significantly negative: kept from the base "
+            "configuration"
+        )
+        notes.append(
+            f"no_load_current_a kept from the base configuration ({m.no_load_current_a:g} A): "
+            f"the fitted I0 = {i0.value:.4g} A is significantly negative"
+        )
+    return updates, comments, tuple(notes)
+
+
 @dataclass(frozen=True)
 class MotorFit:
-    """Eq 17/18 line fits of a bench file and the configuration with the fitted motors."""
+    """Eq 17/18 line fits of a bench file and the configuration with the fitted motors.
+
+    With a DC fit (``fit_motor(..., dc=True)``): ``dc`` holds it, ``dc_fields`` the ``[motor]``
+    fields it set in ``config``, ``dc_comments`` their TOML comments and ``dc_notes`` what was
+    derived from or kept at the base configuration.
+    """
 
     data: Table
     fits: dict[str, LineFit]
     config: Config
     kept: tuple[str, ...]  # Motors fields left at the base configuration's values
     warnings: tuple[str, ...]
+    dc: DCMotorFit | None = None
+    torque_at: str = "rotor"
+    dc_fields: dict[str, float] = field(default_factory=dict)
+    dc_comments: dict[str, str] = field(default_factory=dict)
+    dc_notes: tuple[str, ...] = ()
+
+    def dc_dict(self) -> dict[str, Any] | None:
+        """The ``"dc"`` record of the JSON: the DC fit, what it wrote and what it kept."""
+        if self.dc is None:
+            return None
+        record = self.dc.to_dict()
+        written = {k.removeprefix("motor."): v for k, v in self.dc_fields.items()}
+        section = self.config.motor.model_dump()
+        record["torque_at"] = self.torque_at
+        record["identifiable"] = [*record["identifiable"], *self.dc_notes]
+        record["config_fields"] = written
+        record["kept_from_config"] = [k for k in section if k not in written]
+        record["motor"] = section
+        return record
 
     def to_dict(self) -> dict[str, Any]:
         m = self.config.motors
         fields = [f for q in MOTOR_LINES.values() for f in q[2:]]
-        return {
+        record = {
             "data": self.data.path,
             "n_rows": self.data.n_rows,
             "ignored_columns": list(self.data.ignored),
@@ -469,16 +1034,45 @@ class MotorFit:
             "confidence": CONFIDENCE,
             "warnings": list(self.warnings),
         }
+        if self.dc is not None:
+            record["dc"] = self.dc_dict()
+        return record
 
 
-def fit_motor(data: Table, base: Config) -> MotorFit:
+def fit_motor(
+    data: Table,
+    base: Config,
+    dc: bool = False,
+    torque_at: str = "rotor",
+    voltage_at: str = "terminals",
+) -> MotorFit:
     """Fit I(Thr), U(Thr) (Eq 17) and, if measured, f(Thr), M(Thr) (Eq 18); the fitted
-    coefficients replace ``base.motors``' (unmeasured lines keep the base values)."""
+    coefficients replace ``base.motors``' (unmeasured lines keep the base values).
+
+    ``dc``: also fit the first-order DC motor (:func:`fit_dc_motor`, needs ``rpm``) and set
+    ``motor.kv_rpm_per_v``, ``motor.resistance_ohm`` and, when identified,
+    ``motor.no_load_current_a`` (:func:`dc_motor_updates`). ``torque_at = "rotor"``: torque_nm
+    is Eq 18's rotor torque, referred to the motor shaft through the base ``[motor]`` rotation
+    gear (ratio, efficiency, friction); ``"motor"``: measured at the motor shaft (no gear), and
+    then not Eq 18's torque, so the Eq 18 torque line is not fitted.
+    """
+    if torque_at not in TORQUE_AT:
+        raise InputError(f"--torque-at = {torque_at!r}: allowed values are {', '.join(TORQUE_AT)}")
+    if voltage_at not in VOLTAGE_AT:
+        raise InputError(
+            f"--voltage-at = {voltage_at!r}: allowed values are {', '.join(VOLTAGE_AT)}"
+        )
     fits: dict[str, LineFit] = {}
     kept: list[str] = []
     warnings: list[str] = []
     for quantity, (column, _unit, slope_field, offset_field) in MOTOR_LINES.items():
-        if quantity in ("current", "voltage") or data.has(column):
+        if quantity == "torque" and dc and torque_at == "motor" and data.has(column):
+            kept += [slope_field, offset_field]
+            warnings.append(
+                "torque_nm is the motor shaft torque (--torque-at motor), not Eq 18's rotor "
+                "torque: the Eq 18 torque line is not fitted (kept from the base configuration)"
+            )
+        elif quantity in ("current", "voltage") or data.has(column):
             fit = fit_line(data, quantity)
             fits[quantity] = fit
             if fit.offset_fixed:
@@ -488,8 +1082,26 @@ def fit_motor(data: Table, base: Config) -> MotorFit:
                 )
         else:
             kept += [slope_field, offset_field]
-    updates = {f"motors.{f.slope_field}": f.slope for f in fits.values()}
+    updates: dict[str, Any] = {f"motors.{f.slope_field}": f.slope for f in fits.values()}
     updates.update({f"motors.{f.offset_field}": f.offset for f in fits.values()})
+    dc_fit: DCMotorFit | None = None
+    dc_fields: dict[str, float] = {}
+    dc_comments: dict[str, str] = {}
+    dc_notes: tuple[str, ...] = ()
+    if dc:
+        gear = (
+            (
+                base.motor.rotation_gear_ratio,
+                base.motor.rotation_gear_efficiency,
+                base.motor.rotation_friction_torque_nm,
+            )
+            if torque_at == "rotor"
+            else (1.0, 1.0, 0.0)
+        )
+        dc_fit = fit_dc_motor(data, *gear, voltage_at=voltage_at)
+        dc_fields, dc_comments, dc_notes = dc_motor_updates(dc_fit, base)
+        updates.update(dc_fields)
+        warnings += [f"DC fit: {w}" for w in dc_fit.warnings]
     try:
         cfg = base.with_updates(updates)
     except ConfigError as err:
@@ -499,7 +1111,18 @@ def fit_motor(data: Table, base: Config) -> MotorFit:
                 for p in err.problems
             ]
         ) from None
-    return MotorFit(data=data, fits=fits, config=cfg, kept=tuple(kept), warnings=tuple(warnings))
+    return MotorFit(
+        data=data,
+        fits=fits,
+        config=cfg,
+        kept=tuple(kept),
+        warnings=tuple(warnings),
+        dc=dc_fit,
+        torque_at=torque_at,
+        dc_fields=dc_fields,
+        dc_comments=dc_comments,
+        dc_notes=dc_notes,
+    )
 
 
 # --------------------------------------------------------------------------- model fit
@@ -1109,6 +1732,17 @@ def motor_config_toml(fit: MotorFit) -> str:
         )
     for k in fit.kept:
         comments[f"motors.{k}"] = "not measured: kept from the base configuration"
+    if fit.dc is not None:
+        d = fit.dc
+        where_u = "motor terminals" if d.voltage_at == "terminals" else "source"
+        header.append(
+            f"DC motor [motor]: U = R I + omega_m/Kv over {d.voltage_n} rows with rpm"
+            + (f", I = I0 + Kv Q_m over {d.current_n} rows with torque_nm" if d.current_n else "")
+            + f" (voltage_v read at the {where_u})."
+        )
+        header += [f"  {note}" for note in fit.dc_notes]
+        updates.update(fit.dc_fields)
+        comments.update(fit.dc_comments)
     cfg = fit.config.with_updates(updates)
     return config_toml(cfg, header, comments)
 

@@ -1,5 +1,6 @@
-"""``hfwr calibrate``: fit the motor lines (Eqs 17-18) to bench data and model parameters to
-measured lift (docs/calibration.md).
+"""``hfwr calibrate``: fit the motor lines (Eqs 17-18) and, with ``--dc`` and a measured speed,
+the first-order DC motor (``[motor]``) to bench data, and model parameters to measured lift
+(docs/calibration.md).
 
 Mounted in :mod:`hfwr.cli` as ``app.add_typer(calibrate_app, name="calibrate")``. Each command
 turns an :class:`hfwr.errors.HfwrError` into one line on stderr (exit 2 for bad input, a
@@ -23,6 +24,10 @@ from rich.table import Table
 
 from hfwr.calibrate import (
     PARAMETERS,
+    TORQUE_AT,
+    VOLTAGE_AT,
+    DCMotorFit,
+    Estimate,
     ModelFit,
     MotorFit,
     fit_model,
@@ -154,8 +159,55 @@ def _print_motor(fit: MotorFit) -> None:
         console.print("kept from the base configuration (not measured): " + ", ".join(fit.kept))
     if fit.data.ignored:
         console.print("ignored columns: " + ", ".join(fit.data.ignored))
+    if fit.dc is not None:
+        _print_dc(fit)
+    elif fit.data.has("rpm"):
+        console.print("rpm measured: add --dc to fit the DC motor parameters ([motor])")
     for w in fit.warnings:
         console.print(f"warning: {w}")
+
+
+def _estimate_row(table: Table, name: str, e: Estimate) -> None:
+    table.add_row(name, f"{e.value:.6g}", _g(e.stderr, 2), _ci(*e.ci95, e.value, e.stderr))
+
+
+def _print_dc(fit: MotorFit) -> None:
+    console = _console()
+    d: DCMotorFit | None = fit.dc
+    assert d is not None
+    table = Table(title="DC motor fit ([motor], first-order model)")
+    for col in ("parameter", "value", "± 1 s.e.", "95 % CI"):
+        table.add_column(col, justify="left" if col == "parameter" else "right", no_wrap=True)
+    meaning = "winding R" if d.voltage_at == "terminals" else "R + R_s"
+    _estimate_row(table, "kv_rpm_per_v (speed)", d.kv)
+    _estimate_row(table, f"resistance_ohm ({meaning})", d.resistance)
+    if d.kv_torque is not None and d.no_load_current is not None:
+        _estimate_row(table, "kv_rpm_per_v (torque)", d.kv_torque)
+        _estimate_row(table, "no_load_current_a", d.no_load_current)
+    console.print(table)
+    console.print(
+        f"U = R I + omega_m/Kv: R² = {d.voltage_r2:.6f}, RMSE {d.voltage_rmse_v:.3g} V, "
+        f"n = {d.voltage_n}, correlation(R, 1/Kv) = {d.correlation:+.3f}"
+    )
+    if d.kv_consistency is not None:
+        c = d.kv_consistency
+        console.print(
+            f"I = I0 + Kv Q_m: R² = {d.current_r2:.6f}, RMSE {d.current_rmse_a:.3g} A, "
+            f"n = {d.current_n} (gear N = {d.gear_ratio:g}, eta = {d.gear_efficiency:g}, "
+            f"Q_f = {d.friction_torque_nm:g} N m, torque at the {fit.torque_at})"
+        )
+        console.print(
+            f"Kv consistency: speed − torque = {c['difference_rpm_per_v']:+.4g} rpm/V "
+            f"(z = {c['z']:+.2f}, p = {c['p_value']:.3g}): "
+            + ("consistent" if c["consistent"] else "NOT consistent")
+            + f"; implied N eta = {c['gear_product_implied']:.4g}"
+        )
+    console.print(
+        "written to [motor]: "
+        + ", ".join(f"{k.removeprefix('motor.')} = {v:.6g}" for k, v in fit.dc_fields.items())
+    )
+    for note in (*d.identifiable, *fit.dc_notes):
+        console.print(f"note: {note}")
 
 
 @calibrate_app.command("motor")
@@ -165,18 +217,68 @@ def motor(
     config: ConfigOpt = None,
     json_out: JsonOpt = False,
     plot: PlotOpt = None,
+    dc: Annotated[
+        bool,
+        typer.Option(
+            "--dc",
+            help="Also fit the first-order DC motor (Kv, R, and I0 with torque_nm) from the rpm "
+            "column (motor shaft speed) into [motor].",
+        ),
+    ] = False,
+    voltage_at: Annotated[
+        str | None,
+        typer.Option(
+            "--voltage-at",
+            help="With --dc: voltage_v is read at the motor 'terminals' (default; fits the "
+            "winding R) or is the averaged 'source' voltage D*V_s (fits R + R_s; "
+            "resistance_ohm = fit - source_resistance_ohm).",
+        ),
+    ] = None,
+    torque_at: Annotated[
+        str | None,
+        typer.Option(
+            "--torque-at",
+            help="With --dc: torque_nm at the 'rotor' (default, Eq 18's torque, through the "
+            "[motor] rotation gear) or at the 'motor' shaft.",
+        ),
+    ] = None,
 ) -> None:
     """Fit Eq 17 (I, U vs throttle) and Eq 18 (f, M vs throttle) by least squares.
 
-    CSV columns: throttle_pct, current_a, voltage_v, optionally frequency_hz, torque_nm.
-    Lines that are not measured keep the base configuration's coefficients.
+    CSV columns: throttle_pct, current_a, voltage_v, optionally frequency_hz, torque_nm, rpm.
+    Lines that are not measured keep the base configuration's coefficients. With --dc (needs
+    rpm, the motor shaft speed) also U = R I + omega_m/Kv and, with torque_nm, I = I0 + Kv Q_m
+    for the [motor] DC parameters.
     """
     with _one_line_errors():
+        if not dc:
+            given = [o for o, v in (("--voltage-at", voltage_at), ("--torque-at", torque_at)) if v]
+            if given:
+                raise InputError(f"{' and '.join(given)}: only apply with --dc")
+        if voltage_at is not None and voltage_at not in VOLTAGE_AT:
+            raise InputError(
+                f"--voltage-at = {voltage_at!r}: allowed values are {', '.join(VOLTAGE_AT)}"
+            )
+        if torque_at is not None and torque_at not in TORQUE_AT:
+            raise InputError(
+                f"--torque-at = {torque_at!r}: allowed values are {', '.join(TORQUE_AT)}"
+            )
         _check_output(out, "--out")
         _check_output(plot, "--plot", figure=True)
         cfg = load_config(config)
         table = load_bench_csv(data)
-        fit = fit_motor(table, cfg)
+        if dc and not table.has("rpm"):
+            raise InputError(
+                f"--dc: {data} has no rpm column with values (the motor shaft speed [rpm]); the "
+                "DC motor fit needs it"
+            )
+        fit = fit_motor(
+            table,
+            cfg,
+            dc=dc,
+            torque_at=torque_at or "rotor",
+            voltage_at=voltage_at or "terminals",
+        )
         if out is not None:
             atomic_write_text(out, motor_config_toml(fit))
         if plot is not None:

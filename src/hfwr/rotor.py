@@ -343,13 +343,15 @@ def available_torque(drive: Drive, omega: FloatArray, friction: float) -> FloatA
 
 
 def _newton_equilibrium(
-    model: Model, drive: Drive, omega0: FloatArray, v0: FloatArray, maxiter: int = 12
+    model: Model, drive: Drive, omega0: FloatArray, v0: FloatArray, maxiter: int = 30
 ) -> tuple[FloatArray, FloatArray, BoolArray, NDArray[np.int_]]:
     """Warm-started Newton on (Omega, v_i) for the torque balance and momentum inflow together.
 
-    The 2x2 Jacobian is taken by forward differences; the three evaluations of an iteration
-    run as one batch. Steps are limited to 30 % and Omega kept in [0, omega_max]. Returns
-    (omega, v_i, converged, iterations); points that fail go back to the bracketing solver.
+    The 2x2 Jacobian is taken by forward differences at the first iterate (three evaluations
+    in one batch) and then carried by Broyden's rank-one update (one evaluation per
+    iteration); it is refreshed by differences where a step stopped reducing the residual.
+    Steps are limited to 30 % and Omega kept in [0, omega_max]. Returns (omega, v_i,
+    converged, iterations); points that fail go back to the bracketing solver.
     """
     cfg = model.cfg
     friction = cfg.motors.friction_torque_nm
@@ -365,30 +367,56 @@ def _newton_equilibrium(
     conv = np.zeros(n, bool)
     nit = np.zeros(n, int)
     act = np.ones(n, bool)
+    # per-point Jacobian [[j11, j12], [j21, j22]], last step and residual (Broyden state)
+    jac = np.zeros((4, n))
+    fresh = np.ones(n, bool)  # take a finite-difference Jacobian at this iterate
+    last_dx = np.zeros((2, n))
+    last_r = np.zeros((2, n))
     for _ in range(maxiter):
         if not np.any(act):
             break
         a = np.flatnonzero(act)
         d = Drive(*(getattr(drive, k)[a] for k in drive.__dataclass_fields__))
         o, vv = om[a], v[a]
+        fd = fresh[a]
         ho = 1e-6 * np.maximum(o, 1.0)
         hv = 1e-6 * np.maximum(np.abs(vv), 0.1)
-        o3 = np.concatenate([o, o + ho, o])
-        v3 = np.concatenate([vv, vv, vv + hv])
-        loads = _evaluate(model, np.tile(d.f, 3), np.tile(d.mu, 3), o3, v3)[0]
-        q = loads.torque_nm.reshape(3, -1)
-        t = loads.thrust_n.reshape(3, -1)
+        # one evaluation per point, two more where a fresh Jacobian is needed: one batch
+        f_idx = np.flatnonzero(fd)
+        o3 = np.concatenate([o, o[f_idx] + ho[f_idx], o[f_idx]])
+        v3 = np.concatenate([vv, vv[f_idx], vv[f_idx] + hv[f_idx]])
+        ff = np.concatenate([d.f, d.f[f_idx], d.f[f_idx]])
+        mm = np.concatenate([d.mu, d.mu[f_idx], d.mu[f_idx]])
+        loads = _evaluate(model, ff, mm, o3, v3)[0]
+        na, nf = a.size, f_idx.size
+        q0, t0 = loads.torque_nm[:na], loads.thrust_n[:na]
         avail0 = available_torque(d, o, friction)
-        avail1 = available_torque(d, o + ho, friction)
-        r1 = avail0 - q[0]
-        j11 = (avail1 - avail0 - (q[1] - q[0])) / ho
-        j12 = -(q[2] - q[0]) / hv
-        if use_inflow:
-            r2 = t[0] - k_mom * vv * np.abs(vv)
-            j21 = (t[1] - t[0]) / ho
-            j22 = (t[2] - t[0]) / hv - 2.0 * k_mom * np.abs(vv)
-        else:
-            r2, j21, j22 = np.zeros_like(r1), np.zeros_like(r1), np.ones_like(r1)
+        r1 = avail0 - q0
+        r2 = t0 - k_mom * vv * np.abs(vv) if use_inflow else np.zeros_like(r1)
+        j = jac[:, a]
+        # Broyden's rank-one update where the Jacobian is carried over
+        b_idx = np.flatnonzero(~fd)
+        if b_idx.size:
+            dx = last_dx[:, a[b_idx]]
+            dr = np.stack([r1[b_idx], r2[b_idx]]) - last_r[:, a[b_idx]]
+            jb = j[:, b_idx].reshape(2, 2, -1)
+            pred = np.einsum("ijn,jn->in", jb, dx)
+            denom = np.maximum(np.sum(dx * dx, axis=0), 1e-300)
+            jb = jb + np.einsum("in,jn->ijn", dr - pred, dx) / denom
+            j[:, b_idx] = jb.reshape(4, -1)
+        if nf:
+            q1, q2 = loads.torque_nm[na : na + nf], loads.torque_nm[na + nf :]
+            t1, t2 = loads.thrust_n[na : na + nf], loads.thrust_n[na + nf :]
+            df = Drive(*(getattr(d, k)[f_idx] for k in d.__dataclass_fields__))
+            avail1 = available_torque(df, o[f_idx] + ho[f_idx], friction)
+            j[0, f_idx] = (avail1 - avail0[f_idx] - (q1 - q0[f_idx])) / ho[f_idx]
+            j[1, f_idx] = -(q2 - q0[f_idx]) / hv[f_idx]
+            if use_inflow:
+                j[2, f_idx] = (t1 - t0[f_idx]) / ho[f_idx]
+                j[3, f_idx] = (t2 - t0[f_idx]) / hv[f_idx] - 2.0 * k_mom * np.abs(vv[f_idx])
+            else:
+                j[2, f_idx], j[3, f_idx] = 0.0, 1.0
+        j11, j12, j21, j22 = j
         det = j11 * j22 - j12 * j21
         ok = np.isfinite(det) & (det != 0.0)
         sdet = np.where(ok, det, 1.0)
@@ -406,7 +434,22 @@ def _newton_equilibrium(
         v_new = vv + scale * d_v
         nit[a] += 1
         done = ok & (scale == 1.0) & (np.abs(d_o) <= xt_o) & (np.abs(d_v) <= xt_v) & (o_new > 0.0)
-        failed = ~ok | ((o_new == 0.0) & (o == 0.0))
+        # a carried Jacobian that stopped reducing the residual, or a singular one, is
+        # refreshed by finite differences at the next iterate; a fresh singular one fails
+        r_norm = np.hypot(
+            r1 / np.maximum(np.abs(avail0) + np.abs(q0), 1e-12), r2 / np.maximum(np.abs(t0), 1e-12)
+        )
+        prev = last_r[:, a]
+        prev_norm = np.hypot(
+            prev[0] / np.maximum(np.abs(avail0) + np.abs(q0), 1e-12),
+            prev[1] / np.maximum(np.abs(t0), 1e-12),
+        )
+        worse = ~fd & (r_norm > prev_norm)
+        failed = (~ok & fd) | ((o_new == 0.0) & (o == 0.0))
+        jac[:, a] = j
+        fresh[a] = worse | ~ok
+        last_dx[:, a] = np.stack([o_new - o, v_new - vv])
+        last_r[:, a] = np.stack([r1, r2])
         om[a], v[a] = o_new, v_new
         conv[a[done]] = True
         act[a[done | failed]] = False
