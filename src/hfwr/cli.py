@@ -140,6 +140,13 @@ ConfigOpt = Annotated[
     ),
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of text.")]
+RatiosOpt = Annotated[
+    str,
+    typer.Option(
+        "--ratios", "-r", help="Hybrid ratios: comma list or start:stop:step (stop included)."
+    ),
+]
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress indicator.")]
 
 
 # --------------------------------------------------------------------------- helpers
@@ -619,12 +626,7 @@ def sweep(
             "--power", "-p", help="Total powers [W]: comma list or start:stop:step (stop included)."
         ),
     ] = ",".join(f"{p:g}" for p in DEFAULT_POWERS),
-    ratios: Annotated[
-        str,
-        typer.Option(
-            "--ratios", "-r", help="Hybrid ratios: comma list or start:stop:step (stop included)."
-        ),
-    ] = "0:1:0.1",
+    ratios: RatiosOpt = "0:1:0.1",
     out: Annotated[
         Path | None,
         typer.Option(
@@ -633,7 +635,7 @@ def sweep(
     ] = None,
     config: ConfigOpt = None,
     json_out: JsonOpt = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress indicator.")] = False,
+    quiet: QuietOpt = False,
     workers: Annotated[
         int, typer.Option("--workers", "-w", help="Local worker processes (chunked sweep).")
     ] = 1,
@@ -832,12 +834,7 @@ def efficiency(
         str,
         typer.Option("--lift", "-l", help="Lift targets [g]: comma list or start:stop:step."),
     ] = ",".join(f"{v:g}" for v in DEFAULT_LIFTS),
-    ratios: Annotated[
-        str,
-        typer.Option(
-            "--ratios", "-r", help="Hybrid ratios: comma list or start:stop:step (stop included)."
-        ),
-    ] = "0:1:0.1",
+    ratios: RatiosOpt = "0:1:0.1",
     out: Annotated[
         Path | None,
         typer.Option(
@@ -846,7 +843,7 @@ def efficiency(
     ] = None,
     config: ConfigOpt = None,
     json_out: JsonOpt = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress indicator.")] = False,
+    quiet: QuietOpt = False,
     decompose: Annotated[
         bool,
         typer.Option(

@@ -55,46 +55,49 @@ def fig14_kinematics(
     return fig
 
 
-def fig16_cz(sweeps: Mapping[str, xr.Dataset]) -> Figure:
-    """Fig 16: cycle-averaged C_Z (Eq 23) vs ratio for each power, one panel per reading."""
+def _per_power_panels(
+    sweeps: Mapping[str, xr.Dataset], var: str, ylabel: str, band_label: str, title: str
+) -> Figure:
+    """One panel per reading: ``var`` vs ratio, a line per power, infeasible points crossed."""
     with plt.rc_context(STYLE):
         n = len(sweeps)
         fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.8), sharey=True, squeeze=False)
         for ax, (name, ds) in zip(axes[0], sweeps.items(), strict=True):
             for p in ds["power"].values:
                 d = ds.sel(power=p)
-                ax.plot(d["ratio"], d["cz_mean"], marker="o", ms=3, label=f"{p:g} W")
+                ax.plot(d["ratio"], d[var], marker="o", ms=3, label=f"{p:g} W")
                 bad = ~d["feasible"].values.astype(bool)
-                ax.plot(d["ratio"].values[bad], d["cz_mean"].values[bad], "kx", ms=6)
-            _band(ax, *PAPER_BAND["fig16"], "paper optimum 0.7–0.8")
+                ax.plot(d["ratio"].values[bad], d[var].values[bad], "kx", ms=6)
+            _band(ax, *PAPER_BAND["fig16"], band_label)
             ax.set_title(_title(name, ds), fontsize=8)
             ax.set_xlabel("hybrid ratio ϑ [-]")
-        axes[0, 0].set_ylabel("cycle-averaged lift coefficient C̄_Z [-]")
+        axes[0, 0].set_ylabel(ylabel)
         axes[0, -1].legend(fontsize=7, loc="best")
-        fig.suptitle("Fig 16 — C̄_Z vs ϑ (× infeasible)", fontsize=10)
+        fig.suptitle(title, fontsize=10)
         fig.tight_layout()
     return fig
+
+
+def fig16_cz(sweeps: Mapping[str, xr.Dataset]) -> Figure:
+    """Fig 16: cycle-averaged C_Z (Eq 23) vs ratio for each power, one panel per reading."""
+    return _per_power_panels(
+        sweeps,
+        "cz_mean",
+        "cycle-averaged lift coefficient C̄_Z [-]",
+        "paper optimum 0.7–0.8",
+        "Fig 16 — C̄_Z vs ϑ (× infeasible)",
+    )
 
 
 def lift_vs_power(sweeps: Mapping[str, xr.Dataset]) -> Figure:
     """Mean lift [g] vs ratio for each power: the physical counterpart of Fig 16."""
-    with plt.rc_context(STYLE):
-        n = len(sweeps)
-        fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.8), sharey=True, squeeze=False)
-        for ax, (name, ds) in zip(axes[0], sweeps.items(), strict=True):
-            for p in ds["power"].values:
-                d = ds.sel(power=p)
-                ax.plot(d["ratio"], d["lift_g"], marker="o", ms=3, label=f"{p:g} W")
-                bad = ~d["feasible"].values.astype(bool)
-                ax.plot(d["ratio"].values[bad], d["lift_g"].values[bad], "kx", ms=6)
-            _band(ax, *PAPER_BAND["fig16"], "paper C̄_Z optimum 0.7–0.8")
-            ax.set_title(_title(name, ds), fontsize=8)
-            ax.set_xlabel("hybrid ratio ϑ [-]")
-        axes[0, 0].set_ylabel("mean lift L̄ [g]")
-        axes[0, -1].legend(fontsize=7, loc="best")
-        fig.suptitle("Mean lift vs ϑ at constant power (× infeasible)", fontsize=10)
-        fig.tight_layout()
-    return fig
+    return _per_power_panels(
+        sweeps,
+        "lift_g",
+        "mean lift L̄ [g]",
+        "paper C̄_Z optimum 0.7–0.8",
+        "Mean lift vs ϑ at constant power (× infeasible)",
+    )
 
 
 def fig17_15w(sweeps: Mapping[str, xr.Dataset], power: float = 15.0) -> Figure:
