@@ -207,7 +207,11 @@ def test_dc_point_energy(dc_point: PointBatch) -> None:
 # --------------------------------------------------------------------------- 3. ratio 1
 
 
-def test_ratio_one_is_passive_under_dc(model_dc: Model, model_fit: Model) -> None:
+def test_ratio_one_is_passive_under_dc(model_fit: Model) -> None:
+    # the rotation motor is off at ratio 1, so its model must not matter: hold the flapping
+    # frequency at Eq 18 in both (under "dc" it would otherwise follow the flap motor's load)
+    cfg = CFG_DC.with_updates({"readings.flap_frequency": "fit"})
+    model_dc = build_model(cfg)
     mu = CFG_DC.cycle.mu_fixed
     bd = evaluate_points(model_dc, [10.0, 15.0], [1.0, 1.0], mu)
     bf = evaluate_points(model_fit, [10.0, 15.0], [1.0, 1.0], mu)
@@ -320,7 +324,17 @@ def test_decompose_power_electrical_under_dc(decomposed: Decomposed) -> None:
             thr_f = float(b.split.throttle_flap[0])
             thr_r = float(b.split.throttle_rot[0])
             i = dc_current_by_hand(cfg, thr_r, float(b.equilibrium.omega[0]))
-            by_hand = thr_r / 100.0 * cfg.motor.supply_voltage_v * i + float(eq17_power(thr_f))
+            mp = cfg.motor
+            if cfg.readings.flap_frequency == "load":
+                # the flap motor is the DC model too, turning the crank at 2 pi f
+                r_t = mp.resistance_ohm + mp.source_resistance_ohm
+                kv = mp.kv_rpm_per_v * np.pi / 30.0
+                w_m = mp.flap_gear_ratio * 2.0 * np.pi * float(b.split.frequency_hz[0])
+                i_f = (thr_f / 100.0 * mp.supply_voltage_v - w_m / kv) / r_t
+                p_flap = thr_f / 100.0 * mp.supply_voltage_v * i_f if thr_f > 0 else 0.0
+            else:
+                p_flap = float(eq17_power(thr_f))
+            by_hand = thr_r / 100.0 * mp.supply_voltage_v * i + p_flap
             assert p["power_electrical_w"] == pytest.approx(by_hand, rel=1e-9)
             assert p["efficiency_g_per_w"] == pytest.approx(t["lift_g"] / by_hand, rel=1e-9)
     np.testing.assert_allclose(
@@ -477,3 +491,49 @@ def test_cli_efficiency_decompose(decomposed: Decomposed, model_name: str) -> No
     assert dec[0]["gain_total"] == pytest.approx(
         doc["targets"][0]["efficiency_ratio_vs_rotor"], rel=1e-12
     )
+
+
+# --------------------------------------------------------------------------- load-driven flapping
+
+
+def test_flap_frequency_balances_the_flap_motor_against_its_load() -> None:
+    """With readings.flap_frequency = "load" the DC flap motor's torque at the crank speed
+    2 pi f equals the mean flapping load P_flap / (2 pi f), computed here by hand."""
+    model_load = build_model(CFG_DC.with_updates({"readings.flap_frequency": "load"}))
+    b = evaluate_points(model_load, [10.0, 15.0, 20.0], [0.3, 0.6, 1.0], CFG_DC.cycle.mu_fixed)
+    assert np.all(b.feasible), b.reason
+    fm = motors_from_config(CFG_DC.motor)["flap"]
+    f = b.split.frequency_hz
+    w = 2.0 * np.pi * f
+    thr = b.split.throttle_flap
+    r_t = fm.resistance_ohm + fm.source_resistance_ohm
+    kv = fm.kv_rad_s_per_v
+    t_motor = (
+        fm.gear_ratio
+        * fm.gear_efficiency
+        * (thr / 100 * fm.supply_voltage_v / r_t - fm.no_load_current_a)
+        / kv
+        - fm.friction_torque_nm
+        - fm.gear_ratio**2 * fm.gear_efficiency * w / (kv**2 * r_t)
+    )
+    load = b.power_flap_aero_w / w
+    np.testing.assert_allclose(t_motor, load, rtol=1e-6, atol=1e-9)
+    # the same through the motor model, and energy: shaft power <= its electrical draw
+    st = operate(fm, thr, omega_rad_s=w)
+    np.testing.assert_allclose(st.torque_nm, load, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(b.power_flap_electrical_w, st.power_electrical_w, rtol=1e-12)
+    assert np.all(b.power_flap_aero_w <= b.power_flap_electrical_w)
+    # and not the Eq 18 frequency
+    assert not np.allclose(f, 0.2 * thr, rtol=1e-3)
+
+
+def test_flap_frequency_modes() -> None:
+    fit = CFG_FIT.with_updates({"readings.flap_frequency": "fit"})
+    load = CFG_FIT.with_updates({"readings.flap_frequency": "load"})
+    bf = evaluate_points(build_model(fit), 15.0, 0.5, 0.5)
+    bl = evaluate_points(build_model(load), 15.0, 0.5, 0.5)
+    assert bf.split.frequency_hz[0] == pytest.approx(0.2 * bf.split.throttle_flap[0], rel=1e-12)
+    assert bl.split.frequency_hz[0] != pytest.approx(bf.split.frequency_hz[0], rel=1e-3)
+    # ratio 0: the flap motor is off, f = 0 and it draws nothing under the DC model
+    b0 = evaluate_points(build_model(load), 15.0, 0.0, 0.5)
+    assert b0.split.frequency_hz[0] == 0.0 and b0.power_flap_electrical_w[0] == 0.0

@@ -74,6 +74,10 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "power_rot_w": ("W", "rotation-motor electrical power (Eq 17)"),
     "power_rot_aero_w": ("W", "rotation shaft power Omega (Q + friction)"),
     "power_rot_electrical_w": ("W", "rotation motor's electrical power under readings.motor_model"),
+    "power_flap_electrical_w": (
+        "W",
+        "flap motor's electrical power (Eq 17, or DC with flap_frequency load)",
+    ),
     "power_flap_aero_w": ("W", "mean flapping power put into the air"),
     "iterations": ("1", "torque-balance iterations"),
     "residual_nm": ("N m", "torque-balance residual"),
@@ -207,6 +211,7 @@ def _dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
         "power_rot_w": b.split.power_rot_w,
         "power_rot_aero_w": b.power_rot_aero_w,
         "power_rot_electrical_w": b.power_rot_electrical_w,
+        "power_flap_electrical_w": b.power_flap_electrical_w,
         "power_flap_aero_w": b.power_flap_aero_w,
         "iterations": b.equilibrium.iterations,
         "residual_nm": b.equilibrium.residual_nm,
@@ -573,7 +578,7 @@ def efficiency(
     feasible = (reason == "") & reachable
     # the electrical power the motor model says is drawn: P_total under the Eq 17 fits; under
     # readings.motor_model = "dc" the DC rotation motor's own draw plus the flap motor's Eq 17
-    p_el = final.power_rot_electrical_w + final.split.power_flap_w
+    p_el = final.power_rot_electrical_w + final.power_flap_electrical_w
     eps = np.where(reachable, lf / p_el, 0.0)
     shape = ll.shape
     ds = xr.Dataset(

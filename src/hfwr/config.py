@@ -318,6 +318,14 @@ class Readings(BaseModel):
             "conserved by the model); the flapping frequency stays Eq 18 in both"
         ),
     )
+    flap_frequency: Literal["fit", "load"] = Field(
+        "fit",
+        description=(
+            "flapping frequency: fit = Eq 18 from the flap throttle; load = where the [motor] DC "
+            "flap motor, through its crank, meets the cycle-mean flapping load (experimental: "
+            "a root find on f around every equilibrium, ~50x slower in efficiency searches)"
+        ),
+    )
     span_weighting: Literal["dynamic_pressure", "uniform"] = Field(
         "dynamic_pressure",
         description=(

@@ -54,6 +54,7 @@ class PointBatch:
     feasible: NDArray[np.bool_]
     reason: NDArray[np.str_]
     power_rot_electrical_w: FloatArray
+    power_flap_electrical_w: FloatArray
     rotation_motor: Any = None  # hfwr.motor.MotorState under readings.motor_model = "dc"
 
     @property
@@ -123,6 +124,98 @@ def rotation_drive(
     return n_motors * stall, np.full(thr.shape, np.inf), n_motors * slope
 
 
+def flap_from_load(cfg: Config) -> bool:
+    """Whether the flapping frequency follows from the flap motor's load (readings)."""
+    return cfg.readings.flap_frequency == "load"
+
+
+def _flap_frequency_from_load(
+    model: Model,
+    split: PowerSplit,
+    drive: Drive,
+    guess: tuple[FloatArray, FloatArray] | None,
+) -> tuple[FloatArray, NDArray[Any], FloatArray, tuple[FloatArray, FloatArray]]:
+    """f where the DC flap motor through its crank meets the cycle-mean flapping load.
+
+    The crank turns once per flapping cycle (omega_c = 2 pi f). The motor's torque at the crank
+    falls linearly with speed, T(omega_c) = N eta ((D V_s / R_t - I0) / Kv) - friction
+    - N^2 eta omega_c / (Kv^2 R_t); the mean load torque is the flapping power put into the
+    air divided by omega_c (the wing's inertia adds no mean load over a cycle; its peak torque
+    is not modelled). f solves T(2 pi f) = P_flap(f) / (2 pi f), with the rotor equilibrium
+    (Omega, v_i) solved at every trial f, by scipy's bracketing root finder on
+    (0, no-load crank speed). Returns (f [Hz], reason, flap motor's draw [W], warm guess).
+    """
+    from scipy.optimize import elementwise
+
+    from hfwr.motor import motors_from_config, operate
+
+    cfg = model.cfg
+    fm = motors_from_config(cfg.motor)["flap"]
+    thr = split.throttle_flap
+    n = thr.size
+    in_range = (thr > 0.0) & (thr <= 100.0)
+    r_t = fm.resistance_ohm + fm.source_resistance_ohm
+    kv, n_g, eta_g = fm.kv_rad_s_per_v, fm.gear_ratio, fm.gear_efficiency
+    duty = np.where(in_range, thr, 0.0) / 100.0
+    t0 = n_g * eta_g * (duty * fm.supply_voltage_v / r_t - fm.no_load_current_a) / kv
+    t0 = t0 - fm.friction_torque_nm
+    slope = n_g**2 * eta_g / (kv**2 * r_t)
+    f_max = np.where(t0 > 0, t0 / (slope * 2.0 * np.pi), 0.0)
+    om_w = np.zeros(n) if guess is None else guess[0].copy()
+    v_w = np.zeros(n) if guess is None else guess[1].copy()
+    have = {"warm": guess is not None}
+
+    def sub(d: Drive, idx: NDArray[np.int_], f: FloatArray) -> Drive:
+        return Drive(
+            f=f,
+            mu=d.mu[idx],
+            torque_fit_nm=d.torque_fit_nm[idx],
+            power_limit_w=d.power_limit_w[idx],
+            omega_prescribed=d.omega_prescribed[idx],
+            torque_slope_nm_s=d.torque_slope_nm_s[idx],
+        )
+
+    def g(f: FloatArray, idx_f: FloatArray) -> FloatArray:
+        idx = idx_f.astype(int)
+        warm = (om_w[idx], v_w[idx]) if have["warm"] else None
+        eq = solve_equilibrium(model, sub(drive, idx, f), guess=warm)
+        om_w[idx], v_w[idx] = eq.omega, eq.v_i
+        w = 2.0 * np.pi * f
+        return np.asarray(t0[idx] - slope * w - eq.loads.flap_power_w / w)
+
+    f = np.zeros(n)
+    why = np.full(n, "", dtype=object)
+    act = np.flatnonzero(in_range & (t0 > 0))
+    stalled = in_range & ~(t0 > 0)
+    why[stalled] = "flap motor cannot overcome its crank friction at this throttle"
+    if act.size:
+        g(f_max[act] * 0.5, act.astype(float))  # warm the equilibrium near the answer
+        have["warm"] = True
+        res = elementwise.find_root(
+            g,
+            (1e-4 * f_max[act], f_max[act] * (1.0 - 1e-9)),
+            args=(act.astype(float),),
+            tolerances=dict(xatol=1e-10, xrtol=1e-12),
+        )
+        bad = ~res.success
+        lo_neg = res.f_bracket[0] < 0
+        # flagged points keep definite values: a stalled crank stands (f = 0); a crank the
+        # air drives past the motor is reported at the motor's no-load speed
+        fallback = np.where(lo_neg, 0.0, f_max[act])
+        f[act] = np.where(res.success & np.isfinite(res.x), res.x, fallback)
+        why[act[bad & lo_neg]] = (
+            "flap motor stalls: the flapping load exceeds its torque even at crawl speed"
+        )
+        why[act[bad & ~lo_neg]] = (
+            "flapping load never balances the flap motor below its no-load speed (the air drives "
+            "the wing)"
+        )
+    state = operate(fm, np.where(in_range, thr, 0.0), omega_rad_s=2.0 * np.pi * f)
+    p_el = np.where(in_range, np.nan_to_num(np.asarray(state.power_electrical_w, float)), 0.0)
+    p_el = np.where(thr > 100.0, split.power_flap_w, p_el)
+    return f, why, p_el, (om_w, v_w)
+
+
 def evaluate_points(
     model: Model,
     power_w: ArrayLike,
@@ -181,6 +274,12 @@ def evaluate_points(
         omega_prescribed=om,
         torque_slope_nm_s=slope,
     )
+    p_flap_el = split.power_flap_w
+    flap_why = np.full(p.shape, "", dtype=object)
+    if flap_from_load(cfg):
+        f_load, flap_why, p_flap_el, guess = _flap_frequency_from_load(model, split, drive, guess)
+        split = dataclasses.replace(split, frequency_hz=f_load)
+        drive = dataclasses.replace(drive, f=f_load)
     eq = solve_equilibrium(model, drive, guess=guess)
     rot_state = None
     p_rot_el = split.power_rot_w
@@ -213,9 +312,11 @@ def evaluate_points(
     tol = 1e-9
     rot_cap = p_rot_el if dc else eta * split.power_rot_w
     rot_over = p_rot_aero > rot_cap * (1 + tol) + tol
-    flap_over = p_flap_aero > eta * split.power_flap_w * (1 + tol) + tol
+    flap_cap = p_flap_el if flap_from_load(cfg) else eta * split.power_flap_w
+    flap_over = p_flap_aero > flap_cap * (1 + tol) + tol
     reason = split.reason.astype(object)
     reason = np.where(reason == "", eq.reason, reason)
+    reason = np.where(reason == "", flap_why, reason)
     reason = np.where(
         (reason == "") & rot_over,
         np.char.add(
@@ -248,6 +349,7 @@ def evaluate_points(
         feasible=reason == "",
         reason=reason,
         power_rot_electrical_w=np.asarray(p_rot_el, float),
+        power_flap_electrical_w=np.asarray(p_flap_el, float),
         rotation_motor=rot_state,
     )
 
