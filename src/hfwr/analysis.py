@@ -27,7 +27,7 @@ from hfwr.cycle import (
 )
 from hfwr.errors import InputError
 from hfwr.point import PointBatch, evaluate_points
-from hfwr.power import check_power, check_ratio, idle_power
+from hfwr.power import check_power, check_ratio, idle_power, motor_throttle_for_power
 from hfwr.rotor import Model, build_model
 
 FloatArray = NDArray[np.float64]
@@ -707,13 +707,7 @@ def shared_rotor(
     m = cfg.motors
     p = np.atleast_1d(np.asarray(power_w, float))
     check_power(p, m)
-    a = m.current_slope_a_per_pct * m.voltage_slope_v_per_pct
-    b = (
-        m.current_slope_a_per_pct * m.voltage_offset_v
-        + m.voltage_slope_v_per_pct * m.current_offset_a
-    )
-    c = m.current_offset_a * m.voltage_offset_v - p / 2.0
-    thr = -2.0 * c / (b + np.sqrt(b**2 - 4.0 * a * c))
+    thr = motor_throttle_for_power(p / 2.0, m)
     torque, limit, slope = rotation_drive(cfg, thr, n_motors=2)
     drive = Drive(
         f=np.zeros_like(p),

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 import re
 from collections.abc import Mapping, Sequence
@@ -38,6 +37,7 @@ from scipy import optimize, stats
 
 from hfwr.config import Config
 from hfwr.errors import ConfigError, DataError, InputError
+from hfwr.io import toml_lines
 from hfwr.motor import RPM_PER_RAD_S
 from hfwr.point import evaluate_points
 from hfwr.power import idle_power
@@ -1644,50 +1644,6 @@ def fit_model(
 # --------------------------------------------------------------------------- TOML output
 
 
-def _toml_key(key: str) -> str:
-    if key and all(c.isalnum() or c in "_-" for c in key):
-        return key
-    return json.dumps(key, ensure_ascii=False)
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
-    if isinstance(value, list | tuple):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(f"no TOML form for {type(value).__name__}")
-
-
-def _toml_table(data: Mapping[str, Any], prefix: str, comments: Mapping[str, str]) -> list[str]:
-    lines: list[str] = []
-    tables: list[tuple[str, Mapping[str, Any]]] = []
-    for key, value in data.items():
-        dotted = f"{prefix}{key}"
-        if isinstance(value, Mapping):
-            tables.append((key, value))
-        elif value is None:
-            lines.append(f"# {_toml_key(key)} = (unset)")
-        else:
-            note = comments.get(dotted)
-            lines.append(
-                f"{_toml_key(key)} = {_toml_value(value)}" + (f"  # {note}" if note else "")
-            )
-    for key, table in tables:
-        name = f"{prefix}{_toml_key(key)}"
-        lines += ["", f"[{name}]", *_toml_table(table, f"{name}.", comments)]
-    return lines
-
-
 def config_toml(
     cfg: Config, header: Sequence[str] = (), comments: Mapping[str, str] | None = None
 ) -> str:
@@ -1703,7 +1659,7 @@ def config_toml(
     if table_file:
         data["aero"]["table_file"] = str(cfg.resolve_path(table_file).resolve())
     lines = [f"# {h}" if h else "#" for h in header]
-    lines += _toml_table(data, "", comments or {})
+    lines += toml_lines(data, comments or {})
     return "\n".join(lines).strip("\n") + "\n"
 
 

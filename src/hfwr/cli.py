@@ -14,7 +14,7 @@ import json
 import math
 import sys
 import threading
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any
@@ -38,7 +38,7 @@ from hfwr.analysis import efficiency as analysis_efficiency
 from hfwr.cli_calibrate import calibrate_app
 from hfwr.config import Config, load_config
 from hfwr.errors import ConfigError, HfwrError, InputError
-from hfwr.io import dumps_json, write_csv, write_dataset, write_json
+from hfwr.io import dumps_json, toml_lines, write_csv, write_dataset, write_json
 from hfwr.kinematics import check_mu, wing_motion
 from hfwr.point import OperatingPoint, operating_point
 from hfwr.power import split_power
@@ -229,41 +229,6 @@ def _delayed_status(message: str, enabled: bool, delay_s: float = 1.0) -> Iterat
                 status.stop()
 
 
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, str):
-        return dumps_json(value, indent=None)
-    if isinstance(value, list | tuple):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(f"no TOML form for {type(value).__name__}")
-
-
-def _toml_lines(data: Mapping[str, Any], prefix: str = "") -> list[str]:
-    """TOML text of a configuration dump; unset (None) fields appear as comments."""
-    lines: list[str] = []
-    tables: list[tuple[str, Mapping[str, Any]]] = []
-    for key, value in data.items():
-        if isinstance(value, Mapping):
-            tables.append((key, value))
-        elif value is None:
-            lines.append(f"# {key} = (unset)")
-        else:
-            lines.append(f"{key} = {_toml_value(value)}")
-    for key, table in tables:
-        name = f"{prefix}{key}"
-        lines += ["", f"[{name}]", *_toml_lines(table, f"{name}.")]
-    return lines
-
-
 # --------------------------------------------------------------------------- config
 
 
@@ -274,7 +239,7 @@ def config_show(config: ConfigOpt = None, json_out: JsonOpt = False) -> None:
     if json_out:
         _echo_json(data)
     else:
-        typer.echo("\n".join(_toml_lines(data)))
+        typer.echo("\n".join(toml_lines(data)))
 
 
 @config_app.command("check")

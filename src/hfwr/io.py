@@ -63,6 +63,60 @@ def dumps_json(obj: Any, indent: int | None = 2) -> str:
     return json.dumps(to_jsonable(obj), indent=indent, allow_nan=False, ensure_ascii=False)
 
 
+# --------------------------------------------------------------------------- TOML
+
+
+def _toml_key(key: str) -> str:
+    if key and all(c.isalnum() or c in "_-" for c in key):
+        return key
+    return json.dumps(key, ensure_ascii=False)
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"no TOML form for {type(value).__name__}")
+
+
+def toml_lines(
+    data: Mapping[str, Any], comments: Mapping[str, str] | None = None, prefix: str = ""
+) -> list[str]:
+    """TOML lines of a nested mapping (a configuration dump), tables after plain keys.
+
+    Unset (None) fields appear as comments; ``comments`` maps dotted field names to trailing
+    comments. The text loads back with :func:`hfwr.config.load_config`.
+    """
+    notes = comments or {}
+    lines: list[str] = []
+    tables: list[tuple[str, Mapping[str, Any]]] = []
+    for key, value in data.items():
+        if isinstance(value, Mapping):
+            tables.append((key, value))
+        elif value is None:
+            lines.append(f"# {_toml_key(key)} = (unset)")
+        else:
+            note = notes.get(f"{prefix}{key}")
+            lines.append(
+                f"{_toml_key(key)} = {_toml_value(value)}" + (f"  # {note}" if note else "")
+            )
+    for key, table in tables:
+        name = f"{prefix}{_toml_key(key)}"
+        lines += ["", f"[{name}]", *toml_lines(table, notes, f"{name}.")]
+    return lines
+
+
 # --------------------------------------------------------------------------- atomic writes
 
 

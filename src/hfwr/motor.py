@@ -318,14 +318,29 @@ def stall_current(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
     return _duty(throttle_pct) * motor.supply_voltage_v / motor.total_resistance_ohm
 
 
+def torque_speed_line(motor: DCMotor, duty: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """The output torque line T(omega) = Q_stall - slope omega at PWM duty D [-].
+
+    ``Q_stall = (D V_s / (R + R_s) - I0) N eta / Kv - Q_f`` [N m] and
+    ``slope = N^2 eta / (Kv^2 (R + R_s))`` [N m s/rad]. The duty is not range-checked (a
+    flagged point may be extrapolated past 100 %); negative current, i.e. regeneration, is not
+    excluded here: callers clip the line.
+    """
+    d = np.asarray(duty, dtype=float)
+    r_t = motor.total_resistance_ohm
+    i_stall = d * motor.supply_voltage_v / r_t
+    stall = (i_stall - motor.no_load_current_a) / motor._amps_per_nm - motor.friction_torque_nm
+    slope = motor.gear_ratio / (motor._amps_per_nm * motor.kv_rad_s_per_v * r_t)
+    return np.asarray(stall, float), np.full(d.shape, slope)
+
+
 def stall_torque(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
     """Output torque at standstill [N m].
 
     ``Q_stall = (I_stall - I0) / Kv * N eta - Q_f`` with ``I_stall = D V_s / (R + R_s)``.
     Negative where the throttle cannot overcome the motor's own drag and the friction.
     """
-    i_stall = stall_current(motor, throttle_pct)
-    return (i_stall - motor.no_load_current_a) / motor._amps_per_nm - motor.friction_torque_nm
+    return torque_speed_line(motor, _duty(throttle_pct))[0]
 
 
 def no_load_speed(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:

@@ -112,15 +112,11 @@ def rotation_drive(
         m = cfg.motors
         torque = n_motors * rotor_torque(thr, m)
         return torque, n_motors * m.efficiency * motor_power(thr, m), np.zeros_like(thr)
-    from hfwr.motor import motors_from_config
+    from hfwr.motor import motors_from_config, torque_speed_line
 
     rot = motors_from_config(cfg.motor)["rotation"]
-    r_t = rot.resistance_ohm + rot.source_resistance_ohm
-    kv, n_g, eta_g = rot.kv_rad_s_per_v, rot.gear_ratio, rot.gear_efficiency
-    duty = thr / 100.0
-    stall = n_g * eta_g * (duty * rot.supply_voltage_v / r_t - rot.no_load_current_a) / kv
-    stall = np.where(thr > 0, np.maximum(stall - rot.friction_torque_nm, 0.0), 0.0)
-    slope = np.full(thr.shape, n_g**2 * eta_g / (kv**2 * r_t))
+    stall, slope = torque_speed_line(rot, thr / 100.0)
+    stall = np.where(thr > 0, np.maximum(stall, 0.0), 0.0)
     return n_motors * stall, np.full(thr.shape, np.inf), n_motors * slope
 
 
@@ -147,19 +143,14 @@ def _flap_frequency_from_load(
     """
     from scipy.optimize import elementwise
 
-    from hfwr.motor import motors_from_config, operate
+    from hfwr.motor import motors_from_config, operate, torque_speed_line
 
     cfg = model.cfg
     fm = motors_from_config(cfg.motor)["flap"]
     thr = split.throttle_flap
     n = thr.size
     in_range = (thr > 0.0) & (thr <= 100.0)
-    r_t = fm.resistance_ohm + fm.source_resistance_ohm
-    kv, n_g, eta_g = fm.kv_rad_s_per_v, fm.gear_ratio, fm.gear_efficiency
-    duty = np.where(in_range, thr, 0.0) / 100.0
-    t0 = n_g * eta_g * (duty * fm.supply_voltage_v / r_t - fm.no_load_current_a) / kv
-    t0 = t0 - fm.friction_torque_nm
-    slope = n_g**2 * eta_g / (kv**2 * r_t)
+    t0, slope = torque_speed_line(fm, np.where(in_range, thr, 0.0) / 100.0)
     f_max = np.where(t0 > 0, t0 / (slope * 2.0 * np.pi), 0.0)
     om_w = np.zeros(n) if guess is None else guess[0].copy()
     v_w = np.zeros(n) if guess is None else guess[1].copy()
@@ -181,7 +172,7 @@ def _flap_frequency_from_load(
         eq = solve_equilibrium(model, sub(drive, idx, f), guess=warm)
         om_w[idx], v_w[idx] = eq.omega, eq.v_i
         w = 2.0 * np.pi * f
-        return np.asarray(t0[idx] - slope * w - eq.loads.flap_power_w / w)
+        return np.asarray(t0[idx] - slope[idx] * w - eq.loads.flap_power_w / w)
 
     f = np.zeros(n)
     why = np.full(n, "", dtype=object)

@@ -88,9 +88,25 @@ def throttle_for_power(power_w: ArrayLike, ratio: ArrayLike, motors: Motors) -> 
     check_ratio(r)
     check_power(p, motors)
     a, b, c0 = power_coefficients(r, motors)
-    c = c0 - p  # <= 0
-    disc = b**2 - 4.0 * a * c
-    return np.asarray(-2.0 * c / (b + np.sqrt(disc)), float)
+    return _larger_root(a, b, c0 - p)
+
+
+def _larger_root(a: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
+    """Larger root of a x^2 + b x + c = 0 for a, b > 0 >= c, cancellation-free (Eq 22)."""
+    return np.asarray(-2.0 * c / (b + np.sqrt(b**2 - 4.0 * a * c)), float)
+
+
+def motor_throttle_for_power(power_w: ArrayLike, motors: Motors) -> FloatArray:
+    """Throttle [%] at which ONE motor draws ``power_w`` [W] (Eq 17 inverted).
+
+    ``power_w`` must be at least that motor's idle draw b_I b_U.
+    """
+    p = np.asarray(power_w, float)
+    a_i, b_i = motors.current_slope_a_per_pct, motors.current_offset_a
+    a_u, b_u = motors.voltage_slope_v_per_pct, motors.voltage_offset_v
+    return _larger_root(
+        np.full_like(p, a_i * a_u), np.full_like(p, a_i * b_u + a_u * b_i), b_i * b_u - p
+    )
 
 
 def flapping_frequency(thr_flap: ArrayLike, motors: Motors) -> FloatArray:
