@@ -449,15 +449,6 @@ def config_from_attrs(ds: xr.Dataset) -> dict[str, Any]:
     return dict(json.loads(ds.attrs["config_json"]))
 
 
-def power_bounds(cfg: Config) -> tuple[float, float]:
-    """Total power just above idle and the most both motors can draw at full throttle [W]."""
-    from hfwr.power import motor_power
-
-    return idle_power(cfg.motors) * 1.0001, 2.0 * float(
-        motor_power(cfg.motors.throttle_max_pct, cfg.motors)
-    )
-
-
 # --------------------------------------------------------------------------- Eq 26
 
 
