@@ -956,14 +956,15 @@ def test_dc_toml_loads_and_the_motor_model_reproduces_the_bench(tmp_path: Path) 
     assert r.exit_code == 0, r.stderr
     assert strict_json(r.stdout)["current_a"] > 0
     # voltage read at the source: the fit is R + R_s, the base R_s is subtracted
-    src = {**cols, "voltage_v": cols["voltage_v"] + 0.05 * cols["current_a"]}
+    r_s = CFG.motor.source_resistance_ohm
+    src = {**cols, "voltage_v": cols["voltage_v"] + r_s * cols["current_a"]}
     fit_s = fit_motor(
         load_bench_csv(dc_file(tmp_path / "s.csv", src)), CFG, voltage_at="source", dc=True
     )
     assert fit_s.dc is not None
-    assert fit_s.dc.resistance.value == pytest.approx(DC_R + 0.05, rel=1e-6)
+    assert fit_s.dc.resistance.value == pytest.approx(DC_R + r_s, rel=1e-6)
     assert fit_s.config.motor.resistance_ohm == pytest.approx(DC_R, rel=1e-6)
-    assert any("source_resistance_ohm 0.05" in n for n in fit_s.dc_notes)
+    assert any(f"source_resistance_ohm {r_s:g}" in n for n in fit_s.dc_notes)
     assert load_config(write(tmp_path / "s.toml", motor_config_toml(fit_s))).motor == (
         fit_s.config.motor
     )

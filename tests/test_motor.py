@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from typer.testing import CliRunner
 
+from hfwr.cli import app
 from hfwr.config import default_config
 from hfwr.errors import InputError
 from hfwr.motor import (
@@ -21,11 +24,14 @@ from hfwr.motor import (
     DCMotor,
     MotorState,
     bench_comparison,
+    duty,
+    fit_source,
     fit_to_bench,
     flap_motor,
     kv_rad_s_per_v,
     max_efficiency,
     max_efficiency_current,
+    motors_from_config,
     no_load_speed,
     operate,
     operate_at_voltage,
@@ -34,6 +40,7 @@ from hfwr.motor import (
     stall_current,
     stall_torque,
     state_as_dict,
+    torque_speed_line,
 )
 
 # Paper Eq 17 / Eq 18 coefficients, typed in from the paper.
@@ -42,6 +49,9 @@ A_U, B_U = 0.02817, 0.1742
 A_F = 0.2
 A_M, B_M = 0.00143, 0.000108
 KV = 15000.0 * math.pi / 30.0  # rad/s/V
+V_S = 4.2  # supply [V] (Table 2's maximum voltage)
+# the fitted source of the presets and the config, rounded (docs/motor.md, item 4)
+D0_FIT, RS_FIT = 0.0576, 0.13
 
 # a plain motor with round numbers, for hand calculations
 PLAIN = DCMotor(
@@ -72,7 +82,7 @@ def test_kv_conversion_and_defaults() -> None:
     assert m.kv_rpm_per_v == pytest.approx(15000.0, rel=1e-12)
     assert kv_rad_s_per_v(60.0 / (2 * math.pi)) == pytest.approx(1.0)  # 1 rev/s per V
     assert (m.resistance_ohm, m.source_resistance_ohm, m.no_load_current_a) == (0.25, 0.05, 0.15)
-    assert m.supply_voltage_v == 4.2
+    assert m.supply_voltage_v == 4.2 and m.duty_offset == 0.0  # a bare motor: D = Thr / 100
     assert m.total_resistance_ohm == pytest.approx(0.30)
     assert m.torque_constant_nm_per_a == pytest.approx(30.0 / (15000.0 * math.pi))
 
@@ -92,6 +102,20 @@ def test_presets() -> None:
     # both draw the same current unloaded (the bench's Eq 17 is one line for both motors)
     assert rot.free_current_a == pytest.approx(flp.free_current_a, rel=2e-3)
     assert rotation_motor(gear_ratio=20.0).gear_ratio == 20.0
+    for m in (rot, flp):
+        assert (m.duty_offset, m.source_resistance_ohm) == (D0_FIT, RS_FIT)
+    assert rotation_motor(duty_offset=0.0).duty_offset == 0.0
+
+
+def test_config_defaults_are_the_presets() -> None:
+    """The config's [motor] defaults give exactly the two presets (duty offset included)."""
+    cfg = default_config().motor
+    assert (cfg.duty_offset, cfg.source_resistance_ohm) == (D0_FIT, RS_FIT)
+    motors = motors_from_config(cfg)
+    assert motors["rotation"] == rotation_motor()
+    assert motors["flap"] == flap_motor()
+    other = motors_from_config(cfg.model_copy(update={"duty_offset": 0.2}))
+    assert other["rotation"].duty_offset == 0.2 and other["flap"].duty_offset == 0.2
 
 
 @pytest.mark.parametrize(
@@ -107,11 +131,19 @@ def test_presets() -> None:
         ("gear_efficiency", 0.0),
         ("friction_torque_nm", -1e-3),
         ("resistance_ohm", math.nan),
+        ("duty_offset", -0.01),
+        ("duty_offset", 1.0),
+        ("duty_offset", math.inf),
     ],
 )
 def test_invalid_parameters(field: str, value: float) -> None:
     with pytest.raises(InputError, match=field):
         DCMotor(**{field: value})
+
+
+def test_invalid_duty_offset_message() -> None:
+    with pytest.raises(InputError, match=r"motor\.duty_offset = 1\.0 must be in \[0, 1\)"):
+        DCMotor(duty_offset=1.0)
 
 
 def test_invalid_inputs() -> None:
@@ -153,6 +185,75 @@ def test_hand_point() -> None:
     assert float(s.power_shaft_w) == pytest.approx(0.05 * omega, rel=1e-12)
     assert float(s.efficiency) == pytest.approx(0.05 * omega / (v * i), rel=1e-12)
     assert bool(s.feasible) and str(s.reason) == ""
+
+
+OFFSET = DCMotor(**{**PLAIN.__dict__, "duty_offset": 0.1})
+
+
+def test_duty_map() -> None:
+    """D = D0 + (1 - D0) Thr / 100 for Thr > 0, and exactly 0 at Thr = 0."""
+    thr = np.array([0.0, 1e-9, 10.0, 50.0, 100.0])
+    np.testing.assert_array_equal(duty(PLAIN, thr), thr / 100.0)
+    np.testing.assert_allclose(
+        duty(OFFSET, thr), [0.0, 0.1 + 0.9e-11, 0.19, 0.55, 1.0], rtol=1e-14, atol=1e-18
+    )
+    assert float(duty(OFFSET, 0.0)) == 0.0
+    with pytest.raises(InputError, match="throttle"):
+        duty(OFFSET, 100.5)
+    with pytest.raises(InputError, match="throttle"):
+        duty(OFFSET, math.nan)
+    # extrapolated past 100 % (flagged points), on the same line
+    assert float(duty(OFFSET, 120.0, extrapolate=True)) == pytest.approx(0.1 + 0.9 * 1.2)
+
+
+def test_hand_point_with_duty_offset() -> None:
+    """OFFSET (D0 = 0.1) at 50 % and 0.05 N m: D = 0.1 + 0.9 * 0.5, U = D V_s - I R_s."""
+    d = 0.1 + 0.9 * 0.5  # 0.55
+    v = d * 4.0  # 2.2 V ahead of R_s
+    i = 0.1 + 1000.0 * (0.05 + 0.002) / (10.0 * 0.8)  # 6.6 A, set by the load torque
+    e = v - i * 0.25
+    s = operate(OFFSET, 50.0, load_torque_nm=0.05)
+    assert float(s.throttle) == 50.0 and float(s.duty) == pytest.approx(d, rel=1e-15)
+    assert float(s.current_a) == pytest.approx(i, rel=1e-14)
+    assert float(s.voltage_v) == pytest.approx(v - i * 0.05, rel=1e-14)
+    assert float(s.omega_rad_s) == pytest.approx(e * 1000.0 / 10.0, rel=1e-12)
+    assert float(s.power_electrical_w) == pytest.approx(d * 4.0 * i, rel=1e-14)
+    # by speed: I = (D V_s - omega N / Kv) / R_t
+    w = 100.0
+    s = operate(OFFSET, 50.0, omega_rad_s=w)
+    assert float(s.current_a) == pytest.approx((v - w * 10.0 / 1000.0) / 0.25, rel=1e-14)
+    # the closed forms use the same duty
+    assert float(stall_current(OFFSET, 50.0)) == pytest.approx(v / 0.25, rel=1e-15)
+    i_free = 0.1 + 1000.0 * 0.002 / 8.0
+    w_free = 1000.0 * (v - i_free * 0.25) / 10.0
+    assert float(no_load_speed(OFFSET, 50.0)) == pytest.approx(w_free, rel=1e-14)
+    q_stall = (v / 0.25 - 0.1) / 1000.0 * 8.0 - 0.002
+    assert float(stall_torque(OFFSET, 50.0)) == pytest.approx(q_stall, rel=1e-14)
+    assert float(max_efficiency_current(OFFSET, 50.0)) == pytest.approx(math.sqrt(0.1 * v / 0.25))
+    assert float(max_efficiency(OFFSET, 50.0)) == pytest.approx((1 - math.sqrt(0.025 / v)) ** 2)
+    line = torque_speed_line(OFFSET, throttle_pct=50.0)
+    assert float(line[0]) == pytest.approx(q_stall, rel=1e-14)
+    assert float(line[1]) == pytest.approx(100.0 * 0.8 / (1e6 * 0.25), rel=1e-14)
+    assert torque_speed_line(OFFSET, duty(OFFSET, 50.0)) == line
+    with pytest.raises(InputError, match="exactly one"):
+        torque_speed_line(OFFSET, 0.5, throttle_pct=50.0)
+    law = operate_on_load_law(OFFSET, 50.0, lambda w: 0.05 + 0 * w)
+    assert float(law.current_a) == pytest.approx(i, rel=1e-12)
+    assert float(law.duty) == pytest.approx(d, rel=1e-15)
+
+
+def test_throttle_zero_is_off_despite_the_offset() -> None:
+    """At Thr = 0 the duty is 0: no current, no power, no speed, whatever the offset."""
+    for m in (OFFSET, rotation_motor(), flap_motor()):
+        s = operate(m, 0.0, load_torque_nm=0.0)
+        assert float(s.duty) == 0.0 and float(s.current_a) == 0.0
+        assert float(s.power_electrical_w) == 0.0 and float(s.omega_rad_s) == 0.0
+        assert float(stall_current(m, 0.0)) == 0.0
+        assert float(no_load_speed(m, 0.0)) < 0.0  # cannot turn: the motor is off
+        assert math.isnan(float(max_efficiency(m, 0.0)))
+    # just above zero the offset applies
+    s = operate(OFFSET, 1e-6, load_torque_nm=0.0)
+    assert float(s.duty) == pytest.approx(0.1, rel=1e-7) and float(s.current_a) > 0.0
 
 
 def test_no_load_speed() -> None:
@@ -281,6 +382,7 @@ def test_operate_at_voltage() -> None:
     assert float(s.current_a) == pytest.approx(float(ref.current_a), rel=1e-14)
     assert float(s.omega_rad_s) == pytest.approx(float(ref.omega_rad_s), rel=1e-12)
     assert float(s.voltage_v) == 2.0 and float(s.loss_source_w) == 0.0
+    assert math.isnan(float(s.duty))  # no source stage, no duty
     assert float(s.power_electrical_w) == pytest.approx(2.0 * float(s.current_a), rel=1e-14)
     assert float(s.throttle) == 42.0
 
@@ -290,6 +392,7 @@ def test_state_as_dict_is_json() -> None:
     d = state_as_dict(s)
     assert tuple(d) == JSON_KEYS
     assert d["feasible"] == [True, False] and d["current_a"][1] is None
+    assert d["throttle"] == [50.0, 50.0] and d["duty"] == [0.5, 0.5]
     json.dumps(d, allow_nan=False)
     one = state_as_dict(operate(PLAIN, 50.0, load_torque_nm=0.01))
     assert isinstance(one["current_a"], float) and one["reason"] == ""
@@ -313,6 +416,7 @@ motors = st.builds(
     gear_ratio=st.floats(1.0, 60.0),
     gear_efficiency=st.floats(0.3, 1.0),
     friction_torque_nm=zero_or(1e-7, 0.05),
+    duty_offset=zero_or(1e-4, 0.95),
 )
 throttles = zero_or(0.01, 100.0)
 
@@ -439,7 +543,16 @@ def test_fit_identifies_what_eq17_fixes() -> None:
     assert fit.free_current_a == pytest.approx(i_free)  # 0.515 A
     assert fit.friction_torque_nm == pytest.approx((i_free - 0.15) * KV * A_M / A_I / KV)
     u100, i100 = 100 * A_U + B_U, 100 * A_I + B_I
-    assert fit.source_resistance_ohm == pytest.approx((4.2 - u100) / i100)  # 0.13 Ohm
+    assert fit.full_throttle_source_resistance_ohm == pytest.approx((4.2 - u100) / i100)
+    # the duty offset: D0 V_s - R_s B_I = B_U and (1 - D0) V_s / 100 - R_s A_I = A_U, solved
+    r_s = (V_S / 100 - B_U / 100 - A_U) / (A_I + B_I / 100)
+    d0 = (B_U + r_s * B_I) / V_S
+    assert r_s == pytest.approx(0.1295, abs=1e-4) and d0 == pytest.approx(0.05756, abs=1e-5)
+    assert fit.source_resistance_ohm == pytest.approx(r_s, rel=1e-9)
+    assert fit.duty_offset == pytest.approx(d0, rel=1e-9)
+    assert fit.source_voltage_max_error < 1e-9  # two lines, two parameters: exact
+    # at 100 % the duty is 1 whatever D0, so full throttle alone gives the same R_s
+    assert fit.source_resistance_ohm == pytest.approx(fit.full_throttle_source_resistance_ohm)
     assert fit.unexplained_offset_v == pytest.approx(B_U - B_I * r_slope)  # 45 mV
     # the config's Motors carries the same lines
     assert fit_to_bench(default_config().motors) == fit
@@ -452,6 +565,23 @@ def test_presets_match_the_fit() -> None:
     )
     assert rot.friction_torque_nm == pytest.approx(fit.friction_torque_nm, rel=2e-3)
     assert rot.resistance_ohm == pytest.approx(fit.resistance_slope_ohm, rel=0.02)
+    # the source: the fit rounded (0.05756 -> 0.0576, 0.1295 -> 0.13 Ohm)
+    assert abs(rot.duty_offset - fit.duty_offset) < 1e-4
+    assert abs(rot.source_resistance_ohm - fit.source_resistance_ohm) < 1e-3
+    assert rot.supply_voltage_v == fit.supply_voltage_v == V_S
+
+
+def test_fit_source_bounds() -> None:
+    """A supply below U_100 = 2.99 V would need R_s < 0: the bound holds, the fit is inexact."""
+    d0, r_s, err = fit_source(supply_voltage_v=2.8)
+    assert r_s == pytest.approx(0.0, abs=1e-12) and 0.0 <= d0 < 1.0 and err > 0.01
+    # with D = Thr/100 forced, the best R_s at 4.2 V misses Eq 17's U by far (item 4)
+    thr = np.linspace(10, 100, 91)
+    u, i = A_U * thr + B_U, A_I * thr + B_I
+    x = i / u  # (D V_s - I R_s) / U - 1 = (D V_s / U - 1) - R_s I / U, least squares in R_s
+    y = thr / 100 * V_S / u - 1
+    best = float(x @ y / (x @ x))
+    assert np.max(np.abs(y - best * x)) > 0.1
 
 
 def test_bench_comparison() -> None:
@@ -469,13 +599,76 @@ def test_bench_comparison() -> None:
     assert ft["frequency"] < 1e-12
     hi = bench_comparison(throttle_pct=np.linspace(45, 100, 56))["flap_terminal"]
     assert hi["current"] < 0.03
-    # the full chain from a 4.2 V, 0.05 Ohm supply does not give Eq 17's voltage line
+    # the full chain from the fitted source (4.2 V behind 0.13 Ohm, D0 = 0.0576)
     rs, fs = r["rotation_supply"], r["flap_supply"]
-    assert rs["current"] < 1e-3
-    assert rs["voltage"] == pytest.approx(0.248, abs=1e-3)
-    assert rs["feasible_fraction"] == pytest.approx(90 / 91)  # stalled at 10 %
-    assert fs["current"] == pytest.approx(0.2715, abs=5e-4)
-    assert fs["voltage"] == pytest.approx(0.209, abs=1e-3)
+    assert rs["current"] < 1e-3 and rs["torque"] == 0.0
+    assert rs["voltage"] == pytest.approx(0.0017, abs=1e-4)
+    assert rs["feasible_fraction"] == 1.0  # no stall at 10 % any more
+    assert rs["omega_min_rad_s"] == pytest.approx(5.86, abs=0.01)
+    assert rs["omega_max_rad_s"] == pytest.approx(36.57, abs=0.01)
+    assert fs["current"] == pytest.approx(0.0763, abs=5e-4)
+    assert fs["current_worst_throttle_pct"] == 10.0
+    assert fs["voltage"] == pytest.approx(0.0317, abs=5e-4)
+    assert fs["frequency"] < 1e-12 and fs["feasible_fraction"] == 1.0
+    # the flap misses of 3 %: current below 29 %, voltage at 10 % only
+    hi = bench_comparison(throttle_pct=np.linspace(29, 100, 72))["flap_supply"]
+    assert hi["current"] < 0.03
+    lo = bench_comparison(throttle_pct=np.linspace(10, 28, 19))["flap_supply"]
+    assert lo["current"] > 0.03
+    hi = bench_comparison(throttle_pct=np.linspace(11, 100, 90))["flap_supply"]
+    assert hi["voltage"] < 0.03
+
+
+#: per-throttle deviations in docs/motor.md ("Per throttle"), model/bench - 1 [%]
+DOC_THR = np.array([10.0, 25.0, 50.0, 75.0, 100.0])
+DOC_ROT_SUPPLY_U = [-0.13, -0.15, -0.16, -0.17, -0.17]
+DOC_FLAP_SUPPLY_I = [7.63, 3.49, 1.53, 0.78, 0.38]
+DOC_FLAP_SUPPLY_U = [-3.17, -1.54, -0.76, -0.46, -0.30]
+
+
+def test_bench_supply_by_hand() -> None:
+    """The supply chain at the docs' throttles, worked by hand from the equations.
+
+    Rotation: I = I0 + Kv (M + Q_f) / (N eta), U = D V_s - I R_s. Flap: the crank at 2 pi f,
+    I = (D V_s - 2 pi f N / Kv) / (R + R_s), U = D V_s - I R_s. D = D0 + (1 - D0) Thr / 100.
+    """
+    thr = DOC_THR
+    d = D0_FIT + (1 - D0_FIT) * thr / 100
+    i_bench, u_bench = A_I * thr + B_I, A_U * thr + B_U
+    i_rot = 0.15 + KV * (A_M * thr + B_M + 5.92e-3) / (28 * 0.91)
+    u_rot = d * V_S - i_rot * RS_FIT
+    s = operate(rotation_motor(), thr, load_torque_nm=A_M * thr + B_M)
+    np.testing.assert_allclose(s.current_a, i_rot, rtol=1e-13)
+    np.testing.assert_allclose(s.voltage_v, u_rot, rtol=1e-13)
+    np.testing.assert_allclose(s.duty, d, rtol=1e-15)
+    np.testing.assert_allclose(100 * (u_rot / u_bench - 1), DOC_ROT_SUPPLY_U, atol=0.006)
+    w = 2 * math.pi * A_F * thr
+    i_flap = (d * V_S - w * 8 / KV) / (0.25 + RS_FIT)
+    u_flap = d * V_S - i_flap * RS_FIT
+    f = operate(flap_motor(), thr, omega_rad_s=w)
+    np.testing.assert_allclose(f.current_a, i_flap, rtol=1e-13)
+    np.testing.assert_allclose(f.voltage_v, u_flap, rtol=1e-13)
+    np.testing.assert_allclose(100 * (i_flap / i_bench - 1), DOC_FLAP_SUPPLY_I, atol=0.006)
+    np.testing.assert_allclose(100 * (u_flap / u_bench - 1), DOC_FLAP_SUPPLY_U, atol=0.006)
+
+
+def test_cli_motor_reports_the_duty() -> None:
+    """``hfwr motor --json``: ``throttle`` stays in %, ``duty`` is the duty used."""
+    runner = CliRunner()
+    result = runner.invoke(app, ["motor", "--throttle", "50", "--load-torque", "0.01", "--json"])
+    assert result.exit_code == 0, result.stderr
+    doc = json.loads(result.stdout)
+    assert set(JSON_KEYS) == set(doc)
+    d = D0_FIT + (1 - D0_FIT) * 0.5
+    i = 0.15 + KV * (0.01 + 5.92e-3) / (28 * 0.91)
+    assert doc["throttle"] == 50.0 and doc["duty"] == pytest.approx(d, rel=1e-15)
+    assert doc["current_a"] == pytest.approx(i, rel=1e-12)
+    assert doc["voltage_v"] == pytest.approx(d * V_S - i * RS_FIT, rel=1e-12)
+    assert doc["power_electrical_w"] == pytest.approx(d * V_S * i, rel=1e-12)
+    off = runner.invoke(app, ["motor", "--throttle", "0", "--load-torque", "0", "--json"])
+    assert off.exit_code == 0, off.stderr
+    doc = json.loads(off.stdout)
+    assert doc["duty"] == 0.0 and doc["current_a"] == 0.0 and doc["power_electrical_w"] == 0.0
 
 
 def test_bench_current_and_torque_lines() -> None:
@@ -486,3 +679,24 @@ def test_bench_current_and_torque_lines() -> None:
     assert np.max(np.abs(s.current_a / i_bench - 1)) < 0.03
     back = operate_at_voltage(rotation_motor(), u, omega_rad_s=s.omega_rad_s)
     assert np.max(np.abs(back.torque_nm / m_bench - 1)) < 1e-9
+
+
+def test_calibrate_dc_keeps_the_duty_offset(tmp_path: Path) -> None:
+    """``hfwr calibrate motor --dc`` writes [motor] with the base duty_offset and says so."""
+    from hfwr.calibrate import fit_motor, load_bench_csv, motor_config_toml
+    from hfwr.config import load_config
+
+    data = Path(__file__).resolve().parents[1] / "examples" / "bench_motor_speed.csv"
+    base = default_config().with_updates({"motor.duty_offset": 0.0321})
+    fit = fit_motor(load_bench_csv(data), base, dc=True)
+    assert fit.config.motor.duty_offset == 0.0321
+    assert "motor.duty_offset" not in fit.dc_fields
+    assert any(n.startswith("duty_offset kept") and "0.0321" in n for n in fit.dc_notes)
+    text = motor_config_toml(fit)
+    line = next(ln for ln in text.splitlines() if ln.startswith("duty_offset"))
+    assert "0.0321" in line and "not identified" in line
+    out = tmp_path / "motor.toml"
+    out.write_text(text, encoding="utf-8")
+    assert load_config(out).motor.duty_offset == 0.0321
+    record = fit.dc_dict()
+    assert record is not None and "duty_offset" in record["kept_from_config"]

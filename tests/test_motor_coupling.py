@@ -5,7 +5,7 @@ commands.
 Expected numbers are computed here by hand from the equations (docs/motor.md, Eqs 17-18):
 
     DC:  T(Omega) = N eta ((D V_s / (R + R_s) - I0) / Kv) - Q_f  -  N^2 eta Omega / (Kv^2 (R + R_s))
-         Kv [rad/s/V] = kv_rpm_per_v * pi / 30, D = Thr / 100
+         Kv [rad/s/V] = kv_rpm_per_v * pi / 30, D = D0 + (1 - D0) Thr / 100 (D = 0 at Thr = 0)
     fit: M = 0.00143 Thr + 0.000108 (Eq 18), cap eta P(Thr), P = (a_I Thr + b_I)(a_U Thr + b_U)
 """
 
@@ -55,13 +55,20 @@ def eq17_power(thr: np.ndarray | float) -> np.ndarray:
     return (A_I * t + B_I) * (A_U * t + B_U)
 
 
+def duty_by_hand(cfg: Config, thr: np.ndarray | float) -> np.ndarray:
+    """PWM duty D = D0 + (1 - D0) Thr / 100, 0 at Thr = 0 (docs/motor.md, source stage)."""
+    t = np.asarray(thr, float)
+    d0 = cfg.motor.duty_offset
+    return np.where(t > 0, d0 + (1.0 - d0) * t / 100.0, 0.0)
+
+
 def dc_line_by_hand(cfg: Config, thr: np.ndarray) -> tuple[np.ndarray, float]:
     """(torque at rest [N m], slope [N m s/rad]) of one DC rotation motor, by hand."""
     p = cfg.motor
     kv = p.kv_rpm_per_v * math.pi / 30.0
     r_t = p.resistance_ohm + p.source_resistance_ohm
     n, eta = p.rotation_gear_ratio, p.rotation_gear_efficiency
-    d = thr / 100.0
+    d = duty_by_hand(cfg, thr)
     stall = n * eta * ((d * p.supply_voltage_v / r_t - p.no_load_current_a) / kv)
     stall = stall - p.rotation_friction_torque_nm
     # the motor off, or too weak to beat its own drag and friction: no torque
@@ -74,7 +81,8 @@ def dc_current_by_hand(cfg: Config, thr: float, omega: float) -> float:
     p = cfg.motor
     kv = p.kv_rpm_per_v * math.pi / 30.0
     r_t = p.resistance_ohm + p.source_resistance_ohm
-    return (thr / 100.0 * p.supply_voltage_v - omega * p.rotation_gear_ratio / kv) / r_t
+    d = float(duty_by_hand(cfg, thr))
+    return (d * p.supply_voltage_v - omega * p.rotation_gear_ratio / kv) / r_t
 
 
 def throttle_for_half_power(p_total: np.ndarray) -> np.ndarray:
@@ -119,15 +127,16 @@ def test_rotation_drive_dc_closed_form(updates: dict[str, float]) -> None:
 
 
 def test_rotation_drive_dc_default_numbers() -> None:
-    # 60 %: D V_s / R_t = 0.6 * 4.2 / 0.3 = 8.4 A; N eta / Kv = 25.48 / 1570.796 N m/A
+    # 60 %: D = 0.0576 + 0.9424 * 0.6 = 0.62304; D V_s / R_t = 0.62304 * 4.2 / 0.38
+    # = 6.88623 A; N eta / Kv = 25.48 / 1570.796 N m/A
     kv = 15000.0 * math.pi / 30.0
-    stall = 28.0 * 0.91 * (8.4 - 0.15) / kv - 5.92e-3
-    slope = 28.0**2 * 0.91 / (kv**2 * 0.3)
+    stall = 28.0 * 0.91 * (0.62304 * 4.2 / 0.38 - 0.15) / kv - 5.92e-3
+    slope = 28.0**2 * 0.91 / (kv**2 * 0.38)
     torque, _, got_slope = rotation_drive(CFG_DC, [60.0])
     assert torque[0] == pytest.approx(stall, rel=1e-12)
-    assert torque[0] == pytest.approx(0.127904, rel=1e-5)
+    assert torque[0] == pytest.approx(0.103349, rel=1e-5)
     assert got_slope[0] == pytest.approx(slope, rel=1e-12)
-    assert got_slope[0] == pytest.approx(9.6382e-4, rel=1e-4)
+    assert got_slope[0] == pytest.approx(0.00076091, rel=1e-4)
 
 
 @pytest.mark.parametrize("eta", [1.0, 0.8])
@@ -182,7 +191,7 @@ def test_dc_point_energy(dc_point: PointBatch) -> None:
     st = operate(rot, thr, omega_rad_s=omega)
     # electrical power by hand: P = D V_s I, I = (D V_s - Omega N / Kv) / R_t
     i = dc_current_by_hand(CFG_DC, thr, omega)
-    p_el = thr / 100.0 * CFG_DC.motor.supply_voltage_v * i
+    p_el = float(duty_by_hand(CFG_DC, thr)) * CFG_DC.motor.supply_voltage_v * i
     assert float(st.current_a) == pytest.approx(i, rel=1e-12)
     assert float(b.power_rot_electrical_w[0]) == pytest.approx(p_el, rel=1e-12)
     assert float(b.power_rot_electrical_w[0]) == pytest.approx(float(st.power_electrical_w))
@@ -201,7 +210,7 @@ def test_dc_point_energy(dc_point: PointBatch) -> None:
         + float(st.loss_gear_w)
     )
     assert parts == pytest.approx(float(st.power_electrical_w), rel=1e-9)
-    assert float(st.loss_copper_w) == pytest.approx(i * i * 0.3, rel=1e-12)
+    assert float(st.loss_copper_w) == pytest.approx(i * i * 0.38, rel=1e-12)
 
 
 # --------------------------------------------------------------------------- 3. ratio 1
@@ -330,11 +339,12 @@ def test_decompose_power_electrical_under_dc(decomposed: Decomposed) -> None:
                 r_t = mp.resistance_ohm + mp.source_resistance_ohm
                 kv = mp.kv_rpm_per_v * np.pi / 30.0
                 w_m = mp.flap_gear_ratio * 2.0 * np.pi * float(b.split.frequency_hz[0])
-                i_f = (thr_f / 100.0 * mp.supply_voltage_v - w_m / kv) / r_t
-                p_flap = thr_f / 100.0 * mp.supply_voltage_v * i_f if thr_f > 0 else 0.0
+                d_f = float(duty_by_hand(cfg, thr_f))
+                i_f = (d_f * mp.supply_voltage_v - w_m / kv) / r_t
+                p_flap = d_f * mp.supply_voltage_v * i_f if thr_f > 0 else 0.0
             else:
                 p_flap = float(eq17_power(thr_f))
-            by_hand = thr_r / 100.0 * mp.supply_voltage_v * i + p_flap
+            by_hand = float(duty_by_hand(cfg, thr_r)) * mp.supply_voltage_v * i + p_flap
             assert p["power_electrical_w"] == pytest.approx(by_hand, rel=1e-9)
             assert p["efficiency_g_per_w"] == pytest.approx(t["lift_g"] / by_hand, rel=1e-9)
     np.testing.assert_allclose(
@@ -378,7 +388,7 @@ def test_shared_rotor_dc_by_hand(model_dc: Model, power: float) -> None:
     assert eq.converged[0] and eq.omega[0] > 0.0
     assert eq.closure[0] == "dc"
     i = dc_current_by_hand(CFG_DC, t, float(eq.omega[0]))
-    draw_by_hand = 2.0 * t / 100.0 * CFG_DC.motor.supply_voltage_v * i
+    draw_by_hand = 2.0 * float(duty_by_hand(CFG_DC, t)) * CFG_DC.motor.supply_voltage_v * i
     lift, feasible, draw = shared_rotor(model_dc, power)
     assert feasible[0]
     assert float(lift[0]) == pytest.approx(float(eq.loads.thrust_n[0]) / G0 * 1000.0, rel=1e-9)
@@ -423,20 +433,23 @@ def test_cli_motor_json() -> None:
     assert result.exit_code == 0, result.stderr
     doc = json.loads(result.stdout)
     assert set(ISSUE_KEYS) <= set(doc)
-    assert set(doc) - set(ISSUE_KEYS) == set()  # no extra keys today
-    # by hand: I = I0 + Kv (Q + Q_f) / (N eta), omega = Kv (D V_s - I R_t) / N
+    assert set(doc) - set(ISSUE_KEYS) == {"duty"}  # the one key added to the issue's list
+    # by hand: D = 0.0576 + 0.9424 * 0.6, I = I0 + Kv (Q + Q_f) / (N eta),
+    # omega = Kv (D V_s - I R_t) / N, R_t = 0.25 + 0.13
+    d = 0.0576 + 0.9424 * 0.6
+    assert doc["duty"] == pytest.approx(d, rel=1e-12)
     kv = 15000.0 * math.pi / 30.0
     i = 0.15 + kv * (0.05 + 5.92e-3) / (28.0 * 0.91)
-    omega = kv * (0.6 * 4.2 - i * 0.3) / 28.0
+    omega = kv * (d * 4.2 - i * 0.38) / 28.0
     assert doc["throttle"] == 60.0
     assert doc["feasible"] is True and doc["reason"] == ""
     assert doc["torque_nm"] == pytest.approx(0.05, rel=1e-12)
     assert doc["current_a"] == pytest.approx(i, rel=1e-12)
-    assert doc["voltage_v"] == pytest.approx(0.6 * 4.2 - i * 0.05, rel=1e-12)
+    assert doc["voltage_v"] == pytest.approx(d * 4.2 - i * 0.13, rel=1e-12)
     assert doc["omega_rad_s"] == pytest.approx(omega, rel=1e-12)
-    assert doc["power_electrical_w"] == pytest.approx(0.6 * 4.2 * i, rel=1e-12)
+    assert doc["power_electrical_w"] == pytest.approx(d * 4.2 * i, rel=1e-12)
     assert doc["power_shaft_w"] == pytest.approx(0.05 * omega, rel=1e-12)
-    assert doc["efficiency"] == pytest.approx(0.05 * omega / (0.6 * 4.2 * i), rel=1e-12)
+    assert doc["efficiency"] == pytest.approx(0.05 * omega / (d * 4.2 * i), rel=1e-12)
     losses = doc["loss_copper_w"] + doc["loss_no_load_w"] + doc["loss_gear_w"]
     assert losses + doc["power_shaft_w"] == pytest.approx(doc["power_electrical_w"], rel=1e-12)
 
@@ -446,11 +459,12 @@ def test_cli_motor_stalled() -> None:
     assert result.exit_code == 0, result.stderr
     doc = json.loads(result.stdout)
     kv = 15000.0 * math.pi / 30.0
-    stall = (0.6 * 4.2 / 0.3 - 0.15) * 28.0 * 0.91 / kv - 5.92e-3
+    d = 0.0576 + 0.9424 * 0.6
+    stall = (d * 4.2 / 0.38 - 0.15) * 28.0 * 0.91 / kv - 5.92e-3
     assert doc["feasible"] is False
     assert doc["reason"].startswith("stalled")
     assert doc["omega_rad_s"] == 0.0
-    assert doc["current_a"] == pytest.approx(0.6 * 4.2 / 0.3, rel=1e-12)
+    assert doc["current_a"] == pytest.approx(d * 4.2 / 0.38, rel=1e-12)
     assert doc["torque_nm"] == pytest.approx(stall, rel=1e-12)
     assert doc["loss_copper_w"] == pytest.approx(doc["power_electrical_w"], rel=1e-12)
 
@@ -498,7 +512,8 @@ def test_cli_efficiency_decompose(decomposed: Decomposed, model_name: str) -> No
 
 def test_flap_frequency_balances_the_flap_motor_against_its_load() -> None:
     """With readings.flap_frequency = "load" the DC flap motor's torque at the crank speed
-    2 pi f equals the mean flapping load P_flap / (2 pi f), computed here by hand."""
+    2 pi f equals the mean load of the flap drive P_drive / (2 pi f) (air plus the wing's
+    dissipated inertia), computed here by hand."""
     model_load = build_model(CFG_DC.with_updates({"readings.flap_frequency": "load"}))
     b = evaluate_points(model_load, [10.0, 15.0, 20.0], [0.3, 0.6, 1.0], CFG_DC.cycle.mu_fixed)
     assert np.all(b.feasible), b.reason
@@ -511,7 +526,7 @@ def test_flap_frequency_balances_the_flap_motor_against_its_load() -> None:
     t_motor = (
         fm.gear_ratio
         * fm.gear_efficiency
-        * (thr / 100 * fm.supply_voltage_v / r_t - fm.no_load_current_a)
+        * (duty_by_hand(CFG_DC, thr) * fm.supply_voltage_v / r_t - fm.no_load_current_a)
         / kv
         - fm.friction_torque_nm
         - fm.gear_ratio**2 * fm.gear_efficiency * w / (kv**2 * r_t)

@@ -905,6 +905,8 @@ def dc_motor_updates(
     (source voltage); ``motor.no_load_current_a`` when a torque identifies it and its Kv agrees
     with the speed's (a negative I0 consistent with zero is written as 0; a significantly
     negative one, or one from a torque line whose Kv disagrees, is not written).
+    ``motor.duty_offset`` is never fitted (the fit does not use the throttle): it stays at the
+    base configuration's value, and a comment and a note say so.
     """
     m = base.motor
     kv, r = fit.kv, fit.resistance
@@ -948,6 +950,15 @@ def dc_motor_updates(
             f"resistance_ohm = fitted R + R_s {r.value:.6g} ohm - source_resistance_ohm "
             f"{m.source_resistance_ohm:g} ohm of the base configuration = {winding:.6g} ohm"
         )
+    comments["motor.duty_offset"] = (
+        "not identified (the DC fit uses the measured voltage, not the throttle): kept from the "
+        "base configuration"
+    )
+    notes.append(
+        f"duty_offset kept from the base configuration (D0 = {m.duty_offset:g}): the DC fit "
+        "uses the measured voltage, not the throttle, so the throttle-to-duty map "
+        "D = D0 + (1 - D0) Thr/100 is not identified"
+    )
     i0 = fit.no_load_current
     if i0 is None:
         comments["motor.no_load_current_a"] = (

@@ -755,7 +755,14 @@ def _chunked_sweep(
 
 @app.command()
 def motor(
-    throttle: Annotated[float, typer.Option("--throttle", help="ESC duty [%], 0-100.")],
+    throttle: Annotated[
+        float,
+        typer.Option(
+            "--throttle",
+            help="Throttle Thr [%], 0-100; the PWM duty is D0 + (1 - D0) Thr/100 (0 at Thr = 0), "
+            "D0 = motor.duty_offset.",
+        ),
+    ],
     load_torque: Annotated[
         float | None, typer.Option("--load-torque", help="Load torque at the gear output [N m].")
     ] = None,
@@ -768,7 +775,10 @@ def motor(
     config: ConfigOpt = None,
     json_out: JsonOpt = False,
 ) -> None:
-    """DC motor model (QPROP motor1 with source and gear stages): currents, powers, losses."""
+    """DC motor model (QPROP motor1 with source and gear stages): currents, powers, losses.
+
+    The JSON has the throttle in % (``throttle``) and the PWM duty it gives (``duty``).
+    """
     from hfwr.motor import motors_from_config, operate, state_as_dict
 
     cfg = load_config(config)

@@ -233,7 +233,20 @@ class DCMotors(BaseModel):
     resistance_ohm: float = Field(0.25, gt=0, le=100, description="winding resistance [ohm]")
     no_load_current_a: float = Field(0.15, ge=0, le=100, description="no-load current I0 [A]")
     supply_voltage_v: float = Field(4.2, gt=0, le=100, description="supply (battery) [V]")
-    source_resistance_ohm: float = Field(0.05, ge=0, le=100, description="ESC + wiring [ohm]")
+    source_resistance_ohm: float = Field(
+        0.13,
+        ge=0,
+        le=100,
+        description="ESC + wiring R_s [ohm] (fit: Eq 17's U line at 4.2 V with its I line, "
+        "0.1295 ohm, hfwr.motor.fit_source)",
+    )
+    duty_offset: float = Field(
+        0.0576,
+        ge=0,
+        lt=1,
+        description="throttle-to-duty offset D0 [-]: D = D0 + (1 - D0) Thr/100, D = 0 at Thr = 0 "
+        "(fit: Eq 17's U line at 4.2 V with its I line, 0.05756, hfwr.motor.fit_source)",
+    )
     rotation_gear_ratio: float = Field(28.0, gt=0, le=1000, description="rotor reduction N [-]")
     rotation_gear_efficiency: float = Field(0.91, gt=0, le=1, description="rotor gear eta [-]")
     rotation_friction_torque_nm: float = Field(

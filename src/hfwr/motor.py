@@ -4,13 +4,14 @@ The motor stage is Drela's QPROP ``motor1`` model (M. Drela, *QPROP Formulation*
 *First-Order DC Electric Motor Model*, MIT, 2007): a back-emf proportional to speed, a torque
 proportional to the current above the no-load current, and a constant winding resistance.
 Ahead of it sits an averaged PWM source (duty D times the supply voltage, through the
-source/ESC resistance); behind it a gear stage (ratio, efficiency, friction torque at the
-output). Every quantity is SI: Kv is in rad/s/V inside the model (rpm/V only in the presets'
-conversions), torques in N m, speeds in rad/s, powers in W.
+source/ESC resistance; the duty follows the throttle with an offset D0, :func:`duty`); behind
+it a gear stage (ratio, efficiency, friction torque at the output). Every quantity is SI: Kv
+is in rad/s/V inside the model (rpm/V only in the presets' conversions), torques in N m,
+speeds in rad/s, powers in W.
 
 Equations (all at one operating point; subscript m: motor shaft, no subscript: gear output)::
 
-    D     = Thr / 100                        duty of the PWM source [-]
+    D     = D0 + (1 - D0) Thr / 100 (Thr > 0), D = 0 at Thr = 0     PWM duty [-]
     V     = D V_s                            averaged source voltage [V]
     U     = V - I R_s                        motor terminal voltage [V]
     E     = U - I R = omega_m / Kv           back-emf [V]
@@ -20,7 +21,7 @@ Equations (all at one operating point; subscript m: motor shaft, no subscript: g
 
 Power, exactly::
 
-    P_elec = V I                             drawn from the supply (ideal PWM converter)
+    P_elec = V I = D V_s I                   drawn from the supply (ideal PWM converter)
            = P_shaft + P_copper + P_no_load + P_gear
     P_shaft   = Q omega                      at the gear output
     P_copper  = I^2 (R + R_s)                winding + source/ESC
@@ -40,7 +41,7 @@ from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import elementwise
+from scipy.optimize import elementwise, lsq_linear
 
 from hfwr.errors import InputError
 
@@ -72,9 +73,15 @@ R_8520_OHM = 0.25
 I0_8520_A = 0.15
 #: supply voltage [V] (assumption: one fully charged LiPo cell, Table 2's maximum voltage).
 SUPPLY_V = 4.2
-#: source/ESC resistance [Ohm] (assumption: cell + MOSFET + wiring; the bench fixes only
-#: V_s - 9.33 A * R_s = 2.99 V at full throttle, i.e. 0.13 Ohm if its supply was 4.2 V).
+#: source/ESC resistance [Ohm] of a bare :class:`DCMotor` (assumption: cell + MOSFET + wiring),
+#: paired with no duty offset. The presets and the config use :data:`SOURCE_FIT_OHM`.
 SOURCE_OHM = 0.05
+#: source/ESC resistance [Ohm] of the presets and the config (fit: Eq 17's voltage line at
+#: V_s = 4.2 V with Eq 17's current line, :func:`fit_source`, 0.1295 Ohm, rounded).
+SOURCE_FIT_OHM = 0.13
+#: throttle-to-duty offset D0 [-] of the presets and the config (fit: Eq 17's voltage line at
+#: V_s = 4.2 V with Eq 17's current line, :func:`fit_source`, 0.05756, rounded).
+DUTY_OFFSET_FIT = 0.0576
 
 
 @dataclass(frozen=True)
@@ -94,13 +101,17 @@ class DCMotor:
         Supply voltage V_s [V] at 100 % duty (default 4.2, assumption: one LiPo cell).
     source_resistance_ohm : float
         Source/ESC resistance R_s [Ohm] between the supply and the motor terminals
-        (default 0.05, assumption).
+        (default 0.05, assumption; the presets use the fitted 0.13, :data:`SOURCE_FIT_OHM`).
     gear_ratio : float
         N, motor turns per output turn [-] (default 1: no gear).
     gear_efficiency : float
         eta in (0, 1]: the motor delivers (Q + Q_f) / (N eta) for an output torque Q [-].
     friction_torque_nm : float
         Q_f >= 0, friction torque at the output [N m] (default 0).
+    duty_offset : float
+        D0 in [0, 1), the throttle-to-duty offset [-]: ``D = D0 + (1 - D0) Thr / 100`` for
+        Thr > 0 and D = 0 at Thr = 0 (:func:`duty`). Default 0 (D = Thr / 100); the presets use
+        the fitted 0.0576 (:data:`DUTY_OFFSET_FIT`).
     """
 
     kv_rad_s_per_v: float = KV_8520_RPM_PER_V / RPM_PER_RAD_S
@@ -111,6 +122,7 @@ class DCMotor:
     gear_ratio: float = 1.0
     gear_efficiency: float = 1.0
     friction_torque_nm: float = 0.0
+    duty_offset: float = 0.0
 
     def __post_init__(self) -> None:
         problems: list[str] = []
@@ -129,6 +141,8 @@ class DCMotor:
                 problems.append(f"motor.{name} = {getattr(self, name)} must be >= 0")
         if not 0 < self.gear_efficiency <= 1:
             problems.append(f"motor.gear_efficiency = {self.gear_efficiency} must be in (0, 1]")
+        if not 0 <= self.duty_offset < 1:
+            problems.append(f"motor.duty_offset = {self.duty_offset} must be in [0, 1)")
         if problems:
             raise InputError(problems)
 
@@ -175,11 +189,14 @@ FLAP_FRICTION_NM = 1.67e-3
 
 
 def rotation_motor(**overrides: float) -> DCMotor:
-    """The rotation motor: an 8520 through a N = 28, eta = 0.91 reduction (N eta = 25.5).
+    """The rotation motor: an 8520 through a N = 28, eta = 0.91 reduction (N eta = 25.5),
+    behind the fitted source (R_s = 0.13 Ohm, duty offset 0.0576).
 
     Keyword arguments override any :class:`DCMotor` field.
     """
     base = DCMotor(
+        source_resistance_ohm=SOURCE_FIT_OHM,
+        duty_offset=DUTY_OFFSET_FIT,
         gear_ratio=ROTATION_GEAR_RATIO,
         gear_efficiency=ROTATION_GEAR_EFFICIENCY,
         friction_torque_nm=ROTATION_FRICTION_NM,
@@ -188,11 +205,14 @@ def rotation_motor(**overrides: float) -> DCMotor:
 
 
 def flap_motor(**overrides: float) -> DCMotor:
-    """The flap motor: an 8520 through an 8:1 crank (eta = 0.9); output speed = 2 pi f.
+    """The flap motor: an 8520 through an 8:1 crank (eta = 0.9); output speed = 2 pi f;
+    behind the fitted source (R_s = 0.13 Ohm, duty offset 0.0576).
 
     Keyword arguments override any :class:`DCMotor` field.
     """
     base = DCMotor(
+        source_resistance_ohm=SOURCE_FIT_OHM,
+        duty_offset=DUTY_OFFSET_FIT,
         gear_ratio=FLAP_GEAR_RATIO,
         gear_efficiency=FLAP_GEAR_EFFICIENCY,
         friction_torque_nm=FLAP_FRICTION_NM,
@@ -216,7 +236,9 @@ class MotorState:
 
     Attributes
     ----------
-    throttle : PWM duty [%] (NaN when driven at a terminal voltage).
+    throttle : throttle Thr [%] (NaN when driven at a terminal voltage unless labelled).
+    duty : PWM duty D of the source stage [-], :func:`duty` of the throttle (NaN when driven at
+        a terminal voltage).
     current_a : motor current I [A].
     voltage_v : motor terminal voltage U = D V_s - I R_s [V].
     omega_rad_s : output speed omega = omega_m / N [rad/s]; 0 at stall, never negative.
@@ -237,6 +259,7 @@ class MotorState:
     """
 
     throttle: FloatArray
+    duty: FloatArray
     current_a: FloatArray
     voltage_v: FloatArray
     omega_rad_s: FloatArray
@@ -264,6 +287,7 @@ class MotorState:
 #: keys of :func:`state_as_dict`, in order (the ``hfwr motor --json`` contract).
 JSON_KEYS = (
     "throttle",
+    "duty",
     "current_a",
     "voltage_v",
     "omega_rad_s",
@@ -305,28 +329,50 @@ def _indices(mask: BoolArray) -> list[tuple[int, ...]]:
     return [tuple(int(j) for j in row) for row in np.argwhere(mask)]
 
 
-def _duty(throttle_pct: ArrayLike) -> FloatArray:
+def duty(motor: DCMotor, throttle_pct: ArrayLike, *, extrapolate: bool = False) -> FloatArray:
+    """PWM duty D [-] of the source stage at the throttle Thr [%]: the one throttle-to-duty map.
+
+    ``D = D0 + (1 - D0) Thr / 100`` for Thr != 0 and ``D = 0`` at Thr = 0 exactly (the motor
+    is off: an idle offset must not make an off motor draw current), with D0 the motor's
+    ``duty_offset``; D0 = 0 gives ``D = Thr / 100``. Raises InputError for a throttle outside
+    0..100 % or not finite, unless ``extrapolate`` (a flagged point past 100 % keeps a definite,
+    extrapolated duty; NaN stays NaN).
+    """
     thr = np.asarray(throttle_pct, dtype=float)
-    bad = ~np.isfinite(thr) | (thr < 0) | (thr > 100)
-    if np.any(bad):
-        raise InputError(f"throttle = {thr[bad].ravel()[0]!r} % is outside 0..100 % (PWM duty)")
-    return thr / 100.0
+    if not extrapolate:
+        bad = ~np.isfinite(thr) | (thr < 0) | (thr > 100)
+        if np.any(bad):
+            raise InputError(f"throttle = {thr[bad].ravel()[0]!r} % is outside 0..100 % (PWM duty)")
+    d0 = motor.duty_offset
+    return np.asarray(np.where(thr == 0.0, 0.0, d0 + (1.0 - d0) * (thr / 100.0)), dtype=float)
 
 
 def stall_current(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
-    """Stall current I_stall = D V_s / (R + R_s) [A] (omega = 0, so E = 0)."""
-    return _duty(throttle_pct) * motor.supply_voltage_v / motor.total_resistance_ohm
+    """Stall current I_stall = D V_s / (R + R_s) [A] (omega = 0, so E = 0), D = duty(Thr)."""
+    return duty(motor, throttle_pct) * motor.supply_voltage_v / motor.total_resistance_ohm
 
 
-def torque_speed_line(motor: DCMotor, duty: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """The output torque line T(omega) = Q_stall - slope omega at PWM duty D [-].
+def torque_speed_line(
+    motor: DCMotor,
+    pwm_duty: ArrayLike | None = None,
+    *,
+    throttle_pct: ArrayLike | None = None,
+) -> tuple[FloatArray, FloatArray]:
+    """The output torque line T(omega) = Q_stall - slope omega at a PWM duty or a throttle.
 
+    Give exactly one of ``pwm_duty`` (the duty D itself [-], e.g. from :func:`duty`) and
+    ``throttle_pct`` (Thr [%], turned into D by :func:`duty`, extrapolated past 100 %).
     ``Q_stall = (D V_s / (R + R_s) - I0) N eta / Kv - Q_f`` [N m] and
-    ``slope = N^2 eta / (Kv^2 (R + R_s))`` [N m s/rad]. The duty is not range-checked (a
-    flagged point may be extrapolated past 100 %); negative current, i.e. regeneration, is not
+    ``slope = N^2 eta / (Kv^2 (R + R_s))`` [N m s/rad]. Neither is range-checked (a flagged
+    point may be extrapolated past 100 %); negative current, i.e. regeneration, is not
     excluded here: callers clip the line.
     """
-    d = np.asarray(duty, dtype=float)
+    if (pwm_duty is None) == (throttle_pct is None):
+        raise InputError("torque_speed_line: give exactly one of pwm_duty and throttle_pct")
+    if throttle_pct is not None:
+        d = duty(motor, throttle_pct, extrapolate=True)
+    else:
+        d = np.asarray(pwm_duty, dtype=float)
     r_t = motor.total_resistance_ohm
     i_stall = d * motor.supply_voltage_v / r_t
     stall = (i_stall - motor.no_load_current_a) / motor._amps_per_nm - motor.friction_torque_nm
@@ -340,7 +386,7 @@ def stall_torque(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
     ``Q_stall = (I_stall - I0) / Kv * N eta - Q_f`` with ``I_stall = D V_s / (R + R_s)``.
     Negative where the throttle cannot overcome the motor's own drag and the friction.
     """
-    return torque_speed_line(motor, _duty(throttle_pct))[0]
+    return torque_speed_line(motor, duty(motor, throttle_pct))[0]
 
 
 def no_load_speed(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
@@ -351,7 +397,7 @@ def no_load_speed(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
     load torque, ``omega = omega_free (1 - Q / Q_stall)``. Negative where the motor cannot
     turn even unloaded.
     """
-    v = _duty(throttle_pct) * motor.supply_voltage_v
+    v = duty(motor, throttle_pct) * motor.supply_voltage_v
     emf = v - motor.free_current_a * motor.total_resistance_ohm
     return emf * motor.kv_rad_s_per_v / motor.gear_ratio
 
@@ -363,7 +409,7 @@ def max_efficiency_current(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArra
     ``R_t = R + R_s``: the efficiency maximised is the motor shaft power over the supply power,
     ``eta_m(I) = (1 - I0 / I)(1 - I R_t / V)``, before the gear stage.
     """
-    v = _duty(throttle_pct) * motor.supply_voltage_v
+    v = duty(motor, throttle_pct) * motor.supply_voltage_v
     return np.sqrt(motor.no_load_current_a * v / motor.total_resistance_ohm)
 
 
@@ -374,7 +420,7 @@ def max_efficiency(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
     :func:`max_efficiency_current`. The efficiency at the gear output is this times
     ``eta Q / (Q + Q_f)``. NaN at zero duty.
     """
-    v = _duty(throttle_pct) * motor.supply_voltage_v
+    v = duty(motor, throttle_pct) * motor.supply_voltage_v
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = motor.no_load_current_a * motor.total_resistance_ohm / v
         best = np.where(ratio <= 1.0, (1.0 - np.sqrt(np.minimum(ratio, 1.0))) ** 2, 0.0)
@@ -389,13 +435,17 @@ def max_efficiency(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
 def _state(
     motor: DCMotor,
     throttle: FloatArray,
+    pwm_duty: FloatArray,
     drive_v: FloatArray,
     source_r: float,
     *,
     load_torque_nm: ArrayLike | None,
     omega_rad_s: ArrayLike | None,
 ) -> MotorState:
-    """The state for an averaged drive voltage ``drive_v`` behind ``source_r`` [Ohm]."""
+    """The state for an averaged drive voltage ``drive_v`` behind ``source_r`` [Ohm].
+
+    ``throttle`` and ``pwm_duty`` are carried into the state as they are.
+    """
     if (load_torque_nm is None) == (omega_rad_s is None):
         raise InputError("give exactly one of load_torque_nm and omega_rad_s")
     kv, n, i0 = motor.kv_rad_s_per_v, motor.gear_ratio, motor.no_load_current_a
@@ -406,7 +456,7 @@ def _state(
     if not np.all(np.isfinite(given)):
         name = "load_torque_nm" if omega_rad_s is None else "omega_rad_s"
         raise InputError(f"{name} must be finite")
-    throttle, drive_v, given = np.broadcast_arrays(throttle, drive_v, given)
+    throttle, pwm_duty, drive_v, given = np.broadcast_arrays(throttle, pwm_duty, drive_v, given)
     shape = given.shape
     reason = np.full(shape, "", dtype=object)
     i_stall = drive_v / r_t
@@ -470,6 +520,7 @@ def _state(
         efficiency = np.where(p_elec > 0, p_shaft / p_elec, 0.0) * nan
     return MotorState(
         throttle=throttle.astype(float),
+        duty=pwm_duty.astype(float),
         current_a=current,
         voltage_v=drive_v - current * source_r,
         omega_rad_s=omega,
@@ -503,7 +554,8 @@ def operate(
     ----------
     motor : DCMotor
     throttle_pct : array_like
-        PWM duty Thr in 0..100 [%]; the averaged source voltage is ``V = Thr/100 * V_s``.
+        Throttle Thr in 0..100 [%]; the PWM duty is ``D = D0 + (1 - D0) Thr / 100`` (0 at
+        Thr = 0, :func:`duty`) and the averaged source voltage ``V = D V_s``.
     load_torque_nm : array_like, optional
         Output load torque Q >= 0 [N m]. Then ``I = I0 + Kv (Q + Q_f) / (N eta)``,
         ``E = V - I (R + R_s)``, ``omega = Kv E / N``. If E < 0 the motor cannot turn the load:
@@ -524,11 +576,12 @@ def operate(
     InputError
         Throttle outside 0..100 %, a non-finite load, or not exactly one of the two loads.
     """
-    duty = _duty(throttle_pct)
+    d = duty(motor, throttle_pct)
     return _state(
         motor,
-        duty * 100.0,
-        duty * motor.supply_voltage_v,
+        np.asarray(throttle_pct, dtype=float),
+        d,
+        d * motor.supply_voltage_v,
         motor.source_resistance_ohm,
         load_torque_nm=load_torque_nm,
         omega_rad_s=omega_rad_s,
@@ -547,7 +600,7 @@ def operate_at_voltage(
 
     What a bench measuring at the motor terminals sees: ``V_s`` and ``R_s`` are not used,
     ``U = voltage_v``, ``P_elec = U I`` and ``loss_source_w = 0``. ``throttle_pct`` is only
-    carried into the state as a label. Otherwise as :func:`operate`.
+    carried into the state as a label; ``duty`` is NaN. Otherwise as :func:`operate`.
     """
     u = np.asarray(voltage_v, dtype=float)
     if not np.all(np.isfinite(u)) or np.any(u < 0):
@@ -555,6 +608,7 @@ def operate_at_voltage(
     return _state(
         motor,
         np.asarray(throttle_pct, dtype=float),
+        np.asarray(math.nan),
         u,
         0.0,
         load_torque_nm=load_torque_nm,
@@ -571,7 +625,7 @@ def _masked(state: MotorState, mask: BoolArray, reasons: StrArray) -> MotorState
             a = a & ~mask
         elif f.name == "reason":
             a = np.where(mask, reasons, a)
-        elif f.name != "throttle":
+        elif f.name not in ("throttle", "duty"):
             a = np.where(mask, np.nan, a)
         out[f.name] = a
     return MotorState(**out)
@@ -595,9 +649,9 @@ def operate_on_load_law(
     in :func:`operate`), and a load negative at the free-running speed (it would drive the
     motor; NaN state).
     """
-    duty = _duty(throttle_pct)
-    thr = np.asarray(duty * 100.0)
-    drive = duty * motor.supply_voltage_v
+    d = duty(motor, throttle_pct)
+    thr = np.asarray(throttle_pct, dtype=float)
+    drive = d * motor.supply_voltage_v
     w_free = np.asarray(no_load_speed(motor, thr), dtype=float)
     q_stall = np.asarray(stall_torque(motor, thr), dtype=float)
 
@@ -630,6 +684,7 @@ def operate_on_load_law(
     running = _state(
         motor,
         thr,
+        d,
         drive,
         motor.source_resistance_ohm,
         load_torque_nm=None,
@@ -730,7 +785,12 @@ class BenchFit:
     friction_torque_nm : Q_f at the rotation output for that I0 [N m].
     full_throttle_voltage_v, full_throttle_current_a : Eq 17 at 100 % [V], [A].
     supply_voltage_v : the assumed V_s [V].
-    source_resistance_ohm : R_s = (V_s - U_100) / I_100 for that V_s [Ohm].
+    source_resistance_ohm : R_s fitted with ``duty_offset`` to Eq 17's U for that V_s
+        (:func:`fit_source`) [Ohm] (0.1295).
+    duty_offset : the throttle-to-duty offset D0 fitted with it [-] (0.0576).
+    source_voltage_max_error : max |U_model / U_bench - 1| of that fit over the range [-].
+    full_throttle_source_resistance_ohm : ``(V_s - U_100) / I_100``, what full throttle alone
+        fixes (D = 1 there for any D0) [Ohm].
     """
 
     apparent_resistance_ohm: float
@@ -751,6 +811,42 @@ class BenchFit:
     full_throttle_current_a: float
     supply_voltage_v: float
     source_resistance_ohm: float
+    duty_offset: float
+    source_voltage_max_error: float
+    full_throttle_source_resistance_ohm: float
+
+
+def fit_source(
+    bench: BenchLike = PAPER_BENCH,
+    *,
+    throttle_pct: ArrayLike = BENCH_THROTTLE_PCT,
+    supply_voltage_v: float = SUPPLY_V,
+) -> tuple[float, float, float]:
+    """Duty offset D0 and source resistance R_s from Eq 17's voltage line, at a given V_s.
+
+    Reads Eq 17's U as the terminal voltage behind the averaged source,
+    ``U = D V_s - I R_s`` with ``D = D0 + (1 - D0) Thr / 100`` (:func:`duty`) and Eq 17's own
+    current line I(Thr), and fits (D0, R_s) by bounded linear least squares of the relative
+    voltage error over ``throttle_pct`` (:func:`scipy.optimize.lsq_linear`, 0 <= D0 < 1,
+    R_s >= 0). Both sides are linear in Thr, so two parameters reproduce the line exactly
+    when the bounds are not active: D0 V_s - R_s b_I = b_U and (1 - D0) V_s / 100 - R_s a_I
+    = a_U. Returns (D0 [-], R_s [Ohm], max relative voltage error [-]).
+    """
+    thr = np.asarray(throttle_pct, dtype=float)
+    cur, volt, _, _ = _lines(bench, thr)
+    v_s = float(supply_voltage_v)
+    # the duty is affine in D0 (through the one map, duty()): D = d_0 + D0 dd
+    d_0 = duty(DCMotor(duty_offset=0.0), thr)
+    dd = (duty(DCMotor(duty_offset=0.5), thr) - d_0) / 0.5
+    # U = (d_0 + D0 dd) V_s - R_s I, as a relative error: [dd V_s, -I] / U . (D0, R_s) = 1 - ...
+    design = np.column_stack([dd * v_s / volt, -cur / volt])
+    target = 1.0 - d_0 * v_s / volt
+    res = lsq_linear(
+        design, target, bounds=([0.0, 0.0], [np.nextafter(1.0, 0.0), np.inf]), tol=1e-14
+    )
+    d0, r_s = float(res.x[0]), float(res.x[1])
+    model = duty(DCMotor(duty_offset=d0), thr) * v_s - cur * r_s
+    return d0, r_s, float(np.max(np.abs(model / volt - 1.0)))
 
 
 def fit_to_bench(
@@ -781,8 +877,12 @@ def fit_to_bench(
     * **Eq 17 I with Eq 18 M** fixes ``N eta = Kv a_M / a_I = 25.5`` (so N eta / Kv, not N or
       eta, nor Kv) and the current at zero output torque, ``I0 + Kv Q_f / (N eta) = 0.515 A``
       (not its split: ``friction_torque_nm`` is for the assumed I0).
-    * **The source** is not identified: at full throttle ``V_s - I_100 R_s = U_100 = 2.99 V``
-      only; ``source_resistance_ohm`` is the R_s for the assumed V_s.
+    * **The source**: at full throttle (D = 1) ``V_s - I_100 R_s = U_100 = 2.99 V``
+      (``full_throttle_source_resistance_ohm``, 0.13 Ohm at 4.2 V). With D = Thr/100 no
+      (V_s, R_s) reproduces the rest of the line (U / D falls with D, (D V_s - I R_s) / D
+      rises); with the throttle-to-duty offset of :func:`duty` the two lines of Eq 17 fix D0
+      and R_s at the assumed V_s (:func:`fit_source`: D0 = 0.0576, R_s = 0.1295 Ohm at
+      4.2 V, exact). V_s itself is not identified.
     """
     thr = np.asarray(throttle_pct, dtype=float)
     cur, volt, freq, _ = _lines(bench, thr)
@@ -798,6 +898,7 @@ def fit_to_bench(
     n_eta = kv * bench.torque_slope_nm_per_pct / a_i
     i_free = b_i - a_i * bench.torque_offset_nm / bench.torque_slope_nm_per_pct
     u100, i100 = a_u * 100.0 + b_u, a_i * 100.0 + b_i
+    d0, r_s, u_err = fit_source(bench, throttle_pct=thr, supply_voltage_v=supply_voltage_v)
     return BenchFit(
         apparent_resistance_ohm=r_app,
         apparent_offset_v=b_u - b_i * r_app,
@@ -816,7 +917,10 @@ def fit_to_bench(
         full_throttle_voltage_v=u100,
         full_throttle_current_a=i100,
         supply_voltage_v=float(supply_voltage_v),
-        source_resistance_ohm=(supply_voltage_v - u100) / i100,
+        source_resistance_ohm=r_s,
+        duty_offset=d0,
+        source_voltage_max_error=u_err,
+        full_throttle_source_resistance_ohm=(supply_voltage_v - u100) / i100,
     )
 
 
@@ -845,8 +949,8 @@ def bench_comparison(
 
     * ``*_terminal``: the motor terminals at Eq 17's voltage U(Thr) (:func:`operate_at_voltage`);
       this tests Kv, R, I0, the gear and the friction, which the bench constrains.
-    * ``*_supply``: the full chain at the duty Thr/100 of the motor's supply (:func:`operate`);
-      this also tests the source stage, which the bench does not identify.
+    * ``*_supply``: the full chain at the duty D(Thr) of the motor's supply (:func:`operate`,
+      :func:`duty`); this also tests the source stage (V_s, R_s and the duty offset).
 
     Each case maps a line name to ``max |model / bench - 1|`` over the feasible throttles:
     ``current`` (Eq 17 I), ``voltage`` (Eq 17 U), ``torque`` (Eq 18 M, rotation),
@@ -898,6 +1002,7 @@ def motors_from_config(params: Any) -> dict[str, DCMotor]:
         no_load_current_a=params.no_load_current_a,
         supply_voltage_v=params.supply_voltage_v,
         source_resistance_ohm=params.source_resistance_ohm,
+        duty_offset=params.duty_offset,
     )
     return {
         "rotation": rotation_motor(

@@ -115,7 +115,7 @@ def rotation_drive(
     from hfwr.motor import motors_from_config, torque_speed_line
 
     rot = motors_from_config(cfg.motor)["rotation"]
-    stall, slope = torque_speed_line(rot, thr / 100.0)
+    stall, slope = torque_speed_line(rot, throttle_pct=thr)
     stall = np.where(thr > 0, np.maximum(stall, 0.0), 0.0)
     return n_motors * stall, np.full(thr.shape, np.inf), n_motors * slope
 
@@ -150,7 +150,7 @@ def _flap_frequency_from_load(
     thr = split.throttle_flap
     n = thr.size
     in_range = (thr > 0.0) & (thr <= 100.0)
-    t0, slope = torque_speed_line(fm, np.where(in_range, thr, 0.0) / 100.0)
+    t0, slope = torque_speed_line(fm, throttle_pct=np.where(in_range, thr, 0.0))
     f_max = np.where(t0 > 0, t0 / (slope * 2.0 * np.pi), 0.0)
     om_w = np.zeros(n) if guess is None else guess[0].copy()
     v_w = np.zeros(n) if guess is None else guess[1].copy()
