@@ -24,7 +24,7 @@ from hfwr.analysis import decompose_gain, efficiency, shared_rotor
 from hfwr.cli import app
 from hfwr.config import Config, default_config
 from hfwr.motor import motors_from_config, operate
-from hfwr.point import G0, PointBatch, evaluate_points, rotation_drive
+from hfwr.point import G0, PointBatch, evaluate_points, flap_from_load, rotation_drive
 from hfwr.rotor import Drive, Model, build_model, solve_equilibrium
 
 # Eq 17 / Eq 18, typed in from the paper
@@ -334,7 +334,7 @@ def test_decompose_power_electrical_under_dc(decomposed: Decomposed) -> None:
             thr_r = float(b.split.throttle_rot[0])
             i = dc_current_by_hand(cfg, thr_r, float(b.equilibrium.omega[0]))
             mp = cfg.motor
-            if cfg.readings.flap_frequency == "load":
+            if flap_from_load(cfg):
                 # the flap motor is the DC model too, turning the crank at 2 pi f
                 r_t = mp.resistance_ohm + mp.source_resistance_ohm
                 kv = mp.kv_rpm_per_v * np.pi / 30.0
@@ -531,13 +531,14 @@ def test_flap_frequency_balances_the_flap_motor_against_its_load() -> None:
         - fm.friction_torque_nm
         - fm.gear_ratio**2 * fm.gear_efficiency * w / (kv**2 * r_t)
     )
-    load = b.power_flap_aero_w / w
+    load = b.equilibrium.loads.flap_drive_w / w
     np.testing.assert_allclose(t_motor, load, rtol=1e-6, atol=1e-9)
     # the same through the motor model, and energy: shaft power <= its electrical draw
     st = operate(fm, thr, omega_rad_s=w)
     np.testing.assert_allclose(st.torque_nm, load, rtol=1e-6, atol=1e-9)
     np.testing.assert_allclose(b.power_flap_electrical_w, st.power_electrical_w, rtol=1e-12)
-    assert np.all(b.power_flap_aero_w <= b.power_flap_electrical_w)
+    assert np.all(b.power_flap_aero_w <= b.equilibrium.loads.flap_drive_w)
+    assert np.all(b.equilibrium.loads.flap_drive_w <= b.power_flap_electrical_w)
     # and not the Eq 18 frequency
     assert not np.allclose(f, 0.2 * thr, rtol=1e-3)
 

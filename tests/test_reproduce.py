@@ -102,3 +102,22 @@ def test_holds_follow_from_the_model_numbers(run: tuple[Path, dict]) -> None:
     assert claims["C1"]["holds"]["self-consistent:cz"] is False
     ds.close()
     eff.close()
+
+
+def test_report_explains_the_decomposition_from_its_numbers(run: tuple[Path, dict]) -> None:
+    """Two sentences per motor model, whose shares are C9's own numbers."""
+    out, doc = run
+    page = (out / "report.html").read_text("utf-8")
+    section = page.split("Where the gain comes from (C9)</h2>")[1].split("<h2>")[0]
+    paras = re.findall(r"<p>(.*?)</p>", section, re.S)
+    assert len(paras) == 2
+    assert "Eq 17–18 bench fits" in paras[0] and "DC motor models" in paras[1]
+    c9 = next(c for c in doc["claims"] if c["id"] == "C9")
+    for para, reading in zip(paras, ("one-pass", "one-pass-dc"), strict=True):
+        assert para.count(". ") + para.endswith(".") == 2  # two sentences
+        shares = c9["model"][f"{reading}:cz"]["load_sharing_share_of_log_gain"].values()
+        lo, hi = round(100 * min(shares)), round(100 * max(shares))
+        assert f"{lo} %–{hi} % of the log-gain" in para
+    # the DC reading flaps where its flap motor meets the load, recorded as such
+    assert doc["readings"]["one-pass-dc:cz"]["flap_frequency"] == "load"
+    assert doc["readings"]["one-pass:cz"]["flap_frequency"] == "fit"

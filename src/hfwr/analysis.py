@@ -79,11 +79,28 @@ VARIABLES: dict[str, tuple[str, str]] = {
         "flap motor's electrical power (Eq 17, or DC with flap_frequency load)",
     ),
     "power_flap_aero_w": ("W", "mean flapping power put into the air"),
+    "power_flap_drive_w": (
+        "W",
+        "mean power the flap drive delivers: air plus wing inertia (readings.flap_inertia)",
+    ),
+    **{
+        f"{m}_motor_{k}": ("W", f"{name} DC motor: {what} (readings.motor_model dc)")
+        for m, name in (("rot", "rotation"), ("flap", "flap"))
+        for k, what in (
+            ("power_shaft_w", "shaft power at the gear output"),
+            ("loss_copper_w", "copper loss I^2 (R + R_s)"),
+            ("loss_no_load_w", "no-load loss I0 E"),
+            ("loss_gear_w", "gear mesh and friction loss"),
+        )
+    },
     "iterations": ("1", "torque-balance iterations"),
     "residual_nm": ("N m", "torque-balance residual"),
     "converged": ("1", "the point's equilibrium converged"),
     "feasible": ("1", "throttles in range, equilibrium found, energy within supply"),
-    "closure": ("", "what set Omega: torque, power, passive, stalled or prescribed"),
+    "closure": (
+        "",
+        "what set Omega: torque, power, dc, overrun, passive, stalled or prescribed",
+    ),
     "reason": ("", "why the point is infeasible ('' if feasible)"),
 }
 
@@ -213,6 +230,7 @@ def _dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
         "power_rot_electrical_w": b.power_rot_electrical_w,
         "power_flap_electrical_w": b.power_flap_electrical_w,
         "power_flap_aero_w": b.power_flap_aero_w,
+        "power_flap_drive_w": b.equilibrium.loads.flap_drive_w,
         "iterations": b.equilibrium.iterations,
         "residual_nm": b.equilibrium.residual_nm,
         "converged": b.equilibrium.converged,
@@ -220,6 +238,7 @@ def _dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
         "closure": b.equilibrium.closure,
         "reason": b.reason,
     }
+    data.update(b.motor_losses or {})
     arrays = {k: np.asarray(v).reshape(shape) for k, v in data.items()}
     ms0 = sol.mu_solution
     if ms0 is not None:
@@ -250,6 +269,7 @@ def _dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
         {
             k: (("power", "ratio"), arrays[k], {"units": u, "long_name": d})
             for k, (u, d) in VARIABLES.items()
+            if k in arrays  # the DC motors' energy flow exists only under their reading
         },
         coords={
             "power": (

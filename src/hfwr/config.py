@@ -63,6 +63,15 @@ class Geometry(BaseModel):
         ),
     )
     n_elements: int = Field(12, ge=1, le=400, description="number of blade elements per wing [-]")
+    wing_mass_kg: float = Field(
+        0.8e-3,
+        ge=0,
+        le=1.0,
+        description=(
+            "mass of one wing, spread uniformly over its planform [kg]; only the flapping load's "
+            "inertial part uses it (readings.flap_inertia); assumption, the paper gives none"
+        ),
+    )
 
     @property
     def tip_radius_m(self) -> float:
@@ -225,7 +234,8 @@ class DCMotors(BaseModel):
     """First-order DC model of the two 8520 motors (Drela's QPROP motor1), issue: motor physics.
 
     Defaults: docs/motor.md (Kv from 60,000 rpm at 4.2 V; R, I0, gearing: assumptions fitted
-    to the Eq 17-18 bench lines). Used by ``hfwr motor`` and readings.motor_model = "dc".
+    to the Eq 17-18 bench lines; R_s and the duty offset fitted to Eq 17's voltage line at
+    4.2 V). Used by ``hfwr motor`` and readings.motor_model = "dc".
     """
 
     model_config = _STRICT
@@ -328,15 +338,25 @@ class Readings(BaseModel):
         description=(
             "rotation motor: fit = Eq 18 torque capped at eta*P_rot (Eq 17), the paper's bench "
             "fits; dc = the [motor] DC model's torque-speed line through its gear (energy "
-            "conserved by the model); the flapping frequency stays Eq 18 in both"
+            "conserved by the model); readings.flap_frequency = auto follows it for the flap"
         ),
     )
-    flap_frequency: Literal["fit", "load"] = Field(
-        "fit",
+    flap_frequency: Literal["auto", "fit", "load"] = Field(
+        "auto",
         description=(
             "flapping frequency: fit = Eq 18 from the flap throttle; load = where the [motor] DC "
-            "flap motor, through its crank, meets the cycle-mean flapping load (experimental: "
-            "a root find on f around every equilibrium, ~50x slower in efficiency searches)"
+            "flap motor, through its crank, meets the cycle-mean flapping load (solved with "
+            "Omega and v_i); auto = load under motor_model dc, fit under motor_model fit"
+        ),
+    )
+    flap_inertia: Literal["dissipated", "recovered"] = Field(
+        "dissipated",
+        description=(
+            "the flap drive's cycle-mean load: dissipated = the mean of the positive part of "
+            "the instantaneous aerodynamic plus inertial (wing acceleration, centrifugal) "
+            "power, no energy returned (no regeneration, no spring); recovered = the signed "
+            "mean, every negative part returned (an ideal flywheel or spring), where the "
+            "inertial part averages to zero"
         ),
     )
     span_weighting: Literal["dynamic_pressure", "uniform"] = Field(
@@ -371,6 +391,9 @@ class Numerics(BaseModel):
     )
     omega_xtol_rad_s: float = Field(1e-7, gt=0, le=1, description="Omega tolerance [rad/s]")
     inflow_xtol_m_s: float = Field(1e-9, gt=0, le=1, description="v_i tolerance [m/s]")
+    flap_xtol_hz: float = Field(
+        1e-9, gt=0, le=1, description="load-driven flapping frequency tolerance [Hz]"
+    )
     omega_scan_points: int = Field(
         28, ge=4, le=200, description="points of the geometric scan for the first crossing [-]"
     )

@@ -107,6 +107,37 @@ def flap_rate(
     return np.where(up, k_up * np.sin(x_up), -k_down * np.sin(x_down))
 
 
+def flap_acceleration(
+    s: ArrayLike,
+    f: ArrayLike,
+    mu: ArrayLike,
+    beta_amp: ArrayLike,
+    reading: KinematicsReading = "periodic",
+) -> FloatArray:
+    """Flap acceleration d^2beta/dt^2 [rad/s^2] at phase ``s``: the time derivative of
+    :func:`flap_rate` (ds/dt = f), used only for the wing's inertial load.
+
+    periodic: (pi^2 beta_AMP f^2 / mu^2) cos(pi s / mu) up, -(pi^2 beta_AMP f^2 / (1 - mu)^2)
+    cos(...) down; paper: the derivative of the printed rate, pi^2 beta_AMP f^2 / mu cos(...)
+    up and -pi^2 beta_AMP f^2 / (1 - mu) cos(...) down. Zero for f = 0.
+    """
+    s = np.asarray(s, float)
+    fr = np.asarray(f, float)
+    m = np.asarray(mu, float)
+    ba = np.asarray(beta_amp, float)
+    up = s < m
+    if reading == "periodic":
+        k_up = np.pi * ba * fr / _safe(m)
+        k_down = np.pi * ba * fr / _safe(1.0 - m)
+    else:
+        k_up = k_down = np.pi * ba * fr
+    x_up = np.pi * s / _safe(m)
+    x_down = np.pi * (s - m) / _safe(1.0 - m)
+    w_up = np.pi * fr / _safe(m)
+    w_down = np.pi * fr / _safe(1.0 - m)
+    return np.where(up, k_up * w_up * np.cos(x_up), -k_down * w_down * np.cos(x_down))
+
+
 def pitch_angle(
     s: ArrayLike,
     mu: ArrayLike,
@@ -155,12 +186,14 @@ def pitch_angle(
 
 @dataclass(frozen=True)
 class WingMotion:
-    """beta [rad], beta_dot [rad/s], phi [rad] at phases ``s``; arrays of one shape."""
+    """beta [rad], beta_dot [rad/s], phi [rad], beta_ddot [rad/s^2] at phases ``s``; arrays of
+    one shape."""
 
     s: FloatArray
     beta: FloatArray
     beta_dot: FloatArray
     phi: FloatArray
+    beta_ddot: FloatArray
 
 
 def wing_motion(
@@ -176,7 +209,7 @@ def wing_motion(
     ``f``, ``mu`` broadcast against ``s`` (give them a trailing axis of length 1 for a time
     axis). Where f = 0 the wing is static: beta = flap.rest (default beta_INIT - beta_AMP, the
     stroke bottom; beta(0) in the periodic reading),
-    beta_dot = 0 and phi on the configured rest stop.
+    beta_dot = beta_ddot = 0 and phi on the configured rest stop.
     """
     reading = cfg.readings.kinematics
     fr = np.asarray(f, float)
@@ -186,13 +219,17 @@ def wing_motion(
     flapping = fr > 0.0
     beta = flap_angle(ss, m, cfg.flap.beta_init, cfg.flap.beta_amp, reading)
     beta_dot = flap_rate(ss, fr, m, cfg.flap.beta_amp, reading)
+    beta_ddot = flap_acceleration(ss, fr, m, cfg.flap.beta_amp, reading)
     phi = pitch_angle(ss, m, kk, cfg.pitch.phi_min, cfg.pitch.phi_max, reading)
-    beta, beta_dot, phi, ss, flapping = np.broadcast_arrays(beta, beta_dot, phi, ss, flapping)
+    beta, beta_dot, beta_ddot, phi, ss, flapping = np.broadcast_arrays(
+        beta, beta_dot, beta_ddot, phi, ss, flapping
+    )
     return WingMotion(
         s=np.array(ss),
         beta=np.where(flapping, beta, cfg.flap.beta_rest),
         beta_dot=np.where(flapping, beta_dot, 0.0),
         phi=np.where(flapping, phi, cfg.pitch.phi_rest),
+        beta_ddot=np.where(flapping, beta_ddot, 0.0),
     )
 
 

@@ -56,6 +56,8 @@ class PointBatch:
     power_rot_electrical_w: FloatArray
     power_flap_electrical_w: FloatArray
     rotation_motor: Any = None  # hfwr.motor.MotorState under readings.motor_model = "dc"
+    # per-point energy flow of the DC motors (keys in MOTOR_LOSS_KEYS), None without them
+    motor_losses: dict[str, FloatArray] | None = None
 
     @property
     def lift_n(self) -> FloatArray:
@@ -77,6 +79,17 @@ class PointBatch:
         """Eq 24 at each point."""
         m = self.detail.means
         return upstroke_force_coefficient(m["c_z_up"], m["c_x_up"])
+
+
+LOSS_PARTS = ("power_shaft_w", "loss_copper_w", "loss_no_load_w", "loss_gear_w")
+
+
+def _energy_flow(state: Any, use: NDArray[np.bool_]) -> dict[str, FloatArray]:
+    """Shaft power and the losses of a MotorState where ``use`` (0 elsewhere: motor off)."""
+    return {
+        k: np.where(use, np.nan_to_num(np.asarray(getattr(state, k), float)), 0.0)
+        for k in LOSS_PARTS
+    }
 
 
 def _concat(parts: list[Any]) -> Any:
@@ -122,89 +135,23 @@ def rotation_drive(
 
 def flap_from_load(cfg: Config) -> bool:
     """Whether the flapping frequency follows from the flap motor's load (readings)."""
-    return cfg.readings.flap_frequency == "load"
+    mode = cfg.readings.flap_frequency
+    return mode == "load" or (mode == "auto" and cfg.readings.motor_model == "dc")
 
 
-def _flap_frequency_from_load(
-    model: Model,
-    split: PowerSplit,
-    drive: Drive,
-    guess: tuple[FloatArray, FloatArray] | None,
-) -> tuple[FloatArray, NDArray[Any], FloatArray, tuple[FloatArray, FloatArray]]:
-    """f where the DC flap motor through its crank meets the cycle-mean flapping load.
+def flap_drive(cfg: Config, throttle_flap: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """(torque at rest [N m], torque slope [N m s/rad]) of the DC flap motor at its crank.
 
-    The crank turns once per flapping cycle (omega_c = 2 pi f). The motor's torque at the crank
-    falls linearly with speed, T(omega_c) = N eta ((D V_s / R_t - I0) / Kv) - friction
-    - N^2 eta omega_c / (Kv^2 R_t); the mean load torque is the flapping power put into the
-    air divided by omega_c (the wing's inertia adds no mean load over a cycle; its peak torque
-    is not modelled). f solves T(2 pi f) = P_flap(f) / (2 pi f), with the rotor equilibrium
-    (Omega, v_i) solved at every trial f, by scipy's bracketing root finder on
-    (0, no-load crank speed). Returns (f [Hz], reason, flap motor's draw [W], warm guess).
+    The crank turns once per flapping cycle (omega_c = 2 pi f); its torque line is
+    T(omega_c) = N eta ((D V_s / R_t - I0) / Kv) - friction - N^2 eta omega_c / (Kv^2 R_t)
+    (hfwr.motor.torque_speed_line). Zero outside the throttle range (0, 100] %.
     """
-    from scipy.optimize import elementwise
+    from hfwr.motor import motors_from_config, torque_speed_line
 
-    from hfwr.motor import motors_from_config, operate, torque_speed_line
-
-    cfg = model.cfg
     fm = motors_from_config(cfg.motor)["flap"]
-    thr = split.throttle_flap
-    n = thr.size
-    in_range = (thr > 0.0) & (thr <= 100.0)
-    t0, slope = torque_speed_line(fm, throttle_pct=np.where(in_range, thr, 0.0))
-    f_max = np.where(t0 > 0, t0 / (slope * 2.0 * np.pi), 0.0)
-    om_w = np.zeros(n) if guess is None else guess[0].copy()
-    v_w = np.zeros(n) if guess is None else guess[1].copy()
-    have = {"warm": guess is not None}
-
-    def sub(d: Drive, idx: NDArray[np.int_], f: FloatArray) -> Drive:
-        return Drive(
-            f=f,
-            mu=d.mu[idx],
-            torque_fit_nm=d.torque_fit_nm[idx],
-            power_limit_w=d.power_limit_w[idx],
-            omega_prescribed=d.omega_prescribed[idx],
-            torque_slope_nm_s=d.torque_slope_nm_s[idx],
-        )
-
-    def g(f: FloatArray, idx_f: FloatArray) -> FloatArray:
-        idx = idx_f.astype(int)
-        warm = (om_w[idx], v_w[idx]) if have["warm"] else None
-        eq = solve_equilibrium(model, sub(drive, idx, f), guess=warm)
-        om_w[idx], v_w[idx] = eq.omega, eq.v_i
-        w = 2.0 * np.pi * f
-        return np.asarray(t0[idx] - slope[idx] * w - eq.loads.flap_power_w / w)
-
-    f = np.zeros(n)
-    why = np.full(n, "", dtype=object)
-    act = np.flatnonzero(in_range & (t0 > 0))
-    stalled = in_range & ~(t0 > 0)
-    why[stalled] = "flap motor cannot overcome its crank friction at this throttle"
-    if act.size:
-        g(f_max[act] * 0.5, act.astype(float))  # warm the equilibrium near the answer
-        have["warm"] = True
-        res = elementwise.find_root(
-            g,
-            (1e-4 * f_max[act], f_max[act] * (1.0 - 1e-9)),
-            args=(act.astype(float),),
-            tolerances=dict(xatol=1e-10, xrtol=1e-12),
-        )
-        bad = ~res.success
-        lo_neg = res.f_bracket[0] < 0
-        # flagged points keep definite values: a stalled crank stands (f = 0); a crank the
-        # air drives past the motor is reported at the motor's no-load speed
-        fallback = np.where(lo_neg, 0.0, f_max[act])
-        f[act] = np.where(res.success & np.isfinite(res.x), res.x, fallback)
-        why[act[bad & lo_neg]] = (
-            "flap motor stalls: the flapping load exceeds its torque even at crawl speed"
-        )
-        why[act[bad & ~lo_neg]] = (
-            "flapping load never balances the flap motor below its no-load speed (the air drives "
-            "the wing)"
-        )
-    state = operate(fm, np.where(in_range, thr, 0.0), omega_rad_s=2.0 * np.pi * f)
-    p_el = np.where(in_range, np.nan_to_num(np.asarray(state.power_electrical_w, float)), 0.0)
-    p_el = np.where(thr > 100.0, split.power_flap_w, p_el)
-    return f, why, p_el, (om_w, v_w)
+    in_range = (throttle_flap > 0.0) & (throttle_flap <= 100.0)
+    t0, slope = torque_speed_line(fm, throttle_pct=np.where(in_range, throttle_flap, 0.0))
+    return np.where(in_range, t0, 0.0), np.where(in_range, slope, 0.0)
 
 
 def evaluate_points(
@@ -213,10 +160,10 @@ def evaluate_points(
     ratio: ArrayLike,
     mu: ArrayLike,
     omega: ArrayLike | None = None,
-    guess: tuple[FloatArray, FloatArray] | None = None,
+    guess: tuple[FloatArray, ...] | None = None,
 ) -> PointBatch:
     """Solve each (P_total [W], ratio, mu) point; ``omega`` [rad/s] prescribes Omega (NaN: solve);
-    ``guess`` = (Omega, v_i) warm-starts the equilibrium solver.
+    ``guess`` = (Omega, v_i) or (Omega, v_i, f) warm-starts the equilibrium solver.
 
     Raises InputError for a power at or below the idle draw, a ratio outside [0, 1] or mu
     outside (0, 1). Infeasible points (throttle past its range, no equilibrium, energy above
@@ -248,7 +195,7 @@ def evaluate_points(
                 r[s : s + chunk],
                 m[s : s + chunk],
                 om[s : s + chunk],
-                None if guess is None else (guess[0][s : s + chunk], guess[1][s : s + chunk]),
+                None if guess is None else tuple(g[s : s + chunk] for g in guess),
             )
             for s in range(0, p.size, chunk)
         ]
@@ -267,11 +214,30 @@ def evaluate_points(
     )
     p_flap_el = split.power_flap_w
     flap_why = np.full(p.shape, "", dtype=object)
-    if flap_from_load(cfg):
-        f_load, flap_why, p_flap_el, guess = _flap_frequency_from_load(model, split, drive, guess)
-        split = dataclasses.replace(split, frequency_hz=f_load)
-        drive = dataclasses.replace(drive, f=f_load)
+    load_f = flap_from_load(cfg)
+    if load_f:
+        t0, t_slope = flap_drive(cfg, split.throttle_flap)
+        crawl = (split.throttle_flap > 0.0) & (split.throttle_flap <= 100.0) & ~(t0 > 0.0)
+        flap_why[crawl] = "flap motor cannot overcome its crank friction at this throttle"
+        # Eq 18's f is only the starting value where the load sets f; a stalled crank stands
+        f_start = np.where(crawl, 0.0, split.frequency_hz)
+        drive = dataclasses.replace(
+            drive, f=f_start, flap_torque_nm=np.maximum(t0, 0.0), flap_slope_nm_s=t_slope
+        )
     eq = solve_equilibrium(model, drive, guess=guess)
+    losses: dict[str, FloatArray] = {}
+    if load_f:
+        from hfwr.motor import motors_from_config, operate
+
+        split = dataclasses.replace(split, frequency_hz=eq.f)
+        fm = motors_from_config(cfg.motor)["flap"]
+        in_range = (split.throttle_flap > 0.0) & (split.throttle_flap <= 100.0)
+        thr_f = np.where(in_range, split.throttle_flap, 0.0)
+        state = operate(fm, thr_f, omega_rad_s=2.0 * np.pi * eq.f)
+        p_el = np.where(in_range, np.nan_to_num(np.asarray(state.power_electrical_w, float)), 0.0)
+        p_flap_el = np.where(split.throttle_flap > 100.0, split.power_flap_w, p_el)
+        on_f = in_range & (eq.f > 0)
+        losses.update({f"flap_motor_{k}": v for k, v in _energy_flow(state, on_f).items()})
     rot_state = None
     p_rot_el = split.power_rot_w
     if dc:
@@ -294,6 +260,10 @@ def evaluate_points(
         p_driving = np.nan_to_num(np.asarray(rot_state.power_electrical_w, float))
         p_free = np.nan_to_num(np.asarray(free.power_electrical_w, float))
         p_on = np.where(overrun, p_free, p_driving)
+        flow_drive, flow_free = _energy_flow(rot_state, on), _energy_flow(free, on)
+        losses.update(
+            {f"rot_motor_{k}": np.where(overrun, flow_free[k], flow_drive[k]) for k in LOSS_PARTS}
+        )
         p_rot_el = np.where(in_range, np.where(on, p_on, 0.0), split.power_rot_w)
         closure = np.where(overrun & (eq.closure != "prescribed"), "overrun", eq.closure)
         eq = dataclasses.replace(eq, closure=closure.astype(str))
@@ -304,7 +274,9 @@ def evaluate_points(
     rot_cap = p_rot_el if dc else eta * split.power_rot_w
     rot_over = p_rot_aero > rot_cap * (1 + tol) + tol
     flap_cap = p_flap_el if flap_from_load(cfg) else eta * split.power_flap_w
-    flap_over = p_flap_aero > flap_cap * (1 + tol) + tol
+    # the flap drive must deliver the aerodynamic and (readings.flap_inertia) inertial load
+    p_flap_drive = eq.loads.flap_drive_w
+    flap_over = p_flap_drive > flap_cap * (1 + tol) + tol
     reason = split.reason.astype(object)
     reason = np.where(reason == "", eq.reason, reason)
     reason = np.where(reason == "", flap_why, reason)
@@ -313,8 +285,10 @@ def evaluate_points(
         np.char.add(
             np.char.add("rotor needs ", np.char.mod("%.3g", p_rot_aero)),
             np.char.add(
-                " W of shaft power, more than eta*P_rot = ",
-                np.char.mod("%.3g W", eta * split.power_rot_w),
+                " W of shaft power, more than the rotation motor gives, "
+                + ("its DC draw " if dc else "eta*P_rot ")
+                + "= ",
+                np.char.mod("%.3g W", rot_cap),
             ),
         ),
         reason,
@@ -322,9 +296,12 @@ def evaluate_points(
     reason = np.where(
         (reason == "") & flap_over,
         np.char.add(
-            np.char.add("flapping needs ", np.char.mod("%.3g", p_flap_aero)),
+            np.char.add("flapping needs ", np.char.mod("%.3g", p_flap_drive)),
             np.char.add(
-                " W, more than eta*P_flap = ", np.char.mod("%.3g W", eta * split.power_flap_w)
+                " W, more than the flap motor gives, "
+                + ("its DC draw " if flap_from_load(cfg) else "eta*P_flap ")
+                + "= ",
+                np.char.mod("%.3g W", flap_cap),
             ),
         ),
         reason,
@@ -342,6 +319,7 @@ def evaluate_points(
         power_rot_electrical_w=np.asarray(p_rot_el, float),
         power_flap_electrical_w=np.asarray(p_flap_el, float),
         rotation_motor=rot_state,
+        motor_losses=losses or None,
     )
 
 
@@ -378,6 +356,9 @@ class OperatingPoint:
     power_rot_w: float
     power_rot_aero_w: float
     power_flap_aero_w: float
+    power_flap_drive_w: float
+    power_rot_electrical_w: float
+    power_flap_electrical_w: float
     efficiency_g_per_w: float
     closure: str
     feasible: bool
@@ -427,6 +408,9 @@ class OperatingPoint:
             "power_rot_w",
             "power_rot_aero_w",
             "power_flap_aero_w",
+            "power_flap_drive_w",
+            "power_rot_electrical_w",
+            "power_flap_electrical_w",
             "iterations",
             "residual_nm",
         ]
@@ -479,6 +463,9 @@ def operating_point(
         power_rot_w=float(sp.power_rot_w[0]),
         power_rot_aero_w=float(b.power_rot_aero_w[0]),
         power_flap_aero_w=float(b.power_flap_aero_w[0]),
+        power_flap_drive_w=float(eq.loads.flap_drive_w[0]),
+        power_rot_electrical_w=float(b.power_rot_electrical_w[0]),
+        power_flap_electrical_w=float(b.power_flap_electrical_w[0]),
         efficiency_g_per_w=float(b.efficiency_g_per_w[0]),
         closure=str(eq.closure[0]),
         feasible=bool(b.feasible[0]),

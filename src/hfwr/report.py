@@ -7,8 +7,10 @@ Readings evaluated side by side (on top of the user's configuration):
 - ``self-consistent-printed``: mu_coupling "kinematic", the printed Eqs 3-4 and 10;
 - ``one-pass-rest-max``: as one-pass, but a static wing (ratio 0) rests on phi_max, a
   sensitivity of the ratio-0 baseline every gain is measured against;
-- ``one-pass-dc``: as one-pass, with the rotation motor's DC model (readings.motor_model
-  "dc") instead of the Eq 18 torque fit.
+- ``one-pass-dc``: as one-pass, with both motors as DC models (readings.motor_model "dc"):
+  Omega from the rotation motor's torque-speed line instead of the Eq 18 torque fit, and the
+  flapping frequency from the flap motor's load (readings.flap_frequency "auto") instead of
+  Eq 18's f.
 
 Each is judged by the paper's coefficient criterion (C_Z, Eq 23) and by physical lift, so the
 claims table has keys ``READING:cz`` and ``READING:lift``.
@@ -32,7 +34,7 @@ from hfwr import __version__
 from hfwr.analysis import decompose_gain, efficiency, sweep_with_optimum
 from hfwr.config import Config
 from hfwr.kinematics import wing_motion
-from hfwr.point import evaluate_points
+from hfwr.point import evaluate_points, flap_from_load
 from hfwr.rotor import build_model
 
 READINGS: dict[str, dict[str, Any]] = {
@@ -421,6 +423,8 @@ def claims_document(results: dict[str, ReadingResult], cfg: Config) -> dict[str,
                 "span_weighting": res.cfg.readings.span_weighting,
                 "rest_stop": res.cfg.pitch.rest_stop,
                 "motor_model": res.cfg.readings.motor_model,
+                "flap_frequency": "load" if flap_from_load(res.cfg) else "fit",
+                "flap_inertia": res.cfg.readings.flap_inertia,
                 "criterion": CRITERIA[crit],
                 "mu_converged": res.converged,
                 "mu_residual": float(res.sweep.attrs.get("mu_residual", 0.0)),
@@ -576,8 +580,57 @@ ASSUMPTIONS = [
     "Induced velocity: uniform momentum theory over the disc π(e + span)² (the paper does not say how v_i is obtained).",
     "A static wing (ϑ = 0) sits at the stroke bottom β(0) and on the φ_min stop; every 'gain over ϑ = 0' is measured against it.",
     "Kinematics: the periodic reading of Eqs 3–4 (the printed form is not periodic unless μ = 0.5); Eq 10 uses ΔT_down.",
-    "Inertial loads, wing flexibility and unsteady effects are not modelled (as in the paper's model).",
+    "Wing inertia enters only the flap drive's load (a 0.8 g wing, assumption; its negative work is not returned, readings.flap_inertia); its effect on the passive pitch, wing flexibility and unsteady effects are not modelled (as in the paper's model).",
+    "Reading one-pass-dc: both motors as first-order DC models (docs/motor.md), the rotor speed where the rotation motor's torque line meets the rotor's torque, the flapping frequency where the flap motor through its 8:1 crank meets the flapping load.",
 ]
+
+
+def _span(values: list[float], pct: bool = False) -> str:
+    lo, hi = min(values), max(values)
+    f = (lambda v: f"{100 * v:.0f} %") if pct else (lambda v: f"{v:.2f}")
+    return f(lo) if f(lo) == f(hi) else f"{f(lo)}–{f(hi)}"
+
+
+def decomposition_sentences(results: dict[str, ReadingResult]) -> list[str]:
+    """Two sentences per motor model on what the C9 decomposition says, from its numbers."""
+    out = []
+    rest_max = ""
+    alt = results.get("one-pass-rest-max")
+    if alt is not None and alt.decomposition:
+        g = [d.get("gain_total") or 0.0 for d in alt.decomposition]
+        rest_max = (
+            ", and it rests on the static wing's pitch stop: with the ratio-0 wing on φ_max "
+            "(reading one-pass-rest-max, Eq 17–18 fits) "
+            + ("there is no gain at all" if max(g) <= 1 + 1e-9 else f"the gain is {_span(g)}")
+        )
+    for name, res in results.items():
+        decs = [d for d in res.decomposition or [] if (d.get("gain_total") or 0) > 1 + 1e-9]
+        if name not in ("one-pass", "one-pass-dc") or not decs:
+            continue
+        motors = (
+            "the DC motor models (load-driven flapping)"
+            if res.cfg.readings.motor_model == "dc"
+            else "the Eq 17–18 bench fits"
+        )
+        why_sharing = (
+            "lower copper loss I²R with the current split between two motors"
+            if res.cfg.readings.motor_model == "dc"
+            else "Eq 17's power grows faster than linearly with throttle, so two motors at "
+            "half load draw less"
+        )
+        saving = [1 - d["power_shared_rotor_w"] / d["power_rotor_w"] for d in decs]
+        share = [d["share_of_log_gain_load_sharing"] for d in decs]
+        lifts = ", ".join(f"{d['lift_g']:g}" for d in decs)
+        out.append(
+            f"Under {motors}, gearing both motors onto a rotor that does not flap saves "
+            f"{_span(saving, pct=True)} of the plain rotor's power at the same lift ({lifts} g), "
+            f"which is {_span(share, pct=True)} of the log-gain of the optimal ratio: that much "
+            f"is load sharing ({why_sharing}). The rest, a factor of "
+            f"{_span([d['gain_flapping'] for d in decs])} out of a total gain of "
+            f"{_span([d['gain_total'] for d in decs])}, is what flapping itself adds in this "
+            "model" + rest_max + "."
+        )
+    return out
 
 
 def _img(path: Path) -> str:
@@ -704,6 +757,7 @@ Compute time per reading: {html.escape(timing)}.</p>
 <table><tr><th>reading</th><th>P [W]</th><th>ϑ max C̄_Z</th><th>C̄_Z gain vs ϑ=0</th><th>ϑ max lift</th><th>lift gain vs ϑ=0</th></tr>{"".join(opt_rows)}</table>
 <h2>Constant-lift efficiency (Eq 26)</h2>
 <table><tr><th>reading</th><th>lift [g]</th><th>ϑ opt</th><th>ε opt [g/W]</th><th>ε(ϑ=0) [g/W]</th><th>gain</th></tr>{"".join(eff_rows)}</table>
+<h2>Where the gain comes from (C9)</h2>{"".join(f"<p>{html.escape(t)}</p>" for t in decomposition_sentences(results))}
 <h2>Figures</h2>{fig_html}
 <h2>Model assumptions</h2><ul>{"".join(f"<li>{html.escape(a)}</li>" for a in ASSUMPTIONS)}</ul>
 <p>Every equation, misprint and choice: <code>docs/model.md</code>.</p>

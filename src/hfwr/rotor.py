@@ -16,6 +16,7 @@ Closures (docs/model.md, "Rotation speed" and "Induced velocity"):
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -73,11 +74,16 @@ class CycleLoads:
     thrust_n: mean vertical force on the hub [N]; torque_nm: mean aerodynamic torque about the
     rotation axis [N m] (positive resists the rotation); flap_power_w: mean power the flapping
     motion puts into the air [W]. The rotor's aerodynamic power is torque * Omega [W].
+    flap_drive_w: mean power the flap drive must deliver [W]: under readings.flap_inertia
+    "dissipated" the mean of the positive part of the aerodynamic plus inertial power (wing
+    acceleration and centrifugal moment about the flap hinge), under "recovered" the signed
+    aerodynamic mean (the inertial part averages to zero over a cycle).
     """
 
     thrust_n: FloatArray
     torque_nm: FloatArray
     flap_power_w: FloatArray
+    flap_drive_w: FloatArray
 
 
 @dataclass(frozen=True)
@@ -150,10 +156,24 @@ def _evaluate(
     thrust_t = nw * np.sum(d_fz * cos_b, axis=1)
     torque_t = nw * np.sum(d_fx * (blade.hinge_offset + r * cos_b), axis=1)
     flap_power_t = nw * np.sum(-d_fz * r * beta_dot, axis=1)
+    flap_power_w = np.sum(w * flap_power_t, axis=-1)
+    if cfg.readings.flap_inertia == "dissipated":
+        # hinge moment the drive supplies to move the wing's mass: I_b beta'' plus the
+        # centrifugal moment Omega^2 sin(beta) (e S_b + I_b cos(beta)) (docs/model.md)
+        i_b, s_b = blade.flap_inertia_kg_m2, blade.flap_first_moment_kg_m
+        b = motion.beta
+        m_in = i_b * motion.beta_ddot + np.square(omega)[:, None] * np.sin(b) * (
+            blade.hinge_offset * s_b + i_b * np.cos(b)
+        )
+        drive_t = flap_power_t + nw * m_in * motion.beta_dot
+        flap_drive_w = np.sum(w * np.maximum(drive_t, 0.0), axis=-1)
+    else:
+        flap_drive_w = flap_power_w
     loads = CycleLoads(
         thrust_n=np.sum(w * thrust_t, axis=-1),
         torque_nm=np.sum(w * torque_t, axis=-1),
-        flap_power_w=np.sum(w * flap_power_t, axis=-1),
+        flap_power_w=flap_power_w,
+        flap_drive_w=flap_drive_w,
     )
     if not detail:
         return loads, {}
@@ -296,7 +316,12 @@ class Drive:
     """What the motors give each point: f [Hz], mu, torque at rest [N m] (0: motor off), the
     rotation motor's shaft-power limit [W], a prescribed Omega (NaN: solve), and the fall of
     the torque with speed [N m s/rad] (0 for the Eq 18 fit; the DC model's N^2 eta / (Kv^2 R)).
-    The motor's torque at speed Omega is torque_fit - torque_slope * Omega."""
+    The motor's torque at speed Omega is torque_fit - torque_slope * Omega.
+
+    Where ``flap_torque_nm`` > 0 the flapping frequency is an unknown: the flap motor's torque
+    at the crank, flap_torque - flap_slope * 2 pi f (the DC line; the crank turns once per
+    cycle), meets the cycle-mean load torque P_drive / (2 pi f); ``f`` is then only a
+    starting value. Elsewhere f is given."""
 
     f: FloatArray
     mu: FloatArray
@@ -304,10 +329,30 @@ class Drive:
     power_limit_w: FloatArray
     omega_prescribed: FloatArray
     torque_slope_nm_s: FloatArray = None  # type: ignore[assignment]
+    flap_torque_nm: FloatArray = None  # type: ignore[assignment]
+    flap_slope_nm_s: FloatArray = None  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
-        if self.torque_slope_nm_s is None:
-            object.__setattr__(self, "torque_slope_nm_s", np.zeros_like(self.f))
+        for name in ("torque_slope_nm_s", "flap_torque_nm", "flap_slope_nm_s"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros_like(self.f))
+
+    @property
+    def flap_from_load(self) -> BoolArray:
+        """Points whose flapping frequency follows from the flap motor's load."""
+        return np.asarray(self.flap_torque_nm > 0.0)
+
+    @property
+    def flap_max_hz(self) -> FloatArray:
+        """The crank's no-load frequency T0 / (2 pi slope) [Hz] (0 where f is given)."""
+        load = self.flap_from_load
+        return np.asarray(
+            np.where(
+                load,
+                self.flap_torque_nm / (2.0 * np.pi * np.where(load, self.flap_slope_nm_s, 1.0)),
+                0.0,
+            )
+        )
 
 
 @dataclass(frozen=True)
@@ -323,6 +368,7 @@ class Equilibrium:
     iterations: NDArray[np.int_]
     residual_nm: FloatArray
     reason: NDArray[np.str_]
+    f: FloatArray = None  # type: ignore[assignment]  # flapping frequency solved with it [Hz]
 
 
 def available_torque(drive: Drive, omega: FloatArray, friction: float) -> FloatArray:
@@ -342,118 +388,165 @@ def available_torque(drive: Drive, omega: FloatArray, friction: float) -> FloatA
     return np.minimum(line, cap) - friction
 
 
-def _newton_equilibrium(
-    model: Model, drive: Drive, omega0: FloatArray, v0: FloatArray, maxiter: int = 30
-) -> tuple[FloatArray, FloatArray, BoolArray, NDArray[np.int_]]:
-    """Warm-started Newton on (Omega, v_i) for the torque balance and momentum inflow together.
+def _flap_residual(d: Drive, f: FloatArray, flap_drive_w: FloatArray) -> FloatArray:
+    """Flap motor torque at the crank minus the mean load torque [N m], where f follows from
+    the load (0 elsewhere): T0 - slope 2 pi f - P_drive / (2 pi f)."""
+    load = d.flap_torque_nm > 0.0
+    w = 2.0 * np.pi * np.where(load, f, 1.0)
+    return np.asarray(
+        np.where(load, d.flap_torque_nm - d.flap_slope_nm_s * w - flap_drive_w / w, 0.0)
+    )
 
-    The 2x2 Jacobian is taken by forward differences at the first iterate (three evaluations
-    in one batch) and then carried by Broyden's rank-one update (one evaluation per
+
+def _newton_equilibrium(
+    model: Model,
+    drive: Drive,
+    omega0: FloatArray,
+    v0: FloatArray,
+    f0: FloatArray | None = None,
+    maxiter: int = 30,
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray, NDArray[np.int_]]:
+    """Warm-started Newton on (Omega, v_i, f): torque balance, momentum inflow and, where the
+    flapping frequency follows from the flap motor's load (drive.flap_torque_nm > 0), the
+    crank's torque balance, all together. Elsewhere f stays drive.f (its row is inert).
+
+    The Jacobian is taken by forward differences at the first iterate (one batch of
+    evaluations) and then carried by Broyden's rank-one update (one evaluation per
     iteration); it is refreshed by differences where a step stopped reducing the residual.
-    Steps are limited to 30 % and Omega kept in [0, omega_max]. Returns (omega, v_i,
-    converged, iterations); points that fail go back to the bracketing solver.
+    Steps are limited to 30 %, Omega kept in [0, omega_max] and f inside the crank's speed
+    range. Returns (omega, v_i, f, converged, iterations); points that fail go back to the
+    bracketing solvers.
     """
     cfg = model.cfg
     friction = cfg.motors.friction_torque_nm
     k_mom = 2.0 * cfg.environment.air_density_kg_m3 * model.blade.disc_area
     use_inflow = cfg.readings.inflow == "momentum"
     om_max = cfg.numerics.omega_max_rad_s
-    xt_o, xt_v = cfg.numerics.omega_xtol_rad_s, cfg.numerics.inflow_xtol_m_s
-    om, v = (
-        omega0.astype(float).copy(),
-        (v0 if use_inflow else np.zeros_like(v0)).astype(float).copy(),
+    xtol = np.array(
+        [cfg.numerics.omega_xtol_rad_s, cfg.numerics.inflow_xtol_m_s, cfg.numerics.flap_xtol_hz]
+    )[:, None]
+    n = omega0.size
+    load = drive.flap_torque_nm > 0.0
+    f_hi = np.where(load, drive.flap_max_hz * (1.0 - 1e-9), np.inf)
+    f_lo = np.where(load, drive.flap_max_hz * 1e-4, 0.0)
+    x = np.stack(
+        [
+            omega0.astype(float),
+            (v0 if use_inflow else np.zeros_like(v0)).astype(float),
+            np.clip(drive.f if f0 is None else np.where(load, f0, drive.f), f_lo, f_hi),
+        ]
     )
-    n = om.size
     conv = np.zeros(n, bool)
     nit = np.zeros(n, int)
     act = np.ones(n, bool)
-    # per-point Jacobian [[j11, j12], [j21, j22]], last step and residual (Broyden state)
-    jac = np.zeros((4, n))
+    jac = np.zeros((3, 3, n))  # per-point Jacobian d r_i / d x_j (Broyden state)
     fresh = np.ones(n, bool)  # take a finite-difference Jacobian at this iterate
-    last_dx = np.zeros((2, n))
-    last_r = np.zeros((2, n))
+    last_dx = np.zeros((3, n))
+    last_r = np.zeros((3, n))
+    eye = np.eye(3)[:, :, None]
     for _ in range(maxiter):
         if not np.any(act):
             break
         a = np.flatnonzero(act)
         d = Drive(*(getattr(drive, k)[a] for k in drive.__dataclass_fields__))
-        o, vv = om[a], v[a]
+        xa = x[:, a]
+        o, vv, ff = xa
+        ld = load[a]
         fd = fresh[a]
-        ho = 1e-6 * np.maximum(o, 1.0)
-        hv = 1e-6 * np.maximum(np.abs(vv), 0.1)
-        # one evaluation per point, two more where a fresh Jacobian is needed: one batch
-        f_idx = np.flatnonzero(fd)
-        o3 = np.concatenate([o, o[f_idx] + ho[f_idx], o[f_idx]])
-        v3 = np.concatenate([vv, vv[f_idx], vv[f_idx] + hv[f_idx]])
-        ff = np.concatenate([d.f, d.f[f_idx], d.f[f_idx]])
-        mm = np.concatenate([d.mu, d.mu[f_idx], d.mu[f_idx]])
-        loads = _evaluate(model, ff, mm, o3, v3)[0]
-        na, nf = a.size, f_idx.size
-        q0, t0 = loads.torque_nm[:na], loads.thrust_n[:na]
-        avail0 = available_torque(d, o, friction)
-        r1 = avail0 - q0
-        r2 = t0 - k_mom * vv * np.abs(vv) if use_inflow else np.zeros_like(r1)
-        j = jac[:, a]
+        h = np.stack(
+            [
+                1e-6 * np.maximum(o, 1.0),
+                1e-6 * np.maximum(np.abs(vv), 0.1),
+                1e-7 * np.maximum(ff, 1.0),
+            ]
+        )
+        # one evaluation per point, more where a fresh Jacobian is needed: one batch.
+        # Perturbed columns: Omega always, v_i with momentum inflow, f where it is unknown.
+        cols = [
+            np.flatnonzero(fd),
+            np.flatnonzero(fd) if use_inflow else np.zeros(0, int),
+            np.flatnonzero(fd & ld),
+        ]
+        pts = [np.arange(a.size), *cols]
+        xs = [xa]
+        for j, idx in enumerate(cols):
+            xp = xa[:, idx].copy()
+            xp[j] += h[j, idx]
+            xs.append(xp)
+        xx = np.concatenate(xs, axis=1)
+        sel = np.concatenate(pts)
+        loads = _evaluate(model, xx[2], d.mu[sel], xx[0], xx[1])[0]
+        dd = Drive(*(getattr(d, k)[sel] for k in d.__dataclass_fields__))
+        r_all = np.stack(
+            [
+                available_torque(dd, xx[0], friction) - loads.torque_nm,
+                loads.thrust_n - k_mom * xx[1] * np.abs(xx[1])
+                if use_inflow
+                else np.zeros(sel.size),
+                _flap_residual(dd, xx[2], loads.flap_drive_w),
+            ]
+        )
+        na = a.size
+        r = r_all[:, :na]
+        j_a = jac[:, :, a]
         # Broyden's rank-one update where the Jacobian is carried over
         b_idx = np.flatnonzero(~fd)
         if b_idx.size:
             dx = last_dx[:, a[b_idx]]
-            dr = np.stack([r1[b_idx], r2[b_idx]]) - last_r[:, a[b_idx]]
-            jb = j[:, b_idx].reshape(2, 2, -1)
+            dr = r[:, b_idx] - last_r[:, a[b_idx]]
+            jb = j_a[:, :, b_idx]
             pred = np.einsum("ijn,jn->in", jb, dx)
             denom = np.maximum(np.sum(dx * dx, axis=0), 1e-300)
-            jb = jb + np.einsum("in,jn->ijn", dr - pred, dx) / denom
-            j[:, b_idx] = jb.reshape(4, -1)
-        if nf:
-            q1, q2 = loads.torque_nm[na : na + nf], loads.torque_nm[na + nf :]
-            t1, t2 = loads.thrust_n[na : na + nf], loads.thrust_n[na + nf :]
-            df = Drive(*(getattr(d, k)[f_idx] for k in d.__dataclass_fields__))
-            avail1 = available_torque(df, o[f_idx] + ho[f_idx], friction)
-            j[0, f_idx] = (avail1 - avail0[f_idx] - (q1 - q0[f_idx])) / ho[f_idx]
-            j[1, f_idx] = -(q2 - q0[f_idx]) / hv[f_idx]
-            if use_inflow:
-                j[2, f_idx] = (t1 - t0[f_idx]) / ho[f_idx]
-                j[3, f_idx] = (t2 - t0[f_idx]) / hv[f_idx] - 2.0 * k_mom * np.abs(vv[f_idx])
-            else:
-                j[2, f_idx], j[3, f_idx] = 0.0, 1.0
-        j11, j12, j21, j22 = j
-        det = j11 * j22 - j12 * j21
+            j_a[:, :, b_idx] = jb + np.einsum("in,jn->ijn", dr - pred, dx) / denom
+        if cols[0].size:
+            fi = cols[0]
+            j_a[:, :, fi] = eye  # inert unknowns keep an identity row and column
+            off = na
+            for j, idx in enumerate(cols):
+                if idx.size:
+                    j_a[:, j, idx] = (r_all[:, off : off + idx.size] - r[:, idx]) / h[j, idx]
+                off += idx.size
+        jm = np.moveaxis(j_a, -1, 0)
+        det = np.linalg.det(jm)
         ok = np.isfinite(det) & (det != 0.0)
-        sdet = np.where(ok, det, 1.0)
-        d_o = np.where(ok, -(r1 * j22 - j12 * r2) / sdet, 0.0)
-        d_v = np.where(ok, -(j11 * r2 - j21 * r1) / sdet, 0.0)
-        lim_o = 0.3 * o + 1.0
-        lim_v = 0.3 * np.abs(vv) + 0.1
-        scale = np.minimum(
-            1.0,
-            np.minimum(
-                lim_o / np.maximum(np.abs(d_o), 1e-300), lim_v / np.maximum(np.abs(d_v), 1e-300)
-            ),
-        )
-        o_new = np.clip(o + scale * d_o, 0.0, om_max)
-        v_new = vv + scale * d_v
+        step = np.zeros((3, na))
+        if np.any(ok):
+            step[:, ok] = -np.linalg.solve(jm[ok], r[:, ok].T[:, :, None])[:, :, 0].T
+        # inert unknowns (identity rows, zero residuals) stay exactly where they are
+        step[1] = step[1] if use_inflow else 0.0
+        step[2] = np.where(ld, step[2], 0.0)
+        lim = np.stack([0.3 * o + 1.0, 0.3 * np.abs(vv) + 0.1, 0.3 * ff + 0.5])
+        scale = np.min(np.minimum(1.0, lim / np.maximum(np.abs(step), 1e-300)), axis=0)
+        x_new = xa + scale * step
+        x_new[0] = np.clip(x_new[0], 0.0, om_max)
+        x_new[2] = np.clip(x_new[2], f_lo[a], f_hi[a])
         nit[a] += 1
-        done = ok & (scale == 1.0) & (np.abs(d_o) <= xt_o) & (np.abs(d_v) <= xt_v) & (o_new > 0.0)
+        done = ok & (scale == 1.0) & np.all(np.abs(step) <= xtol, axis=0) & (x_new[0] > 0.0)
         # a carried Jacobian that stopped reducing the residual, or a singular one, is
         # refreshed by finite differences at the next iterate; a fresh singular one fails
-        r_norm = np.hypot(
-            r1 / np.maximum(np.abs(avail0) + np.abs(q0), 1e-12), r2 / np.maximum(np.abs(t0), 1e-12)
+        t_motor = np.abs(d.flap_torque_nm) + 1e-12
+        norm = np.stack(
+            [
+                np.maximum(
+                    np.abs(r_all[0, :na] + loads.torque_nm[:na]) + np.abs(loads.torque_nm[:na]),
+                    1e-12,
+                ),
+                np.maximum(np.abs(loads.thrust_n[:na]), 1e-12),
+                t_motor,
+            ]
         )
-        prev = last_r[:, a]
-        prev_norm = np.hypot(
-            prev[0] / np.maximum(np.abs(avail0) + np.abs(q0), 1e-12),
-            prev[1] / np.maximum(np.abs(t0), 1e-12),
-        )
+        r_norm = np.sqrt(np.sum(np.square(r / norm), axis=0))
+        prev_norm = np.sqrt(np.sum(np.square(last_r[:, a] / norm), axis=0))
         worse = ~fd & (r_norm > prev_norm)
-        failed = (~ok & fd) | ((o_new == 0.0) & (o == 0.0))
-        jac[:, a] = j
+        failed = (~ok & fd) | ((x_new[0] == 0.0) & (o == 0.0))
+        jac[:, :, a] = j_a
         fresh[a] = worse | ~ok
-        last_dx[:, a] = np.stack([o_new - o, v_new - vv])
-        last_r[:, a] = np.stack([r1, r2])
-        om[a], v[a] = o_new, v_new
+        last_dx[:, a] = x_new - xa
+        last_r[:, a] = r
+        x[:, a] = x_new
         conv[a[done]] = True
         act[a[done | failed]] = False
-    return om, v, conv, nit
+    return x[0], x[1], x[2], conv, nit
 
 
 def _no_earlier_crossing(
@@ -492,6 +585,22 @@ def initial_guess(model: Model, drive: Drive) -> tuple[FloatArray, FloatArray]:
     om_t = om_ref * np.sqrt(m / q)
     om_p = om_ref * np.cbrt(np.maximum(drive.power_limit_w, 0.0) / (q * om_ref))
     om = np.where(drive.torque_fit_nm > 0, np.minimum(om_t, om_p), 0.1 * om_ref)
+    passive = np.flatnonzero(drive.torque_fit_nm <= 0)
+    if passive.size:
+        # a passive rotor turns where Q(Omega) = -friction; with Q = Q_0 + (Q_ref - Q_0)
+        # (Omega / Omega_ref)^2 from one more evaluation at rest
+        q_0 = _evaluate(
+            model,
+            drive.f[passive],
+            drive.mu[passive],
+            np.zeros(passive.size),
+            np.zeros(passive.size),
+        )[0].torque_nm
+        gap = loads.torque_nm[passive] - q_0
+        frac = (-cfg.motors.friction_torque_nm - q_0) / np.where(gap > 0, gap, 1.0)
+        om[passive] = np.where(
+            (gap > 0) & (frac > 0), om_ref * np.sqrt(np.maximum(frac, 0.0)), 0.1 * om_ref
+        )
     om = np.clip(om, 1e-3 * om_ref, cfg.numerics.omega_max_rad_s)
     k_mom = 2.0 * cfg.environment.air_density_kg_m3 * model.blade.disc_area
     t = loads.thrust_n * (om / om_ref) ** 2
@@ -499,10 +608,159 @@ def initial_guess(model: Model, drive: Drive) -> tuple[FloatArray, FloatArray]:
     return om, v
 
 
-def solve_equilibrium(
-    model: Model, drive: Drive, guess: tuple[FloatArray, FloatArray] | None = None
-) -> Equilibrium:
-    """Rotation speed and inflow for each point (torque balance with the energy cap).
+Guess = tuple[FloatArray, ...]  # (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])
+
+
+def _flap_guess(model: Model, d: Drive, om: FloatArray, v: FloatArray) -> FloatArray:
+    """A starting f [Hz] for a load-driven crank from one evaluation at a reference f.
+
+    The flapping load torque grows about as (2 pi f)^2, so with P_ref at omega_ref the
+    balance T0 - slope w = c w^2, c = P_ref / omega_ref^3, is a quadratic in w = 2 pi f.
+    """
+    f_max = d.flap_max_hz
+    f_ref = np.where(d.f > 0, np.minimum(d.f, 0.9 * f_max), 0.5 * f_max)
+    w_ref = 2.0 * np.pi * f_ref
+    p_ref = _evaluate(model, f_ref, d.mu, om, v)[0].flap_drive_w
+    c = np.maximum(p_ref, 1e-12) / w_ref**3
+    s_ = d.flap_slope_nm_s
+    w = (-s_ + np.sqrt(s_ * s_ + 4.0 * c * d.flap_torque_nm)) / (2.0 * c)
+    return np.asarray(np.clip(w / (2.0 * np.pi), 0.05 * f_max, 0.95 * f_max))
+
+
+def _sub(d: Drive, m: NDArray[Any]) -> Drive:
+    return Drive(*(getattr(d, k)[m] for k in d.__dataclass_fields__))
+
+
+def _bracket_flap(
+    model: Model, drive: Drive, warm: tuple[FloatArray, FloatArray] | None
+) -> tuple[FloatArray, NDArray[Any], FloatArray, FloatArray]:
+    """f where the flap motor meets its load, by bracketing (the reference path).
+
+    f solves T0 - slope 2 pi f = P_drive(f) / (2 pi f) with the rotor equilibrium (Omega, v_i)
+    solved at every trial f, by scipy's bracketing root finder on (0, f_max), f_max the
+    crank's no-load frequency. Returns (f [Hz], reason, Omega, v_i) per point.
+    """
+    n = drive.f.size
+    t0, slope, f_max = drive.flap_torque_nm, drive.flap_slope_nm_s, drive.flap_max_hz
+    om_w = np.zeros(n) if warm is None else warm[0].copy()
+    v_w = np.zeros(n) if warm is None else warm[1].copy()
+    have = {"warm": warm is not None}
+    zero = np.zeros(n)
+
+    def given(idx: NDArray[np.int_], f: FloatArray) -> Drive:
+        d = _sub(drive, idx)
+        return dataclasses.replace(d, f=f, flap_torque_nm=zero[idx], flap_slope_nm_s=zero[idx])
+
+    def g(f: FloatArray, idx_f: FloatArray) -> FloatArray:
+        idx = idx_f.astype(int)
+        w0 = (om_w[idx], v_w[idx]) if have["warm"] else None
+        eq = _solve_given_f(model, given(idx, f), guess=w0)
+        om_w[idx], v_w[idx] = eq.omega, eq.v_i
+        w = 2.0 * np.pi * f
+        return np.asarray(t0[idx] - slope[idx] * w - eq.loads.flap_drive_w / w)
+
+    act = np.arange(n)
+    g(f_max * 0.5, act.astype(float))  # warm the equilibrium near the answer
+    have["warm"] = True
+    res = elementwise.find_root(
+        g,
+        (1e-4 * f_max, f_max * (1.0 - 1e-9)),
+        args=(act.astype(float),),
+        tolerances=dict(xatol=model.cfg.numerics.flap_xtol_hz, xrtol=1e-12),
+    )
+    bad = ~res.success
+    lo_neg = res.f_bracket[0] < 0
+    # flagged points keep definite values: a stalled crank stands (f = 0); a crank the
+    # air drives past the motor is reported at the motor's no-load speed
+    fallback = np.where(lo_neg, 0.0, f_max)
+    f = np.where(res.success & np.isfinite(res.x), res.x, fallback)
+    why = np.full(n, "", dtype=object)
+    why[bad & lo_neg] = (
+        "flap motor stalls: the flapping load exceeds its torque even at crawl speed"
+    )
+    why[bad & ~lo_neg] = (
+        "flapping load never balances the flap motor below its no-load speed (the air drives "
+        "the wing)"
+    )
+    return f, why, om_w, v_w
+
+
+def solve_equilibrium(model: Model, drive: Drive, guess: Guess | None = None) -> Equilibrium:
+    """Rotation speed, inflow and, where it follows from the flap motor's load, the flapping
+    frequency, for each point.
+
+    Where drive.flap_torque_nm > 0, f is solved with (Omega, v_i): one Newton on all three
+    (warm- or cold-started), bracketing on f around the equilibrium where Newton fails (or
+    under numerics.cold_start = "bracket" without a guess). The final state is always the
+    given-f equilibrium at that f, so the spin-up rule and every closure apply unchanged.
+    ``guess`` is (Omega, v_i) or (Omega, v_i, f).
+    """
+    load = drive.flap_from_load
+    zero = np.zeros_like(drive.f)
+    if not np.any(load):
+        return _solve_given_f(model, drive, None if guess is None else (guess[0], guess[1]))
+    cfg = model.cfg
+    n = drive.f.size
+    f = drive.f.astype(float).copy()
+    why = np.full(n, "", dtype=object)
+    om_w, v_w = np.zeros(n), np.zeros(n)
+    solved = np.zeros(n, bool)
+    newton = guess is not None or cfg.numerics.cold_start == "newton"
+    cand = load & ~np.isfinite(drive.omega_prescribed)
+    if newton and np.any(cand):
+        idx = np.flatnonzero(cand)
+        d = _sub(drive, idx)
+        if guess is not None:
+            o0, v0 = guess[0][idx], guess[1][idx]
+            f0 = guess[2][idx] if len(guess) > 2 else _flap_guess(model, d, o0, v0)
+            f0 = np.where(np.isfinite(f0) & (f0 > 0), f0, _flap_guess(model, d, o0, v0))
+        else:
+            f_ref = np.where(d.f > 0, np.minimum(d.f, 0.9 * d.flap_max_hz), 0.5 * d.flap_max_hz)
+            o0, v0 = initial_guess(model, dataclasses.replace(d, f=f_ref))
+            f0 = _flap_guess(model, d, o0, v0)
+            o0, v0 = initial_guess(model, dataclasses.replace(d, f=f0))
+        o_n, v_n, f_n, c_n, _ = _newton_equilibrium(model, d, o0, v0, f0)
+        if not np.all(c_n):
+            # once more from the robust given-f equilibrium at Newton's last f (the rotor's
+            # balance can be non-monotone, e.g. where flapping drives a passive rotor)
+            b = np.flatnonzero(~c_n)
+            d_b = _sub(d, b)
+            f_b = np.where(np.isfinite(f_n[b]), f_n[b], f0[b])
+            z = np.zeros(b.size)
+            eq_b = _solve_given_f(
+                model, dataclasses.replace(d_b, f=f_b, flap_torque_nm=z, flap_slope_nm_s=z)
+            )
+            o_b, v_b, f_b2, c_b, _ = _newton_equilibrium(model, d_b, eq_b.omega, eq_b.v_i, f_b)
+            o_n[b], v_n[b], f_n[b], c_n[b] = o_b, v_b, f_b2, c_b
+        om_w[idx], v_w[idx] = o_n, v_n
+        f[idx[c_n]] = f_n[c_n]
+        solved[idx[c_n]] = True
+    rest = load & ~solved
+    if np.any(rest):
+        warm = (om_w[rest], v_w[rest]) if newton else None
+        f_r, why_r, o_r, v_r = _bracket_flap(model, _sub(drive, rest), warm)
+        f[rest], why[rest] = f_r, why_r
+        om_w[rest], v_w[rest] = o_r, v_r
+    given = dataclasses.replace(drive, f=f, flap_torque_nm=zero, flap_slope_nm_s=zero)
+    final: Guess | None = None
+    if newton:
+        if guess is not None:
+            g_o, g_v = guess[0].astype(float).copy(), guess[1].astype(float).copy()
+        else:
+            g_o, g_v = np.zeros(n), np.zeros(n)
+            other = ~load
+            if np.any(other):
+                g_o[other], g_v[other] = initial_guess(model, _sub(given, other))
+        g_o[load], g_v[load] = om_w[load], v_w[load]
+        final = (g_o, g_v)
+    eq = _solve_given_f(model, given, final)
+    reason = np.where((eq.reason == "") & (why != ""), why, eq.reason)
+    return dataclasses.replace(eq, reason=reason.astype(str))
+
+
+def _solve_given_f(model: Model, drive: Drive, guess: Guess | None = None) -> Equilibrium:
+    """Rotation speed and inflow for each point at its given f (torque balance with the
+    energy cap).
 
     Omega solves M_avail(Omega) = Q_aero(Omega, v_i(Omega)) on [0, omega_max]. Where flapping
     drives the rotor the balance can have several roots; the rotor spins up from rest, so
@@ -525,8 +783,7 @@ def solve_equilibrium(
     prescribed = np.isfinite(drive.omega_prescribed)
     omega[prescribed] = drive.omega_prescribed[prescribed]
 
-    def sub(d: Drive, m: BoolArray) -> Drive:
-        return Drive(*(getattr(d, k)[m] for k in d.__dataclass_fields__))
+    sub = _sub
 
     def h(
         om: FloatArray,
@@ -544,7 +801,7 @@ def solve_equilibrium(
     free = ~prescribed
     v_newton: FloatArray | None = None
     if guess is None and np.any(free) and cfg.numerics.cold_start == "newton":
-        guess = tuple(np.zeros(npts) for _ in range(2))  # type: ignore[assignment]
+        guess = tuple(np.zeros(npts) for _ in range(2))
         assert guess is not None
         fi0 = np.flatnonzero(free)
         g_o, g_v = initial_guess(model, sub(drive, free))
@@ -553,7 +810,7 @@ def solve_equilibrium(
         # fast path: Newton from the warm start; points it cannot settle fall back below
         fi = np.flatnonzero(free)
         d_n = sub(drive, free)
-        o_n, v_n, c_n, it_n = _newton_equilibrium(model, d_n, guess[0][fi], guess[1][fi])
+        o_n, v_n, _, c_n, it_n = _newton_equilibrium(model, d_n, guess[0][fi], guess[1][fi])
         c_n &= _no_earlier_crossing(model, d_n, o_n, v_n, friction)
         omega[fi[c_n]] = o_n[c_n]
         nit[fi] = it_n
@@ -648,4 +905,5 @@ def solve_equilibrium(
         iterations=nit,
         residual_nm=np.abs(balance),
         reason=reason.astype(str),
+        f=f,
     )

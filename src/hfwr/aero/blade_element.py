@@ -33,6 +33,8 @@ class Blade:
     hinge_offset: float
     n_wings: int
     span: float
+    flap_inertia_kg_m2: float = 0.0  # I_beta = sum m_e r_e^2, one wing about its flap hinge
+    flap_first_moment_kg_m: float = 0.0  # S_beta = sum m_e r_e
 
     @property
     def disc_area(self) -> float:
@@ -51,6 +53,10 @@ def discretise(geometry: Geometry) -> Blade:
     else:
         t = geometry.chord_table
         chord = np.interp(r / geometry.span_m, t.r_frac, t.chord_m)
+    area = chord * dr
+    total = float(np.sum(area))
+    # the wing's mass spread uniformly over its planform (element masses m_e)
+    m_e = geometry.wing_mass_kg * (area / total if total > 0 else dr / geometry.span_m)
     return Blade(
         r=r,
         dr=dr,
@@ -58,6 +64,8 @@ def discretise(geometry: Geometry) -> Blade:
         hinge_offset=geometry.hinge_offset_m,
         n_wings=geometry.n_wings,
         span=geometry.span_m,
+        flap_inertia_kg_m2=float(np.sum(m_e * r * r)),
+        flap_first_moment_kg_m=float(np.sum(m_e * r)),
     )
 
 
