@@ -148,6 +148,27 @@ def main() -> None:
         (f"(c) {n_mc:,}-point Monte Carlo", n_mc, dt, loop * n_mc, work, f"converged {conv:.4f}")
     )
 
+    # (d) both motors DC, flapping frequency from the load: f solved with (Omega, v_i) in one
+    # Newton; the baseline is the nested reference path (f bracketed around every equilibrium)
+    cfg_d = cfg.with_updates({"readings.motor_model": "dc"})
+    n_d = 400 if args.quick else 2000
+    p_d, r_d = rng.uniform(3, 28, n_d), rng.uniform(0, 1, n_d)
+    model_d = build_model(cfg_d)
+    dt, bd, work = timed(lambda: evaluate_points(model_d, p_d, r_d, 0.5))
+    idx = rng.choice(n_d, 4 * n_base, replace=False)
+    model_ref = build_model(cfg_d.with_updates({"numerics.cold_start": "bracket"}))
+    t_ref, _, _ = timed(lambda: evaluate_points(model_ref, p_d[idx], r_d[idx], 0.5))
+    rows.append(
+        (
+            "(d) dc, load-driven flapping",
+            n_d,
+            dt,
+            t_ref * n_d / idx.size,
+            work,
+            f"converged {bd.equilibrium.converged.mean():.4f}; loop = nested bracketing of f",
+        )
+    )
+
     print(
         f"hfwr {__version__} | {platform.processor() or platform.machine()} | "
         f"{os.cpu_count()} cores | numpy {np.__version__} | "
