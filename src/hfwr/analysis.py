@@ -562,13 +562,26 @@ def efficiency(
 
     idx_all = np.arange(lf.size).astype(float)
     top = lift_resid(p_hi, idx_all)
+    top_state = {k: v.copy() for k, v in warm.items()}  # (Omega, v_i) at p_hi, every point
     reachable = top >= 0.0
     power = p_hi.copy()
     if np.any(reachable):
         sel = np.flatnonzero(reachable)
         warm.clear()
+
+        def bracket_resid(p: FloatArray, idx_f: FloatArray) -> FloatArray:
+            """lift_resid, reusing the residual at p_hi (the bracket's top end) from ``top``."""
+            idx = idx_f.astype(int)
+            # find_root evaluates the bracket's ends first, p_lo (which fills ``warm``), then
+            # p_hi: that one is already solved, and its state warm-starts the next iterate
+            if warm and np.array_equal(p, p_hi[idx]):
+                for k in warm:
+                    warm[k][idx] = top_state[k][idx]
+                return np.asarray(top[idx])
+            return lift_resid(p, idx_f)
+
         res = elementwise.find_root(
-            lift_resid,
+            bracket_resid,
             (np.full(sel.size, p_lo), p_hi[sel]),
             args=(sel.astype(float),),
             tolerances=dict(xatol=1e-9, xrtol=1e-12, fatol=1e-6),

@@ -36,9 +36,19 @@ from hfwr.analysis import (
 )
 from hfwr.analysis import efficiency as analysis_efficiency
 from hfwr.cli_calibrate import calibrate_app
+from hfwr.cli_options import (
+    ConfigOpt,
+    JsonOpt,
+    check_output,
+    echo_error,
+    echo_json,
+    error_exit_code,
+    error_text,
+    plain_console,
+)
 from hfwr.config import Config, load_config
 from hfwr.errors import ConfigError, HfwrError, InputError
-from hfwr.io import dumps_json, toml_lines, write_csv, write_dataset, write_json
+from hfwr.io import toml_lines, write_csv, write_dataset, write_json
 from hfwr.kinematics import check_mu, wing_motion
 from hfwr.point import OperatingPoint, operating_point
 from hfwr.power import split_power
@@ -55,14 +65,6 @@ def _click_exception_class() -> type[Exception]:
 
 
 _ClickException = _click_exception_class()
-
-
-def _error(line: str) -> None:
-    typer.echo(f"error: {' '.join(line.split())}", err=True)
-
-
-def _error_text(err: HfwrError) -> str:
-    return "; ".join(err.problems) if isinstance(err, ConfigError) else str(err)
 
 
 class _OneLineErrors(TyperGroup):
@@ -96,8 +98,8 @@ class _OneLineErrors(TyperGroup):
         try:
             rv = run()
         except HfwrError as err:
-            _error(_error_text(err))
-            sys.exit(2 if isinstance(err, ConfigError) else 1)
+            echo_error(error_text(err))
+            sys.exit(error_exit_code(err))
         except _ClickException as err:
             code = int(getattr(err, "exit_code", 2))
             if type(err).__name__ == "NoArgsIsHelpError":  # the help is the message
@@ -107,13 +109,13 @@ class _OneLineErrors(TyperGroup):
                 sys.exit(code)
             ctx = getattr(err, "ctx", None)
             hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
-            _error(err.format_message() + hint)  # type: ignore[attr-defined]
+            echo_error(err.format_message() + hint)  # type: ignore[attr-defined]
             sys.exit(code)
         except typer.Abort:
-            _error("aborted")
+            echo_error("aborted")
             sys.exit(1)
         except OSError as err:
-            _error(str(err))
+            echo_error(str(err))
             sys.exit(1)
         sys.exit(rv if isinstance(rv, int) else 0)
 
@@ -130,16 +132,6 @@ config_app = typer.Typer(no_args_is_help=True, help="Show or check a configurati
 app.add_typer(config_app, name="config")
 app.add_typer(calibrate_app, name="calibrate")
 
-ConfigOpt = Annotated[
-    Path | None,
-    typer.Option(
-        "--config",
-        "-c",
-        help="TOML configuration file (default: the shipped paper prototype).",
-        dir_okay=False,
-    ),
-]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of text.")]
 RatiosOpt = Annotated[
     str,
     typer.Option(
@@ -150,14 +142,6 @@ QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress indic
 
 
 # --------------------------------------------------------------------------- helpers
-
-
-def _echo_json(obj: Any) -> None:
-    typer.echo(dumps_json(obj))
-
-
-def _console() -> Console:
-    return Console(highlight=False, markup=False)
 
 
 def _fmt(value: Any) -> str:
@@ -188,16 +172,6 @@ def _pair(a: tuple[str, list[float]], b: tuple[str, list[float]]) -> tuple[Float
         )
     x, y = np.broadcast_arrays(np.asarray(va, float), np.asarray(vb, float))
     return np.array(x), np.array(y)
-
-
-def _check_output(path: Path | None, option: str) -> None:
-    """Fail before any computation if an output file cannot be placed where asked."""
-    if path is None:
-        return
-    if path.is_dir():
-        raise InputError(f"{option} = {path}: is a folder, give a file name")
-    if not path.parent.is_dir():
-        raise InputError(f"{option} = {path}: folder {path.parent} does not exist")
 
 
 @contextmanager
@@ -237,7 +211,7 @@ def config_show(config: ConfigOpt = None, json_out: JsonOpt = False) -> None:
     """Print the effective configuration (TOML, or JSON with --json)."""
     data = load_config(config).model_dump()
     if json_out:
-        _echo_json(data)
+        echo_json(data)
     else:
         typer.echo("\n".join(toml_lines(data)))
 
@@ -258,12 +232,12 @@ def config_check(
         load_config(path)
     except ConfigError as err:
         if json_out:
-            _echo_json({"file": label, "ok": False, "problems": err.problems})
+            echo_json({"file": label, "ok": False, "problems": err.problems})
         for line in err.problems:
             typer.echo(line, err=True)
         raise typer.Exit(2) from None
     if json_out:
-        _echo_json({"file": label, "ok": True, "problems": []})
+        echo_json({"file": label, "ok": True, "problems": []})
     else:
         typer.echo(f"{label}: ok")
 
@@ -321,7 +295,7 @@ def power(
     sp = split_power(p, r, cfg.motors)
     records = [{k: getattr(sp, k)[i] for k in POWER_KEYS} for i in range(p.size)]
     if json_out:
-        _echo_json(records if (p_list or r_list) else records[0])
+        echo_json(records if (p_list or r_list) else records[0])
         return
     table = Table(title=f"Power split ({cfg.name})")
     table.add_column("quantity")
@@ -330,7 +304,7 @@ def power(
         table.add_column(f"#{i + 1}" if len(records) > 1 else "value", justify="right")
     for key in POWER_KEYS:
         table.add_row(key, _POWER_UNITS[key], *(_fmt(rec[key]) for rec in records))
-    _console().print(table)
+    plain_console().print(table)
 
 
 # --------------------------------------------------------------------------- kinematics
@@ -406,8 +380,8 @@ def kinematics(
         raise InputError(f"--k = {kk:g}: the pitch stepping fraction must be in [0, 1]")
     if not 2 <= samples <= MAX_SAMPLES:
         raise InputError(f"--samples = {samples}: the number of samples must be in [2, 1000000]")
-    _check_output(csv_path, "--csv")
-    _check_output(plot, "--plot")
+    check_output(csv_path, "--csv")
+    check_output(plot, "--plot")
     records = [
         _kinematics_record(cfg, float(f), float(m), kk, samples)
         for f, m in zip(f_arr, mu_arr, strict=True)
@@ -428,7 +402,7 @@ def kinematics(
 
         written.append(plot_kinematics(records, plot))
     if json_out:
-        _echo_json(records if is_list else records[0])
+        echo_json(records if is_list else records[0])
         return
     table = Table(title=f"Wing kinematics ({cfg.name}), {samples} samples per series")
     table.add_column("quantity")
@@ -448,7 +422,7 @@ def kinematics(
     )
     for label, unit, get in summary_rows:
         table.add_row(label, unit, *(_fmt(get(rec)) for rec in records))
-    console = _console()
+    console = plain_console()
     console.print(table)
     if any(rec["static"] for rec in records):
         console.print("f = 0: a static wing, shown over a 1 s window.")
@@ -476,7 +450,7 @@ def _print_point(op: OperatingPoint) -> None:
     for key, value in op.summary().items():
         unit, meaning = units.get(key, ("", ""))
         table.add_row(key, _fmt(value), "" if unit == "1" else unit, meaning)
-    console = _console()
+    console = plain_console()
     console.print(table)
     if not op.feasible:
         console.print(f"infeasible: {op.reason}")
@@ -505,18 +479,18 @@ def point(
     An infeasible point is a valid answer (feasible: false, with a reason; exit 0).
     """
     cfg = load_config(config)
-    _check_output(plot, "--plot")
+    check_output(plot, "--plot")
     op = operating_point(cfg, power_w, ratio, mu, omega)
     if plot is not None:
         from hfwr.plots import plot_point
 
         plot_point(op, plot)
     if json_out:
-        _echo_json(op.summary())
+        echo_json(op.summary())
         return
     _print_point(op)
     if plot is not None:
-        _console().print(f"wrote {plot}")
+        plain_console().print(f"wrote {plot}")
 
 
 # --------------------------------------------------------------------------- sweep
@@ -551,7 +525,7 @@ def _sweep_points(ds: Any) -> list[dict[str, Any]]:
 
 
 def _print_sweep(ds: Any, optimum: list[dict[str, Any]], converged: bool) -> None:
-    console = _console()
+    console = plain_console()
     lift = ds["lift_g"].values
     feasible = ds["feasible"].values
     table = Table(title="Lift [g] over total power (rows) and hybrid ratio ϑ (columns)")
@@ -648,11 +622,11 @@ def sweep(
         written += write_dataset(ds, out, "sweep")
         written.append(write_json(out / "optimum.json", optimum))
     if json_out:
-        _echo_json({"points": _sweep_points(ds), "optimum": optimum, "converged": converged})
+        echo_json({"points": _sweep_points(ds), "optimum": optimum, "converged": converged})
         return
     _print_sweep(ds, optimum, converged)
     for path in written:
-        _console().print(f"wrote {path}")
+        plain_console().print(f"wrote {path}")
 
 
 def _chunked_sweep(
@@ -732,7 +706,7 @@ def _chunked_sweep(
         written += write_dataset(ds, out, "sweep")
     if json_out:
         if "case" in ds.dims:
-            _echo_json(
+            echo_json(
                 {
                     "cases": json.loads(ds.attrs["cases_json"]),
                     "points": [_sweep_points(ds.isel(case=i)) for i in range(ds.sizes["case"])],
@@ -740,9 +714,9 @@ def _chunked_sweep(
                 }
             )
         else:
-            _echo_json({"points": _sweep_points(ds), "converged": converged})
+            echo_json({"points": _sweep_points(ds), "converged": converged})
     else:
-        console = _console()
+        console = plain_console()
         console.print(f"solved {ds['lift_g'].size} operating points in {n_cases} case(s)")
         for path in written:
             console.print(f"wrote {path}")
@@ -790,14 +764,14 @@ def motor(
     state = operate(motors[which], throttle, load_torque_nm=load_torque, omega_rad_s=omega)
     record = state_as_dict(state)
     if json_out:
-        _echo_json(record)
+        echo_json(record)
         return
     table = Table(title=f"{which} motor at {throttle:g} % throttle")
     table.add_column("quantity")
     table.add_column("value", justify="right")
     for key, value in record.items():
         table.add_row(key, _fmt(value))
-    _console().print(table)
+    plain_console().print(table)
 
 
 # --------------------------------------------------------------------------- efficiency
@@ -859,9 +833,9 @@ def efficiency(
         }
         if decomposition is not None:
             doc["decomposition"] = decomposition
-        _echo_json(doc)
+        echo_json(doc)
         return
-    console = _console()
+    console = plain_console()
     table = Table(title="Constant-lift efficiency ε = L/P [g/W] (Eq 26)")
     table.add_column("lift [g]", justify="right")
     for r in ratio_values:
@@ -925,7 +899,7 @@ def reproduce(
     say = (lambda _m: None) if (quiet or json_out) else (lambda m: console.print(f"[dim]{m}[/dim]"))
     result = run_reproduce(cfg, out, progress=say)
     if json_out:
-        _echo_json(result.claims)
+        echo_json(result.claims)
         return
     if quiet:
         return
@@ -947,7 +921,7 @@ def reproduce(
     for c in result.claims["claims"]:
         cells = [f"{mark(c, f'{n}:cz')} / {mark(c, f'{n}:lift')}" for n in readings]
         table.add_row(f"{c['id']} {c['text']}", *cells)
-    out_console = _console()
+    out_console = plain_console()
     out_console.print(table)
     out_console.print(f"wrote {len(result.files)} files to {result.out_dir} (open report.html)")
 

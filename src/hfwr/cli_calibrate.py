@@ -19,7 +19,6 @@ from typing import Annotated, Any
 
 import numpy as np
 import typer
-from rich.console import Console
 from rich.table import Table
 
 from hfwr.calibrate import (
@@ -41,16 +40,24 @@ from hfwr.calibrate import (
     parse_assignments,
     parse_parameters,
 )
+from hfwr.cli_options import (
+    BaseConfigOpt,
+    JsonOpt,
+    check_output,
+    echo_error,
+    echo_json,
+    error_exit_code,
+    error_text,
+    plain_console,
+)
 from hfwr.config import load_config
-from hfwr.errors import ConfigError, HfwrError, InputError
-from hfwr.io import atomic_write_text, dumps_json, save_figure
+from hfwr.errors import HfwrError, InputError
+from hfwr.io import atomic_write_text, save_figure
 
 calibrate_app = typer.Typer(
     no_args_is_help=True,
     help="Fit the model to measurements: motor bench data (Eqs 17-18) and lift tests.",
 )
-
-_FIGURE_FORMATS = ("png", "pdf", "svg")
 
 DataOpt = Annotated[
     Path, typer.Option("--data", "-d", help="CSV data file (see docs/calibration.md).")
@@ -64,16 +71,6 @@ OutOpt = Annotated[
         "(usable as --config by every command).",
     ),
 ]
-ConfigOpt = Annotated[
-    Path | None,
-    typer.Option(
-        "--config",
-        "-c",
-        help="Base TOML configuration (default: the shipped paper prototype).",
-        dir_okay=False,
-    ),
-]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of text.")]
 PlotOpt = Annotated[
     Path | None,
     typer.Option("--plot", help="Write a figure of data vs fit (.png, .pdf or .svg)."),
@@ -86,33 +83,11 @@ def _one_line_errors() -> Iterator[None]:
     try:
         yield
     except HfwrError as err:
-        text = "; ".join(err.problems) if isinstance(err, ConfigError) else str(err)
-        typer.echo(f"error: {' '.join(text.split())}", err=True)
-        raise typer.Exit(2 if isinstance(err, ConfigError) else 1) from None
+        echo_error(error_text(err))
+        raise typer.Exit(error_exit_code(err)) from None
     except OSError as err:
-        typer.echo(f"error: {' '.join(str(err).split())}", err=True)
+        echo_error(str(err))
         raise typer.Exit(1) from None
-
-
-def _check_output(path: Path | None, option: str, figure: bool = False) -> None:
-    """Fail before any computation if an output cannot be written where asked."""
-    if path is None:
-        return
-    if path.is_dir():
-        raise InputError(f"{option} = {path}: is a folder, give a file name")
-    if not path.parent.is_dir():
-        raise InputError(f"{option} = {path}: folder {path.parent} does not exist")
-    if figure:
-        fmt = path.suffix.lstrip(".").lower()
-        if fmt not in _FIGURE_FORMATS:
-            raise InputError(
-                f"{option} = {path}: give a figure file ending in "
-                + ", ".join(f".{f}" for f in _FIGURE_FORMATS)
-            )
-
-
-def _console() -> Console:
-    return Console(highlight=False, markup=False)
 
 
 def _g(value: Any, digits: int = 4) -> str:
@@ -134,7 +109,7 @@ def _ci(lo: float, hi: float, value: float, se: float | None) -> str:
 
 
 def _print_motor(fit: MotorFit) -> None:
-    console = _console()
+    console = plain_console()
     table = Table(title=f"Motor fit (Eqs 17-18) of {fit.data.path}")
     for col in ("motors field", "value", "± 1 s.e.", "95 % CI"):
         table.add_column(col, justify="left" if col == "motors field" else "right", no_wrap=True)
@@ -172,7 +147,7 @@ def _estimate_row(table: Table, name: str, e: Estimate) -> None:
 
 
 def _print_dc(fit: MotorFit) -> None:
-    console = _console()
+    console = plain_console()
     d: DCMotorFit | None = fit.dc
     assert d is not None
     table = Table(title="DC motor fit ([motor], first-order model)")
@@ -214,7 +189,7 @@ def _print_dc(fit: MotorFit) -> None:
 def motor(
     data: DataOpt,
     out: OutOpt = None,
-    config: ConfigOpt = None,
+    config: BaseConfigOpt = None,
     json_out: JsonOpt = False,
     plot: PlotOpt = None,
     dc: Annotated[
@@ -263,8 +238,8 @@ def motor(
             raise InputError(
                 f"--torque-at = {torque_at!r}: allowed values are {', '.join(TORQUE_AT)}"
             )
-        _check_output(out, "--out")
-        _check_output(plot, "--plot", figure=True)
+        check_output(out, "--out")
+        check_output(plot, "--plot", figure=True)
         cfg = load_config(config)
         table = load_bench_csv(data)
         if dc and not table.has("rpm"):
@@ -287,19 +262,19 @@ def motor(
             record = fit.to_dict()
             record["config_out"] = str(out) if out is not None else None
             record["plot"] = str(plot) if plot is not None else None
-            typer.echo(dumps_json(record))
+            echo_json(record)
             return
         _print_motor(fit)
         for path in (out, plot):
             if path is not None:
-                _console().print(f"wrote {path}")
+                plain_console().print(f"wrote {path}")
 
 
 # --------------------------------------------------------------------------- model
 
 
 def _print_model(fit: ModelFit, residual_rows: bool) -> None:
-    console = _console()
+    console = plain_console()
     table = Table(title=f"Model fit of {fit.data.path} ({fit.data.n_rows} trials)")
     for col in ("parameter", "start", "fitted", "± 1 s.e.", "95 % CI", "bounds"):
         table.add_column(col, justify="left" if col == "parameter" else "right", no_wrap=True)
@@ -369,7 +344,7 @@ def model(
         ),
     ],
     out: OutOpt = None,
-    config: ConfigOpt = None,
+    config: BaseConfigOpt = None,
     json_out: JsonOpt = False,
     plot: PlotOpt = None,
     start: Annotated[
@@ -395,8 +370,8 @@ def model(
     sinusoidal polar), friction (motors.friction_torque_nm), efficiency (motors.efficiency).
     """
     with _one_line_errors():
-        _check_output(out, "--out")
-        _check_output(plot, "--plot", figure=True)
+        check_output(out, "--out")
+        check_output(plot, "--plot", figure=True)
         names = parse_parameters(fit)
         starts = parse_assignments(start, "--start")
         ranges = parse_assignments(bounds, "--bounds", ranges=True)
@@ -411,9 +386,9 @@ def model(
             record = result.to_dict()
             record["config_out"] = str(out) if out is not None else None
             record["plot"] = str(plot) if plot is not None else None
-            typer.echo(dumps_json(record))
+            echo_json(record)
             return
         _print_model(result, residuals)
         for path in (out, plot):
             if path is not None:
-                _console().print(f"wrote {path}")
+                plain_console().print(f"wrote {path}")

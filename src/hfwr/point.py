@@ -256,14 +256,16 @@ def evaluate_points(
         thr_dc = np.where(in_range, split.throttle_rot, 0.0)
         om_dc = np.where(in_range & ~overrun, eq.omega, 0.0)
         rot_state = operate(rot, thr_dc, omega_rad_s=om_dc)
-        free = operate(rot, thr_dc, load_torque_nm=np.zeros_like(thr_dc))
-        p_driving = np.nan_to_num(np.asarray(rot_state.power_electrical_w, float))
-        p_free = np.nan_to_num(np.asarray(free.power_electrical_w, float))
-        p_on = np.where(overrun, p_free, p_driving)
-        flow_drive, flow_free = _energy_flow(rot_state, on), _energy_flow(free, on)
-        losses.update(
-            {f"rot_motor_{k}": np.where(overrun, flow_free[k], flow_drive[k]) for k in LOSS_PARTS}
-        )
+        p_on = np.nan_to_num(np.asarray(rot_state.power_electrical_w, float))
+        flow = _energy_flow(rot_state, on)
+        if np.any(overrun):
+            # the free-running state (zero load torque), needed at the overrun points only
+            thr_free = thr_dc[overrun]
+            free = operate(rot, thr_free, load_torque_nm=np.zeros_like(thr_free))
+            p_on[overrun] = np.nan_to_num(np.asarray(free.power_electrical_w, float))
+            for k in LOSS_PARTS:
+                flow[k][overrun] = np.nan_to_num(np.asarray(getattr(free, k), float))
+        losses.update({f"rot_motor_{k}": v for k, v in flow.items()})
         p_rot_el = np.where(in_range, np.where(on, p_on, 0.0), split.power_rot_w)
         closure = np.where(overrun & (eq.closure != "prescribed"), "overrun", eq.closure)
         eq = dataclasses.replace(eq, closure=closure.astype(str))

@@ -1,0 +1,85 @@
+"""Option types and small helpers shared by :mod:`hfwr.cli` and :mod:`hfwr.cli_calibrate`.
+
+``hfwr.cli`` mounts ``hfwr.cli_calibrate``, so the calibrate commands cannot import ``hfwr.cli``;
+what both need lives here: the ``--config`` and ``--json`` option types, the one-line error
+format (``error: ...`` on stderr; exit 2 for a :class:`hfwr.errors.ConfigError`, 1 for any other
+:class:`hfwr.errors.HfwrError`), JSON printing, the plain console and the output-path check.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+
+from hfwr.errors import ConfigError, HfwrError, InputError
+from hfwr.io import dumps_json
+
+FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def _config_option(help_text: str) -> Any:
+    """The ``--config``/``-c`` option (a file, not a folder) with a command's own help text."""
+    return typer.Option("--config", "-c", help=help_text, dir_okay=False)
+
+
+ConfigOpt = Annotated[
+    Path | None,
+    _config_option("TOML configuration file (default: the shipped paper prototype)."),
+]
+"""``--config`` of the model commands: the configuration to run."""
+
+BaseConfigOpt = Annotated[
+    Path | None,
+    _config_option("Base TOML configuration (default: the shipped paper prototype)."),
+]
+"""``--config`` of the calibrate commands: the configuration the fit starts from."""
+
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of text.")]
+
+
+def error_text(err: HfwrError) -> str:
+    """The message of an hfwr error: a ConfigError's problems joined by '; '."""
+    return "; ".join(err.problems) if isinstance(err, ConfigError) else str(err)
+
+
+def error_exit_code(err: HfwrError) -> int:
+    """2 for bad input (a ConfigError), 1 for any other hfwr error."""
+    return 2 if isinstance(err, ConfigError) else 1
+
+
+def echo_error(line: str) -> None:
+    """``error: line`` on stderr, whitespace (newlines included) collapsed to single spaces."""
+    typer.echo(f"error: {' '.join(line.split())}", err=True)
+
+
+def echo_json(obj: Any) -> None:
+    """``obj`` as JSON on stdout (no NaN: undefined values are ``null``)."""
+    typer.echo(dumps_json(obj))
+
+
+def plain_console() -> Console:
+    """A stdout console without syntax highlighting or markup."""
+    return Console(highlight=False, markup=False)
+
+
+def check_output(path: Path | None, option: str, figure: bool = False) -> None:
+    """Fail before any computation if an output file cannot be written where asked.
+
+    With ``figure``, the file must also end in one of :data:`FIGURE_FORMATS`.
+    """
+    if path is None:
+        return
+    if path.is_dir():
+        raise InputError(f"{option} = {path}: is a folder, give a file name")
+    if not path.parent.is_dir():
+        raise InputError(f"{option} = {path}: folder {path.parent} does not exist")
+    if figure:
+        fmt = path.suffix.lstrip(".").lower()
+        if fmt not in FIGURE_FORMATS:
+            raise InputError(
+                f"{option} = {path}: give a figure file ending in "
+                + ", ".join(f".{f}" for f in FIGURE_FORMATS)
+            )
