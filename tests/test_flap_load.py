@@ -230,3 +230,35 @@ def test_energy_flows_electrical_to_losses_to_shaft_to_air_at_every_point() -> N
     # the fit reading carries no DC energy flow (and no NaN columns in its place)
     fit = sweep(CFG, [15.0], [0.0, 0.5])
     assert not any(v.startswith(("rot_motor_", "flap_motor_")) for v in fit.data_vars)
+
+
+def test_cli_motor_model_option_on_point_and_sweep(tmp_path: object) -> None:
+    """--motor-model dc on point and sweep equals a configuration with readings.motor_model dc,
+    and a bad value is one line naming the field (exit 2)."""
+    import json
+    from pathlib import Path
+
+    from typer.testing import CliRunner
+
+    from hfwr.cli import app
+
+    runner = CliRunner()
+    cfg_file = Path(str(tmp_path)) / "dc.toml"
+    cfg_file.write_text('[readings]\nmotor_model = "dc"\n')
+    a = runner.invoke(app, ["point", "-p", "15", "-r", "0.6", "--motor-model", "dc", "--json"])
+    b = runner.invoke(app, ["point", "-p", "15", "-r", "0.6", "-c", str(cfg_file), "--json"])
+    assert a.exit_code == 0 and b.exit_code == 0, a.stderr + b.stderr
+    pa, pb = json.loads(a.stdout), json.loads(b.stdout)
+    assert pa == pb
+    assert pa["frequency_hz"] != pytest.approx(0.2 * pa["throttle_flap"], rel=0.05)
+    assert pa["power_flap_drive_w"] <= pa["power_flap_electrical_w"]
+    s = runner.invoke(
+        app, ["sweep", "-p", "15", "--ratios", "0,0.6", "--motor-model", "dc", "--json"]
+    )
+    assert s.exit_code == 0, s.stderr
+    pts = json.loads(s.stdout)["points"]
+    assert pts[1]["frequency_hz"] == pytest.approx(pa["frequency_hz"], rel=1e-9)
+    bad = runner.invoke(app, ["sweep", "-p", "15", "--motor-model", "ac", "--json"])
+    assert bad.exit_code == 2
+    lines = [ln for ln in bad.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "readings.motor_model" in lines[0]

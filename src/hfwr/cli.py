@@ -39,12 +39,14 @@ from hfwr.cli_calibrate import calibrate_app
 from hfwr.cli_options import (
     ConfigOpt,
     JsonOpt,
+    MotorModelOpt,
     check_output,
     echo_error,
     echo_json,
     error_exit_code,
     error_text,
     plain_console,
+    with_motor_model,
 )
 from hfwr.config import Config, load_config
 from hfwr.errors import ConfigError, HfwrError, InputError
@@ -473,12 +475,13 @@ def point(
     plot: Annotated[
         Path | None, typer.Option("--plot", help="Write a figure of one cycle (e.g. PNG).")
     ] = None,
+    motor_model: MotorModelOpt = None,
 ) -> None:
     """Solve one operating point: throttles, f, Ω, v_i, force coefficients, lift, efficiency.
 
     An infeasible point is a valid answer (feasible: false, with a reason; exit 0).
     """
-    cfg = load_config(config)
+    cfg = with_motor_model(load_config(config), motor_model)
     check_output(plot, "--plot")
     op = operating_point(cfg, power_w, ratio, mu, omega)
     if plot is not None:
@@ -591,9 +594,10 @@ def sweep(
         Path | None,
         typer.Option("--grid", help="Design-grid TOML ([grid], [montecarlo]): one sweep per case."),
     ] = None,
+    motor_model: MotorModelOpt = None,
 ) -> None:
     """Sweep total power × hybrid ratio (Eqs 17-25) and find the best ratio per power."""
-    cfg = load_config(config)
+    cfg = with_motor_model(load_config(config), motor_model)
     powers = parse_range(power_w, "--power")
     ratio_values = parse_range(ratios, "--ratios")
     if out is not None:
@@ -801,15 +805,10 @@ def efficiency(
             "non-flapping rotor) and flapping.",
         ),
     ] = False,
-    motor_model: Annotated[
-        str | None,
-        typer.Option("--motor-model", help="Override readings.motor_model: fit or dc."),
-    ] = None,
+    motor_model: MotorModelOpt = None,
 ) -> None:
     """Constant-lift efficiency (Eq 26, Fig 21): the power each ratio needs for each lift."""
-    cfg = load_config(config)
-    if motor_model is not None:
-        cfg = cfg.with_updates({"readings.motor_model": motor_model})
+    cfg = with_motor_model(load_config(config), motor_model)
     lifts = parse_range(lift, "--lift")
     ratio_values = parse_range(ratios, "--ratios")
     if out is not None:

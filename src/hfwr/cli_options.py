@@ -39,6 +39,21 @@ BaseConfigOpt = Annotated[
 
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of text.")]
 
+MotorModelOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--motor-model",
+        help="Override readings.motor_model: fit (Eqs 17-18) or dc (both motors DC; the "
+        "flapping frequency then follows the flap motor's load).",
+    ),
+]
+"""``--motor-model`` of the model commands (point, sweep, efficiency)."""
+
+
+def with_motor_model(cfg: Any, motor_model: str | None) -> Any:
+    """``cfg`` with readings.motor_model overridden (validated by the config), or unchanged."""
+    return cfg if motor_model is None else cfg.with_updates({"readings.motor_model": motor_model})
+
 
 def error_text(err: HfwrError) -> str:
     """The message of an hfwr error: a ConfigError's problems joined by '; '."""
