@@ -79,6 +79,28 @@ def flap_angle(
     return np.where(up, b0 - amp_up * np.cos(x_up), b0 + amp_down * np.cos(x_down))
 
 
+def _rate_terms(
+    s: ArrayLike, f: ArrayLike, mu: ArrayLike, beta_amp: ArrayLike, reading: KinematicsReading
+) -> tuple[
+    NDArray[np.bool_], FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray
+]:
+    """Eq 3's pieces: (upstroke mask, rate amplitudes up/down [rad/s], stroke angles up/down
+    [rad], their rates pi f / mu and pi f / (1 - mu) [rad/s])."""
+    s = np.asarray(s, float)
+    fr = np.asarray(f, float)
+    m = np.asarray(mu, float)
+    ba = np.asarray(beta_amp, float)
+    w_up = np.pi * fr / _safe(m)
+    w_down = np.pi * fr / _safe(1.0 - m)
+    if reading == "periodic":
+        k_up, k_down = ba * w_up, ba * w_down
+    else:
+        k_up = k_down = np.pi * ba * fr
+    x_up = np.pi * s / _safe(m)
+    x_down = np.pi * (s - m) / _safe(1.0 - m)
+    return s < m, k_up, k_down, x_up, x_down, w_up, w_down
+
+
 def flap_rate(
     s: ArrayLike,
     f: ArrayLike,
@@ -92,18 +114,7 @@ def flap_rate(
     the exact derivative of :func:`flap_angle`. paper: the printed +-pi beta_AMP f sin(...).
     Zero for f = 0.
     """
-    s = np.asarray(s, float)
-    fr = np.asarray(f, float)
-    m = np.asarray(mu, float)
-    ba = np.asarray(beta_amp, float)
-    up = s < m
-    if reading == "periodic":
-        k_up = np.pi * ba * fr / _safe(m)
-        k_down = np.pi * ba * fr / _safe(1.0 - m)
-    else:
-        k_up = k_down = np.pi * ba * fr
-    x_up = np.pi * s / _safe(m)
-    x_down = np.pi * (s - m) / _safe(1.0 - m)
+    up, k_up, k_down, x_up, x_down, _, _ = _rate_terms(s, f, mu, beta_amp, reading)
     return np.where(up, k_up * np.sin(x_up), -k_down * np.sin(x_down))
 
 
@@ -121,20 +132,7 @@ def flap_acceleration(
     cos(...) down; paper: the derivative of the printed rate, pi^2 beta_AMP f^2 / mu cos(...)
     up and -pi^2 beta_AMP f^2 / (1 - mu) cos(...) down. Zero for f = 0.
     """
-    s = np.asarray(s, float)
-    fr = np.asarray(f, float)
-    m = np.asarray(mu, float)
-    ba = np.asarray(beta_amp, float)
-    up = s < m
-    if reading == "periodic":
-        k_up = np.pi * ba * fr / _safe(m)
-        k_down = np.pi * ba * fr / _safe(1.0 - m)
-    else:
-        k_up = k_down = np.pi * ba * fr
-    x_up = np.pi * s / _safe(m)
-    x_down = np.pi * (s - m) / _safe(1.0 - m)
-    w_up = np.pi * fr / _safe(m)
-    w_down = np.pi * fr / _safe(1.0 - m)
+    up, k_up, k_down, x_up, x_down, w_up, w_down = _rate_terms(s, f, mu, beta_amp, reading)
     return np.where(up, k_up * w_up * np.cos(x_up), -k_down * w_down * np.cos(x_down))
 
 
