@@ -805,6 +805,9 @@ def test_cli_missing_data_file_exits_2(tmp_path: Path) -> None:
 DC_KV_RPM, DC_R, DC_I0 = 16000.0, 0.22, 0.12
 DC_GEAR = (28.0, 0.91, 5.92e-3)  # N, eta, Q_f [N m]
 DC_THR = np.arange(10.0, 100.1, 5.0)
+# the brush contact drop of the default [motor] (docs/motor.md: fitted to Eq 17-18), which
+# fit_motor holds fixed; the example file's motor has none (motor1, V_b = 0)
+CFG_VB = 0.0453
 
 
 def dc_columns(
@@ -812,15 +815,17 @@ def dc_columns(
     noise: dict[str, float] | None = None,
     rng: np.random.Generator | None = None,
     torque: bool = True,
+    brush_drop_v: float = 0.0,
 ) -> dict[str, np.ndarray]:
-    """Closed-form motor1 bench rows: chosen terminal U and output torque, I and rpm from the
-    model (U = R I + omega_m/Kv, I = I0 + Kv (Q + Q_f)/(N eta)), plus Gaussian noise."""
+    """Closed-form bench rows of motor1 with a brush drop V_b: chosen terminal U and output
+    torque, I and rpm from the model (U = R I + V_b + omega_m/Kv, I = I0 + Kv (Q + Q_f)/(N eta)),
+    plus Gaussian noise."""
     n_ratio, eta, q_f = gear
     kv = DC_KV_RPM * math.pi / 30.0
     u = 0.25 + 0.0375 * DC_THR
     q = 0.001 + 0.0003 * DC_THR
     i = DC_I0 + kv * (q + q_f) / (n_ratio * eta)
-    rpm = kv * (u - i * DC_R) * 30.0 / math.pi
+    rpm = kv * (u - brush_drop_v - i * DC_R) * 30.0 / math.pi
     cols = {"throttle_pct": DC_THR, "current_a": i, "voltage_v": u, "torque_nm": q, "rpm": rpm}
     if not torque:
         del cols["torque_nm"]
@@ -903,6 +908,55 @@ def test_noisy_dc_fit_covers_the_truth_with_its_95pct_intervals(tmp_path: Path) 
     assert np.all((hits / 400 > 0.92) & (hits / 400 < 0.98)), hits / 400
 
 
+def test_dc_fit_holds_the_brush_drop_and_reports_its_sensitivity() -> None:
+    """On one load line V_b trades off exactly against R and Kv, so the fit holds it fixed.
+
+    Along the rows the current is a straight line in the speed, I = alpha + beta omega_m, so
+    V_b = V_b (I - beta omega_m) / alpha: assuming V_b - c instead of V_b moves R by c / alpha
+    and 1/Kv by -c beta / alpha and fits the voltage just as well.
+    """
+    cols = dc_columns(brush_drop_v=0.05)
+    right = fit_dc_motor(dc_table(cols), *DC_GEAR, brush_drop_v=0.05)
+    assert right.brush_drop_v == 0.05
+    assert right.kv.value == pytest.approx(DC_KV_RPM, rel=1e-6)
+    assert right.resistance.value == pytest.approx(DC_R, rel=1e-6)
+    assert right.kv_consistency is not None and right.kv_consistency["consistent"]
+    np.testing.assert_allclose(right.voltage_fitted_v, cols["voltage_v"], rtol=1e-9)
+    # the wrong V_b (motor1): the voltage equation still fits exactly ...
+    wrong = fit_dc_motor(dc_table(cols), *DC_GEAR)
+    assert wrong.voltage_r2 == pytest.approx(1.0, abs=1e-12)
+    omega = cols["rpm"] * math.pi / 30.0
+    beta, alpha = np.polyfit(omega, cols["current_a"], 1)
+    b_true = 30.0 / (math.pi * DC_KV_RPM)
+    assert wrong.resistance.value == pytest.approx(DC_R + 0.05 / alpha, rel=1e-9)
+    assert 30.0 / (math.pi * wrong.kv.value) == pytest.approx(
+        b_true - 0.05 * beta / alpha, rel=1e-9
+    )
+    # ... by the sensitivity the fit reports (exact: the fit is linear in U - V_b)
+    d_r, d_kv = right.brush_sensitivity
+    assert d_r == pytest.approx(-1.0 / alpha, rel=1e-9)
+    assert d_kv == pytest.approx(-(30.0 / math.pi) * (beta / alpha) / b_true**2, rel=1e-9)
+    assert wrong.resistance.value == pytest.approx(right.resistance.value - 0.05 * d_r, rel=1e-9)
+    # the torque's Kv (through the known gear) exposes the wrong V_b
+    assert wrong.kv_consistency is not None and not wrong.kv_consistency["consistent"]
+    note = next(n for n in right.identifiable if n.startswith("brush_drop_v"))
+    assert "V_b = 0.05 V" in note and "not fitted" in note
+    d = right.to_dict()
+    assert d["brush_drop_v"]["value"] == 0.05 and d["brush_drop_v"]["fitted"] is False
+    assert d["brush_drop_v"]["d_resistance_ohm_per_v"] == pytest.approx(d_r)
+    assert "V_b = 0.05 V fixed" in d["voltage_fit"]["equation"]
+    with pytest.raises(InputError, match="brush_drop_v"):
+        fit_dc_motor(dc_table(cols), brush_drop_v=-0.01)
+    # fit_motor holds the base configuration's V_b and says so
+    fit = fit_motor(dc_table(dc_columns(brush_drop_v=CFG_VB)), CFG, dc=True)
+    assert fit.dc is not None and fit.dc.brush_drop_v == CFG_VB
+    assert fit.config.motor.resistance_ohm == pytest.approx(DC_R, rel=1e-6)
+    assert "motor.brush_drop_v" not in fit.dc_fields
+    assert any(n.startswith("brush_drop_v kept") and "0.0453" in n for n in fit.dc_notes)
+    record = fit.dc_dict()
+    assert record is not None and "brush_drop_v" in record["kept_from_config"]
+
+
 def test_dc_fit_errors_name_the_column() -> None:
     cols = dc_columns()
     no_rpm = {k: v for k, v in cols.items() if k != "rpm"}
@@ -931,15 +985,17 @@ def test_dc_toml_loads_and_the_motor_model_reproduces_the_bench(tmp_path: Path) 
     from hfwr import cli
     from hfwr.motor import motors_from_config, operate_at_voltage
 
-    cols = dc_columns()
+    assert CFG.motor.brush_drop_v == CFG_VB
+    cols = dc_columns(brush_drop_v=CFG_VB)  # the motor has the base configuration's V_b
     fit = fit_motor(load_bench_csv(dc_file(tmp_path / "b.csv", cols)), CFG, dc=True)
-    assert fit.dc is not None
+    assert fit.dc is not None and fit.dc.brush_drop_v == CFG_VB
     out = write(tmp_path / "motor.toml", motor_config_toml(fit))
     cfg = load_config(out)
     assert cfg.motor.kv_rpm_per_v == pytest.approx(DC_KV_RPM, rel=1e-6)
     assert cfg.motor.resistance_ohm == pytest.approx(DC_R, rel=1e-6)
     assert cfg.motor.no_load_current_a == pytest.approx(DC_I0, rel=1e-6)
     assert cfg.motor.source_resistance_ohm == CFG.motor.source_resistance_ohm
+    assert cfg.motor.brush_drop_v == CFG_VB  # kept
     skip = {"motors", "motor", "source_dir"}
     assert cfg.model_dump(exclude=skip) == CFG.model_dump(exclude=skip)
     # the fitted rotation motor at the bench's terminal voltage and torque gives its current, rpm
@@ -949,6 +1005,8 @@ def test_dc_toml_loads_and_the_motor_model_reproduces_the_bench(tmp_path: Path) 
     np.testing.assert_allclose(state.motor_omega_rad_s * 30 / math.pi, cols["rpm"], rtol=1e-6)
     text = out.read_text()
     assert "fitted (DC, from the speed)" in text and "not identified" in text
+    line = next(ln for ln in text.splitlines() if ln.startswith("brush_drop_v"))
+    assert "0.0453" in line and "kept from the base configuration" in line
     r = runner.invoke(
         cli.app,
         ["motor", "--config", str(out), "--throttle", "50", "--load-torque", "0.01", "--json"],
@@ -979,7 +1037,7 @@ def test_dc_toml_loads_and_the_motor_model_reproduces_the_bench(tmp_path: Path) 
 
 def test_dc_torque_at_the_wrong_place_is_flagged_and_i0_kept() -> None:
     # rotor torques read as motor-shaft torques: the two Kv disagree by N eta = 25.5
-    fit = fit_motor(dc_table(dc_columns()), CFG, dc=True, torque_at="motor")
+    fit = fit_motor(dc_table(dc_columns(brush_drop_v=CFG_VB)), CFG, dc=True, torque_at="motor")
     assert fit.dc is not None and fit.dc.kv_consistency is not None
     c = fit.dc.kv_consistency
     assert not c["consistent"] and c["gear_product_implied"] == pytest.approx(25.48, rel=1e-6)
@@ -994,9 +1052,11 @@ def test_dc_torque_at_the_wrong_place_is_flagged_and_i0_kept() -> None:
 def test_cli_motor_dc_json_on_the_example_file(tmp_path: Path) -> None:
     out = tmp_path / "motor.toml"
     data = str(EXAMPLES / "bench_motor_speed.csv")
-    result = runner.invoke(
-        app, ["calibrate", "motor", "--data", data, "--dc", "--out", str(out), "--json"]
-    )
+    # the example's motor is motor1 without a brush drop: fit it with V_b = 0 (the DC fit holds
+    # V_b at the base configuration's value)
+    base = write(tmp_path / "base.toml", config_toml(CFG.with_updates({"motor.brush_drop_v": 0.0})))
+    args = ["calibrate", "motor", "--data", data, "--dc", "--out", str(out), "--json"]
+    result = runner.invoke(app, [*args, "--config", str(base)])
     assert result.exit_code == 0, result.stderr
     d = strict_json(result.stdout)
     assert {"fits", "motors", "dc", "config_out"} <= set(d)
@@ -1018,6 +1078,8 @@ def test_cli_motor_dc_json_on_the_example_file(tmp_path: Path) -> None:
         "warnings",
     } <= set(dc)
     assert dc["voltage_at"] == "terminals" and dc["torque_at"] == "rotor"
+    assert dc["brush_drop_v"]["value"] == 0.0 and dc["brush_drop_v"]["fitted"] is False
+    assert "brush_drop_v" in dc["kept_from_config"]
     params = dc["parameters"]
     assert set(params) == {
         "kv_rpm_per_v",

@@ -208,7 +208,7 @@ def test_energy_flows_electrical_to_losses_to_shaft_to_air_at_every_point() -> N
     from hfwr.analysis import sweep
 
     ds = sweep(DC, [6.0, 15.0, 24.0], np.linspace(0.0, 1.0, 6))
-    parts = ("power_shaft_w", "loss_copper_w", "loss_no_load_w", "loss_gear_w")
+    parts = ("power_shaft_w", "loss_copper_w", "loss_brush_w", "loss_no_load_w", "loss_gear_w")
     for m in ("rot", "flap"):
         total = sum(ds[f"{m}_motor_{k}"] for k in parts)
         np.testing.assert_allclose(total, ds[f"power_{m}_electrical_w"], rtol=1e-12, atol=1e-12)

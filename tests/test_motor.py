@@ -52,6 +52,11 @@ KV = 15000.0 * math.pi / 30.0  # rad/s/V
 V_S = 4.2  # supply [V] (Table 2's maximum voltage)
 # the fitted source of the presets and the config, rounded (docs/motor.md, item 4)
 D0_FIT, RS_FIT = 0.0576, 0.13
+# the fitted winding resistance and brush drop of the presets and the config, rounded (item 2):
+# U - omega_m / Kv = I R + V_b along Eq 17 with Eq 18's f through the 8:1 crank, Kv = 500 pi:
+# omega_m / Kv = 2 pi 8 0.2 Thr / (500 pi) = 0.0064 Thr, so R = (0.02817 - 0.0064) / 0.08811
+# = 0.24708 Ohm and V_b = 0.1742 - 0.5217 R = 0.04530 V
+R_FIT, VB_FIT = 0.2471, 0.0453
 
 # a plain motor with round numbers, for hand calculations
 PLAIN = DCMotor(
@@ -69,7 +74,7 @@ PLAIN = DCMotor(
 def balance_error(s: MotorState) -> np.ndarray:
     """|P_elec - (P_shaft + losses)| / P_elec, elementwise (absolute where P_elec = 0)."""
     p = s.power_electrical_w
-    total = s.power_shaft_w + s.loss_copper_w + s.loss_no_load_w + s.loss_gear_w
+    total = s.power_shaft_w + s.loss_copper_w + s.loss_brush_w + s.loss_no_load_w + s.loss_gear_w
     return np.where(p > 0, np.abs(p - total) / np.where(p > 0, p, 1.0), np.abs(total))
 
 
@@ -83,6 +88,7 @@ def test_kv_conversion_and_defaults() -> None:
     assert kv_rad_s_per_v(60.0 / (2 * math.pi)) == pytest.approx(1.0)  # 1 rev/s per V
     assert (m.resistance_ohm, m.source_resistance_ohm, m.no_load_current_a) == (0.25, 0.05, 0.15)
     assert m.supply_voltage_v == 4.2 and m.duty_offset == 0.0  # a bare motor: D = Thr / 100
+    assert m.brush_drop_v == 0.0  # and no brush drop (Drela's motor1)
     assert m.total_resistance_ohm == pytest.approx(0.30)
     assert m.torque_constant_nm_per_a == pytest.approx(30.0 / (15000.0 * math.pi))
 
@@ -104,18 +110,22 @@ def test_presets() -> None:
     assert rotation_motor(gear_ratio=20.0).gear_ratio == 20.0
     for m in (rot, flp):
         assert (m.duty_offset, m.source_resistance_ohm) == (D0_FIT, RS_FIT)
+        assert (m.resistance_ohm, m.brush_drop_v) == (R_FIT, VB_FIT)
     assert rotation_motor(duty_offset=0.0).duty_offset == 0.0
+    assert flap_motor(brush_drop_v=0.0).brush_drop_v == 0.0
 
 
 def test_config_defaults_are_the_presets() -> None:
     """The config's [motor] defaults give exactly the two presets (duty offset included)."""
     cfg = default_config().motor
     assert (cfg.duty_offset, cfg.source_resistance_ohm) == (D0_FIT, RS_FIT)
+    assert (cfg.resistance_ohm, cfg.brush_drop_v) == (R_FIT, VB_FIT)
     motors = motors_from_config(cfg)
     assert motors["rotation"] == rotation_motor()
     assert motors["flap"] == flap_motor()
-    other = motors_from_config(cfg.model_copy(update={"duty_offset": 0.2}))
+    other = motors_from_config(cfg.model_copy(update={"duty_offset": 0.2, "brush_drop_v": 0.1}))
     assert other["rotation"].duty_offset == 0.2 and other["flap"].duty_offset == 0.2
+    assert other["rotation"].brush_drop_v == 0.1 and other["flap"].brush_drop_v == 0.1
 
 
 @pytest.mark.parametrize(
@@ -134,6 +144,8 @@ def test_config_defaults_are_the_presets() -> None:
         ("duty_offset", -0.01),
         ("duty_offset", 1.0),
         ("duty_offset", math.inf),
+        ("brush_drop_v", -0.01),
+        ("brush_drop_v", math.nan),
     ],
 )
 def test_invalid_parameters(field: str, value: float) -> None:
@@ -144,6 +156,8 @@ def test_invalid_parameters(field: str, value: float) -> None:
 def test_invalid_duty_offset_message() -> None:
     with pytest.raises(InputError, match=r"motor\.duty_offset = 1\.0 must be in \[0, 1\)"):
         DCMotor(duty_offset=1.0)
+    with pytest.raises(InputError, match=r"motor\.brush_drop_v = -0\.01 must be >= 0"):
+        DCMotor(brush_drop_v=-0.01)
 
 
 def test_invalid_inputs() -> None:
@@ -242,6 +256,87 @@ def test_hand_point_with_duty_offset() -> None:
     assert float(law.duty) == pytest.approx(d, rel=1e-15)
 
 
+BRUSH = DCMotor(**{**PLAIN.__dict__, "brush_drop_v": 0.1})
+
+
+def test_hand_point_with_brush_drop() -> None:
+    """BRUSH (PLAIN with V_b = 0.1 V) at 50 %: U = I R + V_b + E while current flows."""
+    v = 0.5 * 4.0  # D V_s, ahead of R_s
+    i = 0.1 + 1000.0 * (0.05 + 0.002) / (10.0 * 0.8)  # 6.6 A, set by the load torque
+    e = v - 0.1 - i * 0.25  # 0.25 V
+    omega = e * 1000.0 / 10.0  # 25 rad/s
+    s = operate(BRUSH, 50.0, load_torque_nm=0.05)
+    assert bool(s.feasible) and str(s.reason) == ""
+    assert float(s.current_a) == pytest.approx(i, rel=1e-14)
+    assert float(s.voltage_v) == pytest.approx(v - i * 0.05, rel=1e-14)
+    assert float(s.voltage_v) == pytest.approx(i * 0.2 + 0.1 + e, rel=1e-14)  # at the terminals
+    assert float(s.back_emf_v) == pytest.approx(e, rel=1e-12)
+    assert float(s.omega_rad_s) == pytest.approx(omega, rel=1e-12)
+    assert float(s.loss_brush_w) == pytest.approx(0.1 * i, rel=1e-14)
+    assert float(s.loss_copper_w) == pytest.approx(i * i * 0.25, rel=1e-14)
+    assert float(s.power_electrical_w) == pytest.approx(v * i, rel=1e-14)
+    assert float(s.loss_total_w) == pytest.approx(v * i - 0.05 * omega, rel=1e-12)
+    assert float(balance_error(s)) <= 1e-14
+    # by speed: I = (D V_s - V_b - omega N / Kv) / R_t
+    s = operate(BRUSH, 50.0, omega_rad_s=10.0)
+    assert float(s.current_a) == pytest.approx((2.0 - 0.1 - 0.1) / 0.25, rel=1e-14)  # 7.2 A
+    assert float(s.torque_nm) == pytest.approx((7.2 - 0.1) / 1000.0 * 8.0 - 0.002, rel=1e-12)
+    # closed forms: the drop lowers the voltage that drives the current
+    i_stall = (2.0 - 0.1) / 0.25  # 7.6 A
+    q_stall = (i_stall - 0.1) / 1000.0 * 8.0 - 0.002  # 0.058 N m
+    w_free = 1000.0 * (2.0 - 0.1 - (0.1 + 1000.0 * 0.002 / 8.0) * 0.25) / 10.0  # 181.25 rad/s
+    assert float(stall_current(BRUSH, 50.0)) == pytest.approx(i_stall, rel=1e-15)
+    assert float(stall_torque(BRUSH, 50.0)) == pytest.approx(q_stall, rel=1e-14)
+    assert float(no_load_speed(BRUSH, 50.0)) == pytest.approx(w_free, rel=1e-14)
+    stall, slope = torque_speed_line(BRUSH, throttle_pct=50.0)
+    assert float(stall) == pytest.approx(q_stall, rel=1e-14)
+    assert float(slope) == pytest.approx(100.0 * 0.8 / (1e6 * 0.25), rel=1e-14)
+    assert float(stall) / float(slope) == pytest.approx(w_free, rel=1e-12)  # one straight line
+    # the stall state: P_elec = copper + brush, nothing else
+    s = operate(BRUSH, 50.0, load_torque_nm=2 * q_stall)
+    assert not bool(s.feasible) and float(s.omega_rad_s) == 0.0
+    assert float(s.current_a) == pytest.approx(i_stall, rel=1e-15)
+    assert float(s.torque_nm) == pytest.approx(q_stall, rel=1e-14)
+    assert float(s.loss_copper_w) + float(s.loss_brush_w) == pytest.approx(2.0 * i_stall, rel=1e-14)
+    # at the terminals (no source stage): U = I R + V_b + E
+    t = operate_at_voltage(BRUSH, 2.0, load_torque_nm=0.05)
+    assert float(t.omega_rad_s) == pytest.approx((2.0 - 0.1 - i * 0.2) * 100.0, rel=1e-12)
+    assert float(t.loss_brush_w) == pytest.approx(0.1 * i, rel=1e-14)
+    law = operate_on_load_law(BRUSH, 50.0, lambda w: 0.05 + 0 * w)
+    assert float(law.omega_rad_s) == pytest.approx(omega, rel=1e-9)
+
+
+def test_duty_below_the_brush_drop_cannot_turn() -> None:
+    """D V_s <= V_b: no current flows at standstill, and the motor cannot turn at all."""
+    m = DCMotor(**{**PLAIN.__dict__, "brush_drop_v": 0.5})  # D V_s = 0.4 V at 10 %
+    drag = 0.1 * 8.0 / 1000.0 + 0.002  # I0 N eta / Kv + Q_f = 0.0028 N m
+    for thr in (10.0, 12.5):  # below and at D V_s = V_b
+        s = operate(m, thr, load_torque_nm=0.0)
+        assert not bool(s.feasible) and str(s.reason).startswith("stalled")
+        assert float(s.omega_rad_s) == 0.0 and float(s.current_a) == 0.0
+        assert float(s.power_electrical_w) == 0.0 and float(s.loss_brush_w) == 0.0
+        assert float(stall_current(m, thr)) == 0.0
+        assert float(stall_torque(m, thr)) == pytest.approx(-drag, rel=1e-14)
+        assert float(torque_speed_line(m, throttle_pct=thr)[0]) == pytest.approx(-drag, rel=1e-14)
+        assert float(no_load_speed(m, thr)) < 0.0
+        assert float(max_efficiency(m, thr)) == 0.0
+        assert float(max_efficiency_current(m, thr)) == 0.0
+        assert not bool(operate(m, thr, omega_rad_s=0.0).feasible)  # would need a negative load
+        assert not bool(operate_on_load_law(m, thr, lambda w: 0 * w).feasible)
+    # just above it the motor turns once D V_s - V_b exceeds I_free R_t (0.35 A * 0.25 Ohm)
+    assert float(no_load_speed(m, 15.0)) == pytest.approx(1000.0 * (0.6 - 0.5 - 0.0875) / 10.0)
+    assert bool(operate(m, 15.0, load_torque_nm=0.0).feasible)
+    # a drag-free motor in the brush's dead band stands with no current: a valid state
+    ideal = DCMotor(kv_rad_s_per_v=1000.0, no_load_current_a=0.0, brush_drop_v=0.5)
+    for s in (
+        operate(ideal, 10.0, load_torque_nm=0.0),
+        operate(ideal, 10.0, omega_rad_s=0.0),
+    ):
+        assert bool(s.feasible), str(s.reason)
+        assert float(s.current_a) == 0.0 and float(s.omega_rad_s) == 0.0
+        assert float(s.torque_nm) == 0.0 and float(s.power_electrical_w) == 0.0
+
+
 def test_throttle_zero_is_off_despite_the_offset() -> None:
     """At Thr = 0 the duty is 0: no current, no power, no speed, whatever the offset."""
     for m in (OFFSET, rotation_motor(), flap_motor()):
@@ -327,6 +422,53 @@ def test_max_efficiency_closed_form() -> None:
     assert float(np.max(scan.efficiency)) <= eta_star * (1 + 1e-12)
     assert float(np.max(scan.efficiency)) == pytest.approx(eta_star, rel=1e-4)
     assert math.isnan(float(max_efficiency(m, 0.0)))
+
+
+def test_max_efficiency_with_brush_drop() -> None:
+    """With V_b the motor efficiency is eta_m(I) = (1 - I0/I)(1 - (I R_t + V_b)/V).
+
+    With W = V - V_b, eta_m = (I - I0)(W - I R_t) / (V I) = (W - I R_t - I0 W / I + I0 R_t) / V;
+    d/dI = (-R_t + I0 W / I^2) / V = 0 at I* = sqrt(I0 W / R_t), where
+    eta* = (W + I0 R_t - 2 sqrt(I0 W R_t)) / V = (sqrt(W) - sqrt(I0 R_t))^2 / V.
+    Checked here against a numerical maximisation of eta_m(I) and against operate().
+    """
+    from scipy.optimize import minimize_scalar
+
+    m = DCMotor(
+        kv_rad_s_per_v=1000.0,
+        resistance_ohm=0.2,
+        no_load_current_a=0.1,
+        supply_voltage_v=4.0,
+        source_resistance_ohm=0.05,
+        brush_drop_v=0.3,
+    )
+    thr = 75.0
+    v, v_b, r_t, i0 = 3.0, 0.3, 0.25, 0.1
+    w = v - v_b
+    i_star = math.sqrt(i0 * w / r_t)  # 1.0392 A
+    eta_star = (math.sqrt(w) - math.sqrt(i0 * r_t)) ** 2 / v
+
+    def eta_m(i: float) -> float:
+        return (1.0 - i0 / i) * (1.0 - (i * r_t + v_b) / v)
+
+    best = minimize_scalar(
+        lambda i: -eta_m(i), bounds=(i0, w / r_t), method="bounded", options={"xatol": 1e-12}
+    )
+    assert best.x == pytest.approx(i_star, rel=1e-6)
+    assert -best.fun == pytest.approx(eta_star, rel=1e-12)
+    assert eta_star == pytest.approx((1 - v_b / v) * (1 - math.sqrt(i0 * r_t / w)) ** 2)
+    assert float(max_efficiency_current(m, thr)) == pytest.approx(i_star, rel=1e-14)
+    assert float(max_efficiency(m, thr)) == pytest.approx(eta_star, rel=1e-14)
+    # without the drop the formula would be off: sqrt(I0 V / R_t) = 1.095 A
+    assert math.sqrt(i0 * v / r_t) - i_star > 0.05
+    s = operate(m, thr, load_torque_nm=(i_star - i0) / 1000.0)
+    assert float(s.current_a) == pytest.approx(i_star, rel=1e-14)
+    assert float(s.efficiency) == pytest.approx(eta_star, rel=1e-12)
+    scan = operate(m, thr, load_torque_nm=np.linspace(0.0, float(stall_torque(m, thr)), 2001))
+    assert float(np.max(scan.efficiency)) <= eta_star * (1 + 1e-12)
+    assert float(np.max(scan.efficiency)) == pytest.approx(eta_star, rel=1e-4)
+    # too small a duty to beat the drop and the drag (W <= I0 R_t): no useful efficiency
+    assert float(max_efficiency(m, 8.0)) == 0.0  # V = 0.32 V, W = 0.02 V < 0.025 V
 
 
 def test_speed_mode_inverts_torque_mode() -> None:
@@ -417,6 +559,7 @@ motors = st.builds(
     gear_efficiency=st.floats(0.3, 1.0),
     friction_torque_nm=zero_or(1e-7, 0.05),
     duty_offset=zero_or(1e-4, 0.95),
+    brush_drop_v=zero_or(1e-4, 2.0),
 )
 throttles = zero_or(0.01, 100.0)
 
@@ -429,9 +572,11 @@ def test_energy_balance_torque(m: DCMotor, thr: float, frac: float) -> None:
     s = operate(m, thr, load_torque_nm=q)
     assert float(s.omega_rad_s) >= 0.0
     assert float(balance_error(s)) <= 1e-12  # feasible and stall states alike
+    assert float(s.loss_brush_w) == pytest.approx(m.brush_drop_v * float(s.current_a), rel=1e-15)
     if bool(s.feasible):
         assert float(s.loss_copper_w) >= 0 and float(s.loss_no_load_w) >= 0
         assert float(s.loss_gear_w) >= 0 and 0 <= float(s.efficiency) <= 1
+        assert float(s.loss_brush_w) >= 0 and float(s.current_a) >= 0
 
 
 @settings(max_examples=300, deadline=None)
@@ -537,7 +682,19 @@ def test_fit_identifies_what_eq17_fixes() -> None:
     assert fit.resistance_slope_ohm == pytest.approx(r_slope) and r_slope == pytest.approx(
         0.2471, abs=1e-4
     )
-    assert 0.25 < fit.resistance_ohm < 0.26
+    # with the brush drop, U - omega_m / Kv = I R + V_b is one straight line in I: R from the
+    # slopes, V_b from the offsets (Eq 18's f offset, 3.4e-16 Hz, is nil), exact
+    v_b = B_U - B_I * r_slope
+    assert v_b == pytest.approx(0.0453, abs=1e-4)
+    assert fit.resistance_ohm == pytest.approx(r_slope, rel=1e-9)
+    assert fit.brush_drop_v == pytest.approx(v_b, rel=1e-9)
+    assert fit.resistance_max_error < 1e-9
+    # motor1 (no drop): least squares of the relative current error, 0.258 Ohm, 8.2 % worst
+    x = (A_U * thr + B_U - 2 * math.pi * 8 * A_F * thr / KV) / (A_I * thr + B_I)
+    r1 = float(np.sum(x * x) / np.sum(x))
+    assert fit.resistance_motor1_ohm == pytest.approx(r1, rel=1e-9) and 0.257 < r1 < 0.259
+    assert fit.resistance_motor1_max_error == pytest.approx(np.max(np.abs(x / r1 - 1)), rel=1e-9)
+    assert 0.08 < fit.resistance_motor1_max_error < 0.085
     assert fit.gear_ratio_times_efficiency == pytest.approx(KV * A_M / A_I)  # 25.49
     i_free = B_I - A_I * B_M / A_M
     assert fit.free_current_a == pytest.approx(i_free)  # 0.515 A
@@ -553,7 +710,7 @@ def test_fit_identifies_what_eq17_fixes() -> None:
     assert fit.source_voltage_max_error < 1e-9  # two lines, two parameters: exact
     # at 100 % the duty is 1 whatever D0, so full throttle alone gives the same R_s
     assert fit.source_resistance_ohm == pytest.approx(fit.full_throttle_source_resistance_ohm)
-    assert fit.unexplained_offset_v == pytest.approx(B_U - B_I * r_slope)  # 45 mV
+    assert fit.unexplained_offset_v == pytest.approx(v_b)  # 45 mV: the brush drop
     # the config's Motors carries the same lines
     assert fit_to_bench(default_config().motors) == fit
 
@@ -564,7 +721,9 @@ def test_presets_match_the_fit() -> None:
         fit.gear_ratio_times_efficiency, rel=1e-3
     )
     assert rot.friction_torque_nm == pytest.approx(fit.friction_torque_nm, rel=2e-3)
-    assert rot.resistance_ohm == pytest.approx(fit.resistance_slope_ohm, rel=0.02)
+    for m in (rot, flap_motor()):
+        assert m.resistance_ohm == pytest.approx(fit.resistance_ohm, rel=1e-3)  # 0.24708
+        assert abs(m.brush_drop_v - fit.brush_drop_v) < 1e-4  # 0.04530
     # the source: the fit rounded (0.05756 -> 0.0576, 0.1295 -> 0.13 Ohm)
     assert abs(rot.duty_offset - fit.duty_offset) < 1e-4
     assert abs(rot.source_resistance_ohm - fit.source_resistance_ohm) < 1e-3
@@ -590,66 +749,90 @@ def test_bench_comparison() -> None:
     # rotation motor, terminals at Eq 17's U, output torque Eq 18's M: the current line
     rt = r["rotation_terminal"]
     assert rt["current"] < 1e-3 and rt["torque"] == 0.0 and rt["feasible_fraction"] == 1.0
-    assert rt["omega_min_rad_s"] == pytest.approx(5.90, abs=0.01)
-    assert rt["omega_max_rad_s"] == pytest.approx(36.85, abs=0.01)
-    # flap motor, terminals at Eq 17's U, crank at Eq 18's f: 11.7 % at 10 %, <= 3 % above 45 %
+    assert rt["omega_min_rad_s"] == pytest.approx(3.58, abs=0.01)
+    assert rt["omega_max_rad_s"] == pytest.approx(35.83, abs=0.01)
+    # flap motor, terminals at Eq 17's U, crank at Eq 18's f: with the brush drop the fitted
+    # line is exact, only the rounding of R and V_b is left (0.009 %)
     ft = r["flap_terminal"]
-    assert ft["current"] == pytest.approx(0.1175, abs=5e-4)
-    assert ft["current_worst_throttle_pct"] == 10.0
-    assert ft["frequency"] < 1e-12
-    hi = bench_comparison(throttle_pct=np.linspace(45, 100, 56))["flap_terminal"]
-    assert hi["current"] < 0.03
+    assert ft["current"] < 2e-4 and ft["frequency"] < 1e-12 and ft["feasible_fraction"] == 1.0
+    assert ft["torque_min_nm"] == pytest.approx(4.07e-3, abs=1e-5)
+    assert ft["torque_max_nm"] == pytest.approx(0.0404, abs=1e-4)
     # the full chain from the fitted source (4.2 V behind 0.13 Ohm, D0 = 0.0576)
     rs, fs = r["rotation_supply"], r["flap_supply"]
     assert rs["current"] < 1e-3 and rs["torque"] == 0.0
     assert rs["voltage"] == pytest.approx(0.0017, abs=1e-4)
-    assert rs["feasible_fraction"] == 1.0  # no stall at 10 % any more
-    assert rs["omega_min_rad_s"] == pytest.approx(5.86, abs=0.01)
-    assert rs["omega_max_rad_s"] == pytest.approx(36.57, abs=0.01)
-    assert fs["current"] == pytest.approx(0.0763, abs=5e-4)
-    assert fs["current_worst_throttle_pct"] == 10.0
-    assert fs["voltage"] == pytest.approx(0.0317, abs=5e-4)
+    assert rs["feasible_fraction"] == 1.0  # no stall at 10 %
+    assert rs["omega_min_rad_s"] == pytest.approx(3.55, abs=0.01)
+    assert rs["omega_max_rad_s"] == pytest.approx(35.54, abs=0.01)
+    assert fs["current"] == pytest.approx(0.00132, abs=5e-5)
+    assert fs["current_worst_throttle_pct"] == 100.0
+    assert fs["voltage"] == pytest.approx(0.00095, abs=5e-5)
     assert fs["frequency"] < 1e-12 and fs["feasible_fraction"] == 1.0
-    # the flap misses of 3 %: current below 29 %, voltage at 10 % only
-    hi = bench_comparison(throttle_pct=np.linspace(29, 100, 72))["flap_supply"]
-    assert hi["current"] < 0.03
-    lo = bench_comparison(throttle_pct=np.linspace(10, 28, 19))["flap_supply"]
-    assert lo["current"] > 0.03
-    hi = bench_comparison(throttle_pct=np.linspace(11, 100, 90))["flap_supply"]
-    assert hi["voltage"] < 0.03
+    # the 3 % target: every line of every case at every throttle of 10-100 % (was missed by
+    # the flap motor below 29 % without the brush drop: 7.6 % current at 10 %)
+    for case in r.values():
+        assert case["feasible_fraction"] == 1.0
+        for line in ("current", "voltage", "torque", "frequency"):
+            assert case.get(line, 0.0) < 0.03
+
+
+def test_flap_terminal_current_by_hand() -> None:
+    """Thr = 50 %: U = 0.02817 * 50 + 0.1742 = 1.5827 V, f = 10 Hz, omega_m / Kv =
+    2 pi 8 10 / (500 pi) = 0.32 V, so I = (U - omega_m / Kv - V_b) / R = 1.2174 / 0.2471."""
+    u = A_U * 50 + B_U
+    i = (1.5827 - 0.32 - 0.0453) / 0.2471  # 4.92675 A
+    assert u == pytest.approx(1.5827, rel=1e-14) and i == pytest.approx(4.92675, abs=1e-5)
+    assert i / (A_I * 50 + B_I) - 1 == pytest.approx(-9.1e-5, abs=1e-6)  # Eq 17: 4.9272 A
+    s = operate_at_voltage(flap_motor(), u, omega_rad_s=2 * math.pi * 10.0)
+    assert float(s.current_a) == pytest.approx(i, rel=1e-13)
+    assert float(s.loss_brush_w) == pytest.approx(0.0453 * i, rel=1e-13)
+    # motor1 with the former R = 0.25 Ohm: (1.5827 - 0.32) / 0.25 = 5.0508 A, +2.5 %
+    bare = DCMotor(gear_ratio=8.0, gear_efficiency=0.9, friction_torque_nm=1.67e-3)
+    old = operate_at_voltage(bare, u, omega_rad_s=2 * math.pi * 10.0)
+    assert float(old.current_a) == pytest.approx(5.0508, rel=1e-12)
 
 
 #: per-throttle deviations in docs/motor.md ("Per throttle"), model/bench - 1 [%]
 DOC_THR = np.array([10.0, 25.0, 50.0, 75.0, 100.0])
 DOC_ROT_SUPPLY_U = [-0.13, -0.15, -0.16, -0.17, -0.17]
-DOC_FLAP_SUPPLY_I = [7.63, 3.49, 1.53, 0.78, 0.38]
-DOC_FLAP_SUPPLY_U = [-3.17, -1.54, -0.76, -0.46, -0.30]
+DOC_FLAP_TERMINAL_I = [-0.009, -0.009, -0.009, -0.009, -0.009]
+DOC_FLAP_SUPPLY_I = [-0.107, -0.122, -0.128, -0.131, -0.132]
+DOC_FLAP_SUPPLY_U = [-0.075, -0.086, -0.092, -0.094, -0.095]
 
 
 def test_bench_supply_by_hand() -> None:
     """The supply chain at the docs' throttles, worked by hand from the equations.
 
-    Rotation: I = I0 + Kv (M + Q_f) / (N eta), U = D V_s - I R_s. Flap: the crank at 2 pi f,
-    I = (D V_s - 2 pi f N / Kv) / (R + R_s), U = D V_s - I R_s. D = D0 + (1 - D0) Thr / 100.
+    Rotation: I = I0 + Kv (M + Q_f) / (N eta), U = D V_s - I R_s,
+    omega = Kv (D V_s - V_b - I (R + R_s)) / N. Flap: the crank at 2 pi f,
+    I = (D V_s - V_b - 2 pi f N / Kv) / (R + R_s), U = D V_s - I R_s.
+    D = D0 + (1 - D0) Thr / 100.
     """
     thr = DOC_THR
     d = D0_FIT + (1 - D0_FIT) * thr / 100
     i_bench, u_bench = A_I * thr + B_I, A_U * thr + B_U
+    r_t = R_FIT + RS_FIT
     i_rot = 0.15 + KV * (A_M * thr + B_M + 5.92e-3) / (28 * 0.91)
     u_rot = d * V_S - i_rot * RS_FIT
     s = operate(rotation_motor(), thr, load_torque_nm=A_M * thr + B_M)
     np.testing.assert_allclose(s.current_a, i_rot, rtol=1e-13)
     np.testing.assert_allclose(s.voltage_v, u_rot, rtol=1e-13)
     np.testing.assert_allclose(s.duty, d, rtol=1e-15)
+    w_rot = KV * (d * V_S - VB_FIT - i_rot * r_t) / 28
+    np.testing.assert_allclose(s.omega_rad_s, w_rot, rtol=1e-12)
+    assert w_rot[0] == pytest.approx(3.55, abs=0.01) and w_rot[-1] == pytest.approx(35.54, abs=0.01)
     np.testing.assert_allclose(100 * (u_rot / u_bench - 1), DOC_ROT_SUPPLY_U, atol=0.006)
     w = 2 * math.pi * A_F * thr
-    i_flap = (d * V_S - w * 8 / KV) / (0.25 + RS_FIT)
+    i_term = (u_bench - w * 8 / KV - VB_FIT) / R_FIT
+    np.testing.assert_allclose(100 * (i_term / i_bench - 1), DOC_FLAP_TERMINAL_I, atol=6e-4)
+    i_flap = (d * V_S - VB_FIT - w * 8 / KV) / r_t
     u_flap = d * V_S - i_flap * RS_FIT
     f = operate(flap_motor(), thr, omega_rad_s=w)
     np.testing.assert_allclose(f.current_a, i_flap, rtol=1e-13)
     np.testing.assert_allclose(f.voltage_v, u_flap, rtol=1e-13)
-    np.testing.assert_allclose(100 * (i_flap / i_bench - 1), DOC_FLAP_SUPPLY_I, atol=0.006)
-    np.testing.assert_allclose(100 * (u_flap / u_bench - 1), DOC_FLAP_SUPPLY_U, atol=0.006)
+    np.testing.assert_allclose(f.loss_brush_w, VB_FIT * i_flap, rtol=1e-13)
+    np.testing.assert_allclose(100 * (i_flap / i_bench - 1), DOC_FLAP_SUPPLY_I, atol=6e-4)
+    np.testing.assert_allclose(100 * (u_flap / u_bench - 1), DOC_FLAP_SUPPLY_U, atol=6e-4)
 
 
 def test_cli_motor_reports_the_duty() -> None:
@@ -665,6 +848,7 @@ def test_cli_motor_reports_the_duty() -> None:
     assert doc["current_a"] == pytest.approx(i, rel=1e-12)
     assert doc["voltage_v"] == pytest.approx(d * V_S - i * RS_FIT, rel=1e-12)
     assert doc["power_electrical_w"] == pytest.approx(d * V_S * i, rel=1e-12)
+    assert doc["loss_brush_w"] == pytest.approx(VB_FIT * i, rel=1e-12)
     off = runner.invoke(app, ["motor", "--throttle", "0", "--load-torque", "0", "--json"])
     assert off.exit_code == 0, off.stderr
     doc = json.loads(off.stdout)

@@ -4,8 +4,10 @@ commands.
 
 Expected numbers are computed here by hand from the equations (docs/motor.md, Eqs 17-18):
 
-    DC:  T(Omega) = N eta ((D V_s / (R + R_s) - I0) / Kv) - Q_f  -  N^2 eta Omega / (Kv^2 (R + R_s))
-         Kv [rad/s/V] = kv_rpm_per_v * pi / 30, D = D0 + (1 - D0) Thr / 100 (D = 0 at Thr = 0)
+    DC:  T(Omega) = N eta (((D V_s - V_b) / (R + R_s) - I0) / Kv) - Q_f
+                    -  N^2 eta Omega / (Kv^2 (R + R_s))
+         Kv [rad/s/V] = kv_rpm_per_v * pi / 30, D = D0 + (1 - D0) Thr / 100 (D = 0 at Thr = 0),
+         V_b the brush contact drop (U = I R + V_b + omega_m / Kv while current flows)
     fit: M = 0.00143 Thr + 0.000108 (Eq 18), cap eta P(Thr), P = (a_I Thr + b_I)(a_U Thr + b_U)
 """
 
@@ -46,7 +48,11 @@ CUSTOM_MOTOR = {
     "motor.rotation_gear_ratio": 20.0,
     "motor.rotation_gear_efficiency": 0.8,
     "motor.rotation_friction_torque_nm": 2e-3,
+    "motor.brush_drop_v": 0.1,
 }
+# the [motor] defaults, typed in (docs/motor.md, Parameters): R = 0.2471 ohm, V_b = 0.0453 V,
+# R_s = 0.13 ohm, so R_t = 0.3771 ohm
+R_T, V_B = 0.2471 + 0.13, 0.0453
 
 
 def eq17_power(thr: np.ndarray | float) -> np.ndarray:
@@ -69,7 +75,7 @@ def dc_line_by_hand(cfg: Config, thr: np.ndarray) -> tuple[np.ndarray, float]:
     r_t = p.resistance_ohm + p.source_resistance_ohm
     n, eta = p.rotation_gear_ratio, p.rotation_gear_efficiency
     d = duty_by_hand(cfg, thr)
-    stall = n * eta * ((d * p.supply_voltage_v / r_t - p.no_load_current_a) / kv)
+    stall = n * eta * (((d * p.supply_voltage_v - p.brush_drop_v) / r_t - p.no_load_current_a) / kv)
     stall = stall - p.rotation_friction_torque_nm
     # the motor off, or too weak to beat its own drag and friction: no torque
     stall = np.where(thr > 0, np.maximum(stall, 0.0), 0.0)
@@ -77,12 +83,12 @@ def dc_line_by_hand(cfg: Config, thr: np.ndarray) -> tuple[np.ndarray, float]:
 
 
 def dc_current_by_hand(cfg: Config, thr: float, omega: float) -> float:
-    """Motor current [A] at an output speed: I = (D V_s - Omega N / Kv) / (R + R_s)."""
+    """Motor current [A] at an output speed: I = (D V_s - V_b - Omega N / Kv) / (R + R_s)."""
     p = cfg.motor
     kv = p.kv_rpm_per_v * math.pi / 30.0
     r_t = p.resistance_ohm + p.source_resistance_ohm
     d = float(duty_by_hand(cfg, thr))
-    return (d * p.supply_voltage_v - omega * p.rotation_gear_ratio / kv) / r_t
+    return (d * p.supply_voltage_v - p.brush_drop_v - omega * p.rotation_gear_ratio / kv) / r_t
 
 
 def throttle_for_half_power(p_total: np.ndarray) -> np.ndarray:
@@ -127,16 +133,16 @@ def test_rotation_drive_dc_closed_form(updates: dict[str, float]) -> None:
 
 
 def test_rotation_drive_dc_default_numbers() -> None:
-    # 60 %: D = 0.0576 + 0.9424 * 0.6 = 0.62304; D V_s / R_t = 0.62304 * 4.2 / 0.38
-    # = 6.88623 A; N eta / Kv = 25.48 / 1570.796 N m/A
+    # 60 %: D = 0.0576 + 0.9424 * 0.6 = 0.62304; (D V_s - V_b) / R_t = (2.616768 - 0.0453)
+    # / 0.3771 = 6.81906 A; N eta / Kv = 25.48 / 1570.796 N m/A
     kv = 15000.0 * math.pi / 30.0
-    stall = 28.0 * 0.91 * (0.62304 * 4.2 / 0.38 - 0.15) / kv - 5.92e-3
-    slope = 28.0**2 * 0.91 / (kv**2 * 0.38)
+    stall = 28.0 * 0.91 * ((0.62304 * 4.2 - 0.0453) / 0.3771 - 0.15) / kv - 5.92e-3
+    slope = 28.0**2 * 0.91 / (kv**2 * 0.3771)
     torque, _, got_slope = rotation_drive(CFG_DC, [60.0])
     assert torque[0] == pytest.approx(stall, rel=1e-12)
-    assert torque[0] == pytest.approx(0.103349, rel=1e-5)
+    assert torque[0] == pytest.approx(0.102259, rel=1e-5)
     assert got_slope[0] == pytest.approx(slope, rel=1e-12)
-    assert got_slope[0] == pytest.approx(0.00076091, rel=1e-4)
+    assert got_slope[0] == pytest.approx(0.00076675, rel=1e-4)
 
 
 @pytest.mark.parametrize("eta", [1.0, 0.8])
@@ -206,11 +212,13 @@ def test_dc_point_energy(dc_point: PointBatch) -> None:
     parts = (
         float(st.power_shaft_w)
         + float(st.loss_copper_w)
+        + float(st.loss_brush_w)
         + float(st.loss_no_load_w)
         + float(st.loss_gear_w)
     )
     assert parts == pytest.approx(float(st.power_electrical_w), rel=1e-9)
-    assert float(st.loss_copper_w) == pytest.approx(i * i * 0.38, rel=1e-12)
+    assert float(st.loss_copper_w) == pytest.approx(i * i * R_T, rel=1e-12)
+    assert float(st.loss_brush_w) == pytest.approx(V_B * i, rel=1e-12)
 
 
 # --------------------------------------------------------------------------- 3. ratio 1
@@ -340,7 +348,7 @@ def test_decompose_power_electrical_under_dc(decomposed: Decomposed) -> None:
                 kv = mp.kv_rpm_per_v * np.pi / 30.0
                 w_m = mp.flap_gear_ratio * 2.0 * np.pi * float(b.split.frequency_hz[0])
                 d_f = float(duty_by_hand(cfg, thr_f))
-                i_f = (d_f * mp.supply_voltage_v - w_m / kv) / r_t
+                i_f = (d_f * mp.supply_voltage_v - mp.brush_drop_v - w_m / kv) / r_t
                 p_flap = d_f * mp.supply_voltage_v * i_f if thr_f > 0 else 0.0
             else:
                 p_flap = float(eq17_power(thr_f))
@@ -433,14 +441,15 @@ def test_cli_motor_json() -> None:
     assert result.exit_code == 0, result.stderr
     doc = json.loads(result.stdout)
     assert set(ISSUE_KEYS) <= set(doc)
-    assert set(doc) - set(ISSUE_KEYS) == {"duty"}  # the one key added to the issue's list
+    # the keys added to the issue's list: the duty and the brush loss
+    assert set(doc) - set(ISSUE_KEYS) == {"duty", "loss_brush_w"}
     # by hand: D = 0.0576 + 0.9424 * 0.6, I = I0 + Kv (Q + Q_f) / (N eta),
-    # omega = Kv (D V_s - I R_t) / N, R_t = 0.25 + 0.13
+    # omega = Kv (D V_s - V_b - I R_t) / N, R_t = 0.2471 + 0.13, V_b = 0.0453
     d = 0.0576 + 0.9424 * 0.6
     assert doc["duty"] == pytest.approx(d, rel=1e-12)
     kv = 15000.0 * math.pi / 30.0
     i = 0.15 + kv * (0.05 + 5.92e-3) / (28.0 * 0.91)
-    omega = kv * (d * 4.2 - i * 0.38) / 28.0
+    omega = kv * (d * 4.2 - 0.0453 - i * 0.3771) / 28.0
     assert doc["throttle"] == 60.0
     assert doc["feasible"] is True and doc["reason"] == ""
     assert doc["torque_nm"] == pytest.approx(0.05, rel=1e-12)
@@ -450,7 +459,10 @@ def test_cli_motor_json() -> None:
     assert doc["power_electrical_w"] == pytest.approx(d * 4.2 * i, rel=1e-12)
     assert doc["power_shaft_w"] == pytest.approx(0.05 * omega, rel=1e-12)
     assert doc["efficiency"] == pytest.approx(0.05 * omega / (d * 4.2 * i), rel=1e-12)
-    losses = doc["loss_copper_w"] + doc["loss_no_load_w"] + doc["loss_gear_w"]
+    assert doc["loss_brush_w"] == pytest.approx(0.0453 * i, rel=1e-12)
+    assert doc["loss_copper_w"] == pytest.approx(i * i * 0.3771, rel=1e-12)
+    losses = doc["loss_copper_w"] + doc["loss_brush_w"] + doc["loss_no_load_w"]
+    losses += doc["loss_gear_w"]
     assert losses + doc["power_shaft_w"] == pytest.approx(doc["power_electrical_w"], rel=1e-12)
 
 
@@ -460,13 +472,19 @@ def test_cli_motor_stalled() -> None:
     doc = json.loads(result.stdout)
     kv = 15000.0 * math.pi / 30.0
     d = 0.0576 + 0.9424 * 0.6
-    stall = (d * 4.2 / 0.38 - 0.15) * 28.0 * 0.91 / kv - 5.92e-3
+    i_stall = (d * 4.2 - 0.0453) / 0.3771  # the brush drop takes 0.0453 V off D V_s
+    stall = (i_stall - 0.15) * 28.0 * 0.91 / kv - 5.92e-3
     assert doc["feasible"] is False
     assert doc["reason"].startswith("stalled")
     assert doc["omega_rad_s"] == 0.0
-    assert doc["current_a"] == pytest.approx(d * 4.2 / 0.38, rel=1e-12)
+    assert doc["current_a"] == pytest.approx(i_stall, rel=1e-12)
     assert doc["torque_nm"] == pytest.approx(stall, rel=1e-12)
-    assert doc["loss_copper_w"] == pytest.approx(doc["power_electrical_w"], rel=1e-12)
+    # at stall the supply's power is all copper and brush loss
+    assert doc["loss_copper_w"] == pytest.approx(i_stall**2 * 0.3771, rel=1e-12)
+    assert doc["loss_brush_w"] == pytest.approx(0.0453 * i_stall, rel=1e-12)
+    assert doc["loss_copper_w"] + doc["loss_brush_w"] == pytest.approx(
+        doc["power_electrical_w"], rel=1e-12
+    )
 
 
 @pytest.mark.parametrize(
@@ -526,7 +544,7 @@ def test_flap_frequency_balances_the_flap_motor_against_its_load() -> None:
     t_motor = (
         fm.gear_ratio
         * fm.gear_efficiency
-        * (duty_by_hand(CFG_DC, thr) * fm.supply_voltage_v / r_t - fm.no_load_current_a)
+        * ((duty_by_hand(CFG_DC, thr) * fm.supply_voltage_v - V_B) / r_t - fm.no_load_current_a)
         / kv
         - fm.friction_torque_nm
         - fm.gear_ratio**2 * fm.gear_efficiency * w / (kv**2 * r_t)

@@ -89,6 +89,7 @@ VARIABLES: dict[str, tuple[str, str]] = {
         for k, what in (
             ("power_shaft_w", "shaft power at the gear output"),
             ("loss_copper_w", "copper loss I^2 (R + R_s)"),
+            ("loss_brush_w", "brush contact loss V_b I"),
             ("loss_no_load_w", "no-load loss I0 E"),
             ("loss_gear_w", "gear mesh and friction loss"),
         )

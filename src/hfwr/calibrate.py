@@ -11,9 +11,9 @@ Loading validates every cell and raises :class:`hfwr.errors.DataError` with one 
 the file, the data row (and file line) and the column. :func:`fit_motor` fits the Eq 17 and
 Eq 18 lines by ordinary least squares with standard errors, 95 % confidence intervals (t
 distribution) and R²; with a measured speed, :func:`fit_dc_motor` fits the first-order DC motor
-(Kv, R and, with a torque, I0) by linear least squares; :func:`fit_model` fits chosen model
-parameters (``k``, ``mu_fixed``, ``mu_factor``, polar parameters, friction, efficiency) to the
-measured lift with
+(Kv, R and, with a torque, I0; the brush drop V_b is an input) by linear least squares;
+:func:`fit_model` fits chosen model parameters (``k``, ``mu_fixed``, ``mu_factor``, polar
+parameters, friction, efficiency) to the measured lift with
 :func:`scipy.optimize.least_squares` within bounds, its covariance from the Jacobian at the
 solution, ``s² (JᵀJ)⁻¹``. :func:`config_toml` writes a whole configuration as TOML that
 :func:`hfwr.config.load_config` reads back. Figures are built lazily (matplotlib imported
@@ -507,10 +507,14 @@ def _r2(y: FloatArray, resid: FloatArray) -> float:
 
 @dataclass(frozen=True)
 class DCMotorFit:
-    """First-order DC motor (Drela's motor1, :mod:`hfwr.motor`) fitted to bench data with speed.
+    """First-order DC motor (Drela's motor1 with a brush drop, :mod:`hfwr.motor`) fitted to bench
+    data with speed.
 
-    Voltage equation, rows with ``rpm``: ``U = R I + omega_m / Kv`` (no intercept), linear in
-    (R, 1/Kv), ``omega_m = rpm * pi / 30`` the motor shaft speed. ``resistance`` is the winding
+    Voltage equation, rows with ``rpm``: ``U - V_b = R I + omega_m / Kv`` (no intercept), linear
+    in (R, 1/Kv), ``omega_m = rpm * pi / 30`` the motor shaft speed, V_b the brush contact drop
+    (``brush_drop_v``, an input, not fitted: on a throttle sweep along one load the current and
+    the speed lie on one straight line, so V_b cannot be told from R and Kv;
+    ``brush_sensitivity`` gives how the fitted R and Kv move with it). ``resistance`` is the winding
     resistance if ``voltage_at == "terminals"``, winding plus source (R + R_s) if ``"source"``.
     ``kv`` [rpm/V] is ``30 / (pi b)`` for the fitted ``b = 1/Kv`` [V s/rad]; its interval is
     ``b``'s t interval mapped through ``1/b`` (exact, not symmetric), its standard error the
@@ -553,6 +557,9 @@ class DCMotorFit:
     kv_consistency: dict[str, Any] | None = None
     identifiable: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
+    brush_drop_v: float = 0.0  # V, assumed (not fitted)
+    #: d(R)/d(V_b) [ohm/V] and d(Kv)/d(V_b) [rpm/V per V] of the voltage fit (exact: linear)
+    brush_sensitivity: tuple[float, float] = (0.0, 0.0)
 
     @property
     def kv_rad_s_per_v(self) -> float:
@@ -563,11 +570,11 @@ class DCMotorFit:
         params: dict[str, Any] = {
             "kv_rpm_per_v": {
                 **self.kv.to_dict(),
-                "from": "voltage equation U = R I + omega_m/Kv (speed)",
+                "from": "voltage equation U = R I + V_b + omega_m/Kv (speed)",
             },
             "resistance_ohm": {
                 **self.resistance.to_dict(),
-                "from": "voltage equation U = R I + omega_m/Kv",
+                "from": "voltage equation U = R I + V_b + omega_m/Kv",
                 "meaning": "winding resistance R"
                 if self.voltage_at == "terminals"
                 else "winding + source resistance R + R_s",
@@ -636,8 +643,17 @@ class DCMotorFit:
                 ],
             }
         return {
-            "model": "first-order DC motor (motor1): U = R I + omega_m/Kv, I = I0 + Kv Q_m",
+            "model": "first-order DC motor (motor1 with a brush drop): U = R I + V_b + omega_m/Kv, "
+            "I = I0 + Kv Q_m",
             "voltage_at": self.voltage_at,
+            "brush_drop_v": {
+                "value": self.brush_drop_v,
+                "fitted": False,
+                "from": "assumed (motor.brush_drop_v of the base configuration): not identified "
+                "by a throttle sweep along one load",
+                "d_resistance_ohm_per_v": self.brush_sensitivity[0],
+                "d_kv_rpm_per_v_per_v": self.brush_sensitivity[1],
+            },
             "gear": {
                 "ratio": self.gear_ratio,
                 "efficiency": self.gear_efficiency,
@@ -645,7 +661,8 @@ class DCMotorFit:
             },
             "parameters": params,
             "voltage_fit": {
-                "equation": "U = R I + omega_m / Kv, omega_m = rpm * pi / 30",
+                "equation": "U - V_b = R I + omega_m / Kv, omega_m = rpm * pi / 30, "
+                f"V_b = {self.brush_drop_v:g} V fixed",
                 "r2": self.voltage_r2,
                 "rmse_v": self.voltage_rmse_v,
                 "n": self.voltage_n,
@@ -667,11 +684,18 @@ def fit_dc_motor(
     gear_efficiency: float = 1.0,
     friction_torque_nm: float = 0.0,
     voltage_at: str = "terminals",
+    brush_drop_v: float = 0.0,
 ) -> DCMotorFit:
     """Fit the first-order DC motor to bench rows with ``rpm`` (the motor shaft speed).
 
-    ``U = R I + omega_m / Kv`` over the rows with ``rpm`` gives R and Kv (``U = voltage_v``,
-    ``I = current_a``, ``omega_m = rpm * pi / 30``); if ``torque_nm`` is measured,
+    ``U - V_b = R I + omega_m / Kv`` over the rows with ``rpm`` gives R and Kv
+    (``U = voltage_v``, ``I = current_a``, ``omega_m = rpm * pi / 30``, V_b = ``brush_drop_v``
+    the brush contact drop, held fixed: a bench sweeping the throttle along one load puts the
+    current and the speed on one straight line, I = alpha + beta omega_m, and then
+    (R, V_b, 1/Kv) and (R - c/alpha, V_b + c, 1/Kv + c beta/alpha) fit the voltage equally
+    well for any c; R and V_b separate only with a current that varies at a given speed, or a
+    speed that varies at a given current. The fit reports the exact sensitivity of R and Kv to
+    the assumed V_b instead); if ``torque_nm`` is measured,
     ``I = I0 + Kv Q_m`` over its rows, with ``Q_m = (torque_nm + friction_torque_nm) /
     (gear_ratio * gear_efficiency)`` (the torque referred to the motor shaft; the defaults take
     it as measured at the motor shaft), gives I0 and a second Kv. Without a torque I0 is not
@@ -701,6 +725,8 @@ def fit_dc_motor(
         )
         if not ok
     ]
+    if not (math.isfinite(brush_drop_v) and brush_drop_v >= 0):
+        bad_gear.append(f"brush_drop_v = {brush_drop_v!r} must be >= 0")
     if bad_gear:
         raise InputError(bad_gear)
     where = f"{data.path}, column rpm"
@@ -730,7 +756,10 @@ def fit_dc_motor(
             "omega_m/Kv cannot separate R from Kv; vary the load at a fixed voltage (or the "
             "voltage at a fixed load)"
         )
-    coef, cov, resid, dof = _ols(design, voltage)
+    v_b = float(brush_drop_v)
+    coef, cov, resid, dof = _ols(design, voltage - v_b)
+    # the fit is linear in U - V_b: d(R, b)/d(V_b) = -(X^T X)^-1 X^T 1, exactly
+    sens = -np.linalg.lstsq(design, np.ones(n), rcond=None)[0]
     r_fit, b = float(coef[0]), float(coef[1])
     se_r, se_b = math.sqrt(max(cov[0, 0], 0.0)), math.sqrt(max(cov[1, 1], 0.0))
     tq = _t_quantile(dof)
@@ -752,6 +781,7 @@ def fit_dc_motor(
         unit="rpm/V",
     )
     resistance = Estimate(r_fit, se_r, (r_fit - tq * se_r, r_fit + tq * se_r), "ohm")
+    brush_sensitivity = (float(sens[0]), float(-RPM_PER_RAD_S * sens[1] / b**2))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = float(cov[0, 1] / (se_r * se_b)) if se_r > 0 and se_b > 0 else float("nan")
     notes: list[str] = []
@@ -770,6 +800,14 @@ def fit_dc_motor(
         )
     notes.append(
         "supply_voltage_v is not identified (the fit uses the measured voltage, not the throttle)"
+    )
+    notes.append(
+        f"brush_drop_v: held at V_b = {v_b:g} V, not fitted (U - V_b = R I + omega_m/Kv): along "
+        "one load line the current is a straight line in the speed, and V_b then trades off "
+        "exactly against R and Kv; R and V_b separate only with a current that varies at a "
+        "given speed (or a speed at a given current). Each +0.01 V of V_b moves the fitted R by "
+        f"{0.01 * brush_sensitivity[0]:+.4g} ohm and Kv by {0.01 * brush_sensitivity[1]:+.4g} "
+        "rpm/V on these rows"
     )
     n_eta = gear_ratio * gear_efficiency
     extra: dict[str, Any] = {}
@@ -829,8 +867,9 @@ def fit_dc_motor(
                 f"the two Kv estimates differ: {kv.value:.5g} rpm/V from the speed, "
                 f"{kv_torque.value:.5g} rpm/V from the torque (z = {z:.3g}, p = {p_value:.2g}); "
                 f"the torque line implies a gear product N eta = {implied:.4g} instead of "
-                f"{n_eta:.4g} (check the gear ratio and efficiency, and where torque_nm is "
-                "measured)"
+                f"{n_eta:.4g} (check the gear ratio and efficiency, where torque_nm is "
+                f"measured, and the assumed brush drop V_b = {v_b:g} V, which moves the speed's "
+                "Kv)"
             )
         notes.append(
             "no_load_current_a: the intercept of I = I0 + Kv Q_m with Q_m = (torque_nm + "
@@ -887,10 +926,12 @@ def fit_dc_motor(
         motor_omega_rad_s=omega_m,
         voltage_v=voltage,
         voltage_lines=lines,
-        voltage_fitted_v=design @ coef,
+        voltage_fitted_v=design @ coef + v_b,
         kv_consistency=consistency,
         identifiable=tuple(notes),
         warnings=tuple(warnings),
+        brush_drop_v=v_b,
+        brush_sensitivity=brush_sensitivity,
         **extra,
     )
 
@@ -906,7 +947,8 @@ def dc_motor_updates(
     with the speed's (a negative I0 consistent with zero is written as 0; a significantly
     negative one, or one from a torque line whose Kv disagrees, is not written).
     ``motor.duty_offset`` is never fitted (the fit does not use the throttle): it stays at the
-    base configuration's value, and a comment and a note say so.
+    base configuration's value, and a comment and a note say so. So does ``motor.brush_drop_v``
+    (the fit holds it at the base value, :func:`fit_dc_motor`).
     """
     m = base.motor
     kv, r = fit.kv, fit.resistance
@@ -959,6 +1001,14 @@ def dc_motor_updates(
         "uses the measured voltage, not the throttle, so the throttle-to-duty map "
         "D = D0 + (1 - D0) Thr/100 is not identified"
     )
+    comments["motor.brush_drop_v"] = (
+        "not identified by a throttle sweep along one load (it trades off against R and Kv): "
+        "kept from the base configuration; the fitted R and Kv assume it"
+    )
+    notes.append(
+        f"brush_drop_v kept from the base configuration (V_b = {m.brush_drop_v:g} V): the DC fit "
+        "holds it fixed, and the fitted resistance_ohm and kv_rpm_per_v are for that V_b"
+    )
     i0 = fit.no_load_current
     if i0 is None:
         comments["motor.no_load_current_a"] = (
@@ -976,7 +1026,8 @@ def dc_motor_updates(
         notes.append(
             f"no_load_current_a kept from the base configuration ({m.no_load_current_a:g} A): "
             "the Kv from the torque disagrees with the Kv from the speed, so the torque's "
-            "referral to the motor shaft (gear ratio, efficiency, friction) is in doubt"
+            "referral to the motor shaft (gear ratio, efficiency, friction) or the assumed "
+            "brush_drop_v is in doubt"
         )
     elif i0.value >= 0.0 or i0.covers(0.0):
         updates["motor.no_load_current_a"] = _sig(max(i0.value, 0.0))
@@ -1109,7 +1160,9 @@ def fit_motor(
             if torque_at == "rotor"
             else (1.0, 1.0, 0.0)
         )
-        dc_fit = fit_dc_motor(data, *gear, voltage_at=voltage_at)
+        dc_fit = fit_dc_motor(
+            data, *gear, voltage_at=voltage_at, brush_drop_v=base.motor.brush_drop_v
+        )
         dc_fields, dc_comments, dc_notes = dc_motor_updates(dc_fit, base)
         updates.update(dc_fields)
         warnings += [f"DC fit: {w}" for w in dc_fit.warnings]
@@ -1703,7 +1756,8 @@ def motor_config_toml(fit: MotorFit) -> str:
         d = fit.dc
         where_u = "motor terminals" if d.voltage_at == "terminals" else "source"
         header.append(
-            f"DC motor [motor]: U = R I + omega_m/Kv over {d.voltage_n} rows with rpm"
+            f"DC motor [motor]: U = R I + V_b + omega_m/Kv (V_b = {d.brush_drop_v:g} V fixed) "
+            f"over {d.voltage_n} rows with rpm"
             + (f", I = I0 + Kv Q_m over {d.current_n} rows with torque_nm" if d.current_n else "")
             + f" (voltage_v read at the {where_u})."
         )

@@ -233,14 +233,29 @@ class Motors(BaseModel):
 class DCMotors(BaseModel):
     """First-order DC model of the two 8520 motors (Drela's QPROP motor1), issue: motor physics.
 
-    Defaults: docs/motor.md (Kv from 60,000 rpm at 4.2 V; R, I0, gearing: assumptions fitted
-    to the Eq 17-18 bench lines; R_s and the duty offset fitted to Eq 17's voltage line at
-    4.2 V). Used by ``hfwr motor`` and readings.motor_model = "dc".
+    Defaults: docs/motor.md (Kv from 60,000 rpm at 4.2 V; R and the brush drop fitted to Eq 17
+    with Eq 18's f through the crank; I0, gearing: assumptions fitted to the Eq 17-18 bench
+    lines; R_s and the duty offset fitted to Eq 17's voltage line at 4.2 V). Used by
+    ``hfwr motor`` and readings.motor_model = "dc".
     """
 
     model_config = _STRICT
     kv_rpm_per_v: float = Field(15000.0, gt=0, le=1e6, description="speed constant Kv [rpm/V]")
-    resistance_ohm: float = Field(0.25, gt=0, le=100, description="winding resistance [ohm]")
+    resistance_ohm: float = Field(
+        0.2471,
+        gt=0,
+        le=100,
+        description="winding resistance R [ohm] (fit: Eq 17's U and I with Eq 18's f through "
+        "the 8:1 crank at 15,000 rpm/V, U - omega_m/Kv = I R + V_b, 0.24708 ohm, "
+        "hfwr.motor.fit_to_bench)",
+    )
+    brush_drop_v: float = Field(
+        0.0453,
+        ge=0,
+        le=10,
+        description="brush contact drop V_b [V]: U = I R + V_b + omega_m/Kv while current flows "
+        "(fit: the same line's intercept, 0.04530 V, hfwr.motor.fit_to_bench; 0 = motor1)",
+    )
     no_load_current_a: float = Field(0.15, ge=0, le=100, description="no-load current I0 [A]")
     supply_voltage_v: float = Field(4.2, gt=0, le=100, description="supply (battery) [V]")
     source_resistance_ohm: float = Field(

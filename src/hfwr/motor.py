@@ -2,19 +2,22 @@
 
 The motor stage is Drela's QPROP ``motor1`` model (M. Drela, *QPROP Formulation*, MIT, 2006;
 *First-Order DC Electric Motor Model*, MIT, 2007): a back-emf proportional to speed, a torque
-proportional to the current above the no-load current, and a constant winding resistance.
-Ahead of it sits an averaged PWM source (duty D times the supply voltage, through the
-source/ESC resistance; the duty follows the throttle with an offset D0, :func:`duty`); behind
-it a gear stage (ratio, efficiency, friction torque at the output). Every quantity is SI: Kv
-is in rad/s/V inside the model (rpm/V only in the presets' conversions), torques in N m,
-speeds in rad/s, powers in W.
+proportional to the current above the no-load current, and a constant winding resistance; plus
+the constant brush contact drop V_b of the standard brushed-DC motor model,
+``U = I R + V_b sign(I) + omega_m / Kv`` (the 8520 is a brushed coreless motor; V_b = 0 is
+motor1). The model never regenerates, so I >= 0 and the drop is V_b while current flows; in the
+dead band |U - E| <= V_b no current flows. Ahead of it sits an averaged PWM source (duty D
+times the supply voltage, through the source/ESC resistance; the duty follows the throttle with
+an offset D0, :func:`duty`); behind it a gear stage (ratio, efficiency, friction torque at the
+output). Every quantity is SI: Kv is in rad/s/V inside the model (rpm/V only in the presets'
+conversions), torques in N m, speeds in rad/s, powers in W.
 
 Equations (all at one operating point; subscript m: motor shaft, no subscript: gear output)::
 
     D     = D0 + (1 - D0) Thr / 100 (Thr > 0), D = 0 at Thr = 0     PWM duty [-]
     V     = D V_s                            averaged source voltage [V]
     U     = V - I R_s                        motor terminal voltage [V]
-    E     = U - I R = omega_m / Kv           back-emf [V]
+    E     = U - I R - V_b = omega_m / Kv     back-emf [V] (I > 0; V_b brush drop)
     Q_m   = (I - I0) / Kv                    motor shaft torque [N m]
     Q_m   = (Q + Q_f) / (N eta)              gear stage: output torque Q, friction Q_f
     omega = omega_m / N                      output speed [rad/s]
@@ -22,9 +25,10 @@ Equations (all at one operating point; subscript m: motor shaft, no subscript: g
 Power, exactly::
 
     P_elec = V I = D V_s I                   drawn from the supply (ideal PWM converter)
-           = P_shaft + P_copper + P_no_load + P_gear
+           = P_shaft + P_copper + P_brush + P_no_load + P_gear
     P_shaft   = Q omega                      at the gear output
     P_copper  = I^2 (R + R_s)                winding + source/ESC
+    P_brush   = V_b I                        brush contact drop
     P_no_load = I0 E                         the motor's own drag (I0 = Q0 Kv)
     P_gear    = (Q + Q_f) omega (1/eta - 1) + Q_f omega     gear mesh + friction
 
@@ -65,9 +69,18 @@ def kv_rad_s_per_v(kv_rpm_per_v: float) -> float:
 #: 8520 speed constant [rpm/V] (assumption): Table 2 gives 60,000 rpm at 4.2 V, which as a
 #: no-load speed implies Kv >= 60000 / 4.2 = 14,286 rpm/V; 15,000 rpm/V is a round value above.
 KV_8520_RPM_PER_V = 15000.0
-#: winding resistance [Ohm]: fit to Eq 17 U and Eq 18 f through the 8:1 crank at Kv = 15,000 rpm/V
-#: (high-throttle slope 0.247, least squares 0.258 over 10-100 %), rounded as in the issue.
+#: winding resistance [Ohm] of a bare :class:`DCMotor` (no brush drop): the former motor1 fit to
+#: Eq 17 U and Eq 18 f through the 8:1 crank at Kv = 15,000 rpm/V without a brush drop
+#: (high-throttle slope 0.247, least squares 0.258 over 10-100 %), rounded. The presets and the
+#: config use :data:`R_FIT_OHM` with :data:`BRUSH_DROP_FIT_V`.
 R_8520_OHM = 0.25
+#: winding resistance [Ohm] of the presets and the config (fit: Eq 17's U and I with Eq 18's f
+#: through the 8:1 crank at Kv = 15,000 rpm/V, U - omega_m / Kv = I R + V_b, :func:`fit_to_bench`:
+#: 0.24708 Ohm, exact over 10-100 %, rounded).
+R_FIT_OHM = 0.2471
+#: brush contact drop V_b [V] of the presets and the config (fit: the same line's intercept,
+#: 0.04530 V, rounded).
+BRUSH_DROP_FIT_V = 0.0453
 #: no-load current [A] (assumption: typical of 8.5 mm coreless motors; not identified by the
 #: bench, which fixes only I0 + Kv Q_f / (N eta) = 0.515 A).
 I0_8520_A = 0.15
@@ -94,7 +107,9 @@ class DCMotor:
         Speed constant Kv [rad/s/V]; the torque constant is 1/Kv [N m/A].
         Default 15,000 rpm/V (assumption, see :data:`KV_8520_RPM_PER_V`).
     resistance_ohm : float
-        Winding resistance R [Ohm] (default 0.25, fitted, see :data:`R_8520_OHM`).
+        Winding resistance R [Ohm] (default 0.25, the former fit without a brush drop, see
+        :data:`R_8520_OHM`; the presets use the fitted 0.2471 with the brush drop,
+        :data:`R_FIT_OHM`).
     no_load_current_a : float
         No-load current I0 [A] (default 0.15, assumption).
     supply_voltage_v : float
@@ -112,6 +127,10 @@ class DCMotor:
         D0 in [0, 1), the throttle-to-duty offset [-]: ``D = D0 + (1 - D0) Thr / 100`` for
         Thr > 0 and D = 0 at Thr = 0 (:func:`duty`). Default 0 (D = Thr / 100); the presets use
         the fitted 0.0576 (:data:`DUTY_OFFSET_FIT`).
+    brush_drop_v : float
+        V_b >= 0, the brush contact drop [V]: ``U = I R + V_b + omega_m / Kv`` while current
+        flows (I > 0; no regeneration). Default 0 (Drela's motor1); the presets use the fitted
+        0.0453 V (:data:`BRUSH_DROP_FIT_V`).
     """
 
     kv_rad_s_per_v: float = KV_8520_RPM_PER_V / RPM_PER_RAD_S
@@ -123,6 +142,7 @@ class DCMotor:
     gear_efficiency: float = 1.0
     friction_torque_nm: float = 0.0
     duty_offset: float = 0.0
+    brush_drop_v: float = 0.0
 
     def __post_init__(self) -> None:
         problems: list[str] = []
@@ -136,7 +156,13 @@ class DCMotor:
         for name in positive:
             if getattr(self, name) <= 0:
                 problems.append(f"motor.{name} = {getattr(self, name)} must be > 0")
-        for name in ("no_load_current_a", "source_resistance_ohm", "friction_torque_nm"):
+        nonnegative = (
+            "no_load_current_a",
+            "source_resistance_ohm",
+            "friction_torque_nm",
+            "brush_drop_v",
+        )
+        for name in nonnegative:
             if getattr(self, name) < 0:
                 problems.append(f"motor.{name} = {getattr(self, name)} must be >= 0")
         if not 0 < self.gear_efficiency <= 1:
@@ -189,12 +215,15 @@ FLAP_FRICTION_NM = 1.67e-3
 
 
 def rotation_motor(**overrides: float) -> DCMotor:
-    """The rotation motor: an 8520 through a N = 28, eta = 0.91 reduction (N eta = 25.5),
-    behind the fitted source (R_s = 0.13 Ohm, duty offset 0.0576).
+    """The rotation motor: an 8520 (fitted R = 0.2471 Ohm, brush drop 0.0453 V) through a
+    N = 28, eta = 0.91 reduction (N eta = 25.5), behind the fitted source (R_s = 0.13 Ohm,
+    duty offset 0.0576).
 
     Keyword arguments override any :class:`DCMotor` field.
     """
     base = DCMotor(
+        resistance_ohm=R_FIT_OHM,
+        brush_drop_v=BRUSH_DROP_FIT_V,
         source_resistance_ohm=SOURCE_FIT_OHM,
         duty_offset=DUTY_OFFSET_FIT,
         gear_ratio=ROTATION_GEAR_RATIO,
@@ -205,12 +234,15 @@ def rotation_motor(**overrides: float) -> DCMotor:
 
 
 def flap_motor(**overrides: float) -> DCMotor:
-    """The flap motor: an 8520 through an 8:1 crank (eta = 0.9); output speed = 2 pi f;
-    behind the fitted source (R_s = 0.13 Ohm, duty offset 0.0576).
+    """The flap motor: an 8520 (fitted R = 0.2471 Ohm, brush drop 0.0453 V) through an 8:1
+    crank (eta = 0.9); output speed = 2 pi f; behind the fitted source (R_s = 0.13 Ohm, duty
+    offset 0.0576).
 
     Keyword arguments override any :class:`DCMotor` field.
     """
     base = DCMotor(
+        resistance_ohm=R_FIT_OHM,
+        brush_drop_v=BRUSH_DROP_FIT_V,
         source_resistance_ohm=SOURCE_FIT_OHM,
         duty_offset=DUTY_OFFSET_FIT,
         gear_ratio=FLAP_GEAR_RATIO,
@@ -229,10 +261,10 @@ def flap_motor(**overrides: float) -> DCMotor:
 class MotorState:
     """One operating state per element (all arrays of the broadcast input shape).
 
-    ``power_electrical_w = power_shaft_w + loss_copper_w + loss_no_load_w + loss_gear_w``
-    exactly (to rounding) at every feasible element and at stall. Where the model does not
-    apply (a negative load torque or speed, or a speed above the free-running speed: the load
-    would drive the motor, and there is no regeneration) every number is NaN.
+    ``power_electrical_w = power_shaft_w + loss_copper_w + loss_brush_w + loss_no_load_w +
+    loss_gear_w`` exactly (to rounding) at every feasible element and at stall. Where the model
+    does not apply (a negative load torque or speed, or a speed above the free-running speed:
+    the load would drive the motor, and there is no regeneration) every number is NaN.
 
     Attributes
     ----------
@@ -245,12 +277,13 @@ class MotorState:
     torque_nm : output torque Q [N m] (at stall: the stall torque, which the load exceeds).
     motor_omega_rad_s : motor shaft speed omega_m [rad/s].
     motor_torque_nm : motor shaft torque Q_m = (I - I0)/Kv [N m].
-    back_emf_v : E = omega_m / Kv [V].
+    back_emf_v : E = omega_m / Kv = U - I R - V_b [V].
     power_electrical_w : P_elec = D V_s I, drawn from the supply [W].
     power_shaft_w : P_shaft = Q omega at the output [W].
     efficiency : P_shaft / P_elec (0 where P_elec = 0) [-].
     loss_copper_w : I^2 (R + R_s), winding plus source [W].
     loss_source_w : I^2 R_s, the source part of ``loss_copper_w`` [W].
+    loss_brush_w : V_b I, the brush contact drop [W].
     loss_no_load_w : I0 E [W].
     loss_gear_w : gear mesh plus friction, (Q + Q_f) omega / eta - Q omega [W].
     loss_friction_w : Q_f omega, the friction part of ``loss_gear_w`` [W].
@@ -272,6 +305,7 @@ class MotorState:
     efficiency: FloatArray
     loss_copper_w: FloatArray
     loss_source_w: FloatArray
+    loss_brush_w: FloatArray
     loss_no_load_w: FloatArray
     loss_gear_w: FloatArray
     loss_friction_w: FloatArray
@@ -280,8 +314,8 @@ class MotorState:
 
     @property
     def loss_total_w(self) -> FloatArray:
-        """Sum of the losses [W]: copper + no-load + gear (source and friction included)."""
-        return self.loss_copper_w + self.loss_no_load_w + self.loss_gear_w
+        """Sum of the losses [W]: copper + brush + no-load + gear (source, friction included)."""
+        return self.loss_copper_w + self.loss_brush_w + self.loss_no_load_w + self.loss_gear_w
 
 
 #: keys of :func:`state_as_dict`, in order (the ``hfwr motor --json`` contract).
@@ -296,6 +330,7 @@ JSON_KEYS = (
     "power_shaft_w",
     "efficiency",
     "loss_copper_w",
+    "loss_brush_w",
     "loss_no_load_w",
     "loss_gear_w",
     "feasible",
@@ -347,9 +382,20 @@ def duty(motor: DCMotor, throttle_pct: ArrayLike, *, extrapolate: bool = False) 
     return np.asarray(np.where(thr == 0.0, 0.0, d0 + (1.0 - d0) * (thr / 100.0)), dtype=float)
 
 
+def _stall_current(motor: DCMotor, drive_v: ArrayLike, source_r: float) -> FloatArray:
+    """``max(V - V_b, 0) / (R + R_s)`` at an averaged drive voltage V behind ``source_r``."""
+    v = np.asarray(drive_v, dtype=float)
+    r_t = motor.resistance_ohm + source_r
+    return np.asarray(np.maximum(v - motor.brush_drop_v, 0.0) / r_t, dtype=float)
+
+
 def stall_current(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
-    """Stall current I_stall = D V_s / (R + R_s) [A] (omega = 0, so E = 0), D = duty(Thr)."""
-    return duty(motor, throttle_pct) * motor.supply_voltage_v / motor.total_resistance_ohm
+    """Stall current ``I_stall = max(D V_s - V_b, 0) / (R + R_s)`` [A] (omega = 0, so E = 0).
+
+    D = duty(Thr); 0 where the averaged source voltage does not exceed the brush drop.
+    """
+    v = duty(motor, throttle_pct) * motor.supply_voltage_v
+    return _stall_current(motor, v, motor.source_resistance_ohm)
 
 
 def torque_speed_line(
@@ -362,10 +408,12 @@ def torque_speed_line(
 
     Give exactly one of ``pwm_duty`` (the duty D itself [-], e.g. from :func:`duty`) and
     ``throttle_pct`` (Thr [%], turned into D by :func:`duty`, extrapolated past 100 %).
-    ``Q_stall = (D V_s / (R + R_s) - I0) N eta / Kv - Q_f`` [N m] and
-    ``slope = N^2 eta / (Kv^2 (R + R_s))`` [N m s/rad]. Neither is range-checked (a flagged
-    point may be extrapolated past 100 %); negative current, i.e. regeneration, is not
-    excluded here: callers clip the line.
+    ``Q_stall = ((D V_s - V_b) / (R + R_s) - I0) N eta / Kv - Q_f`` [N m] (the brush drop
+    V_b lowers the voltage that drives the current) and ``slope = N^2 eta / (Kv^2 (R + R_s))``
+    [N m s/rad]. Where ``D V_s <= V_b`` no current flows at standstill and ``Q_stall`` is the
+    drag alone, ``-(I0 N eta / Kv + Q_f)`` (the motor cannot turn). Neither is range-checked (a
+    flagged point may be extrapolated past 100 %); negative current at speed, i.e.
+    regeneration, is not excluded here: callers clip the line.
     """
     if (pwm_duty is None) == (throttle_pct is None):
         raise InputError("torque_speed_line: give exactly one of pwm_duty and throttle_pct")
@@ -374,7 +422,7 @@ def torque_speed_line(
     else:
         d = np.asarray(pwm_duty, dtype=float)
     r_t = motor.total_resistance_ohm
-    i_stall = d * motor.supply_voltage_v / r_t
+    i_stall = _stall_current(motor, d * motor.supply_voltage_v, motor.source_resistance_ohm)
     stall = (i_stall - motor.no_load_current_a) / motor._amps_per_nm - motor.friction_torque_nm
     slope = motor.gear_ratio / (motor._amps_per_nm * motor.kv_rad_s_per_v * r_t)
     return np.asarray(stall, float), np.full(d.shape, slope)
@@ -383,8 +431,9 @@ def torque_speed_line(
 def stall_torque(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
     """Output torque at standstill [N m].
 
-    ``Q_stall = (I_stall - I0) / Kv * N eta - Q_f`` with ``I_stall = D V_s / (R + R_s)``.
-    Negative where the throttle cannot overcome the motor's own drag and the friction.
+    ``Q_stall = (I_stall - I0) / Kv * N eta - Q_f`` with
+    ``I_stall = max(D V_s - V_b, 0) / (R + R_s)``. Negative where the throttle cannot overcome
+    the brush drop, the motor's own drag and the friction.
     """
     return torque_speed_line(motor, duty(motor, throttle_pct))[0]
 
@@ -392,38 +441,44 @@ def stall_torque(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
 def no_load_speed(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
     """Free-running output speed, at zero output torque [rad/s].
 
-    ``omega_free = Kv (D V_s - I_free (R + R_s)) / N`` with ``I_free = I0 + Kv Q_f / (N eta)``;
-    without friction ``Kv (D V_s - I0 (R + R_s)) / N``. The output speed falls linearly with the
-    load torque, ``omega = omega_free (1 - Q / Q_stall)``. Negative where the motor cannot
-    turn even unloaded.
+    ``omega_free = Kv (D V_s - V_b - I_free (R + R_s)) / N`` with
+    ``I_free = I0 + Kv Q_f / (N eta)``; without friction ``Kv (D V_s - V_b - I0 (R + R_s)) / N``.
+    The output speed falls linearly with the load torque, ``omega = omega_free (1 - Q / Q_stall)``.
+    Negative where the motor cannot turn even unloaded.
     """
     v = duty(motor, throttle_pct) * motor.supply_voltage_v
-    emf = v - motor.free_current_a * motor.total_resistance_ohm
+    emf = v - motor.brush_drop_v - motor.free_current_a * motor.total_resistance_ohm
     return emf * motor.kv_rad_s_per_v / motor.gear_ratio
 
 
 def max_efficiency_current(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
-    """Current of the motor's best efficiency, ``I* = sqrt(I0 V / R_t)`` [A].
+    """Current of the motor's best efficiency, ``I* = sqrt(I0 (V - V_b) / R_t)`` [A].
 
-    ``V = D V_s`` (the averaged source voltage, ahead of the source resistance) and
-    ``R_t = R + R_s``: the efficiency maximised is the motor shaft power over the supply power,
-    ``eta_m(I) = (1 - I0 / I)(1 - I R_t / V)``, before the gear stage.
+    ``V = D V_s`` (the averaged source voltage, ahead of the source resistance),
+    ``R_t = R + R_s`` and V_b the brush drop: the efficiency maximised is the motor shaft power
+    over the supply power, ``eta_m(I) = (1 - I0 / I)(1 - (I R_t + V_b) / V)``, before the gear
+    stage. With W = V - V_b, ``eta_m = (1 - I0 / I)(W - I R_t) / V``, whose derivative in I
+    vanishes at ``I0 W / I^2 = R_t``. 0 where V <= V_b. With V_b = 0: ``sqrt(I0 V / R_t)``.
     """
     v = duty(motor, throttle_pct) * motor.supply_voltage_v
-    return np.sqrt(motor.no_load_current_a * v / motor.total_resistance_ohm)
+    w = np.maximum(v - motor.brush_drop_v, 0.0)
+    return np.sqrt(motor.no_load_current_a * w / motor.total_resistance_ohm)
 
 
 def max_efficiency(motor: DCMotor, throttle_pct: ArrayLike) -> FloatArray:
-    """Best motor efficiency ``(1 - sqrt(I0 R_t / V))^2`` at ``I*`` [-].
+    """Best motor efficiency ``(sqrt(V - V_b) - sqrt(I0 R_t))^2 / V`` at ``I*`` [-].
 
-    Same ``V = D V_s``, ``R_t = R + R_s`` and motor-shaft efficiency as
-    :func:`max_efficiency_current`. The efficiency at the gear output is this times
+    Same ``V = D V_s``, ``R_t = R + R_s``, brush drop V_b and motor-shaft efficiency as
+    :func:`max_efficiency_current`; equivalently ``(1 - V_b / V)(1 - sqrt(I0 R_t / (V - V_b)))^2``,
+    which is ``(1 - sqrt(I0 R_t / V))^2`` with V_b = 0. 0 where ``V - V_b <= I0 R_t`` (the
+    motor cannot turn even unloaded). The efficiency at the gear output is this times
     ``eta Q / (Q + Q_f)``. NaN at zero duty.
     """
     v = duty(motor, throttle_pct) * motor.supply_voltage_v
+    w = v - motor.brush_drop_v
+    drag = motor.no_load_current_a * motor.total_resistance_ohm
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = motor.no_load_current_a * motor.total_resistance_ohm / v
-        best = np.where(ratio <= 1.0, (1.0 - np.sqrt(np.minimum(ratio, 1.0))) ** 2, 0.0)
+        best = np.where(w > drag, (np.sqrt(np.maximum(w, 0.0)) - math.sqrt(drag)) ** 2 / v, 0.0)
     return np.where(v > 0, best, np.nan)
 
 
@@ -444,7 +499,8 @@ def _state(
 ) -> MotorState:
     """The state for an averaged drive voltage ``drive_v`` behind ``source_r`` [Ohm].
 
-    ``throttle`` and ``pwm_duty`` are carried into the state as they are.
+    ``throttle`` and ``pwm_duty`` are carried into the state as they are. While current flows,
+    ``drive_v - V_b = I (R + source_r) + E``; no current flows in the brush's dead band.
     """
     if (load_torque_nm is None) == (omega_rad_s is None):
         raise InputError("give exactly one of load_torque_nm and omega_rad_s")
@@ -459,21 +515,26 @@ def _state(
     throttle, pwm_duty, drive_v, given = np.broadcast_arrays(throttle, pwm_duty, drive_v, given)
     shape = given.shape
     reason = np.full(shape, "", dtype=object)
-    i_stall = drive_v / r_t
+    v_b = motor.brush_drop_v
+    drive_eff = drive_v - v_b  # what drives I (R + R_s) + E while current flows
+    i_stall = _stall_current(motor, drive_v, source_r)
     q_stall = (i_stall - i0) / k - qf
     if omega_rad_s is None:
         q = given.copy()
         invalid = q < 0
         current = i0 + k * (q + qf)
-        emf = drive_v - current * r_t
-        stalled = ~invalid & (emf < 0)
+        emf = drive_eff - current * r_t
+        # E < 0: the motor stands; stalled unless the load is within the standstill torque
+        # (to rounding at the stall torque, or a zero current in the brush's dead band)
+        standstill = ~invalid & (emf < 0)
+        stalled = standstill & (q > q_stall)
         for idx in _indices(stalled):
             reason[idx] = (
                 f"stalled: load torque {q[idx]:.6g} N m exceeds stall torque {q_stall[idx]:.6g} N m"
             )
-        current = np.where(stalled, i_stall, current)
-        emf = np.where(stalled, 0.0, emf)
-        q = np.where(stalled, q_stall, q)
+        current = np.where(standstill, i_stall, current)
+        emf = np.where(standstill, 0.0, emf)
+        q = np.where(standstill, q_stall, q)
         omega = emf * kv / n
         for idx in _indices(invalid):
             reason[idx] = (
@@ -483,20 +544,25 @@ def _state(
     else:
         omega = given.copy()
         emf = omega * n / kv
-        current = (drive_v - emf) / r_t
+        current = (drive_eff - emf) / r_t
+        # the brush's dead band, |U - E| <= V_b: no current (V_b = 0: empty)
+        dead = (current < 0) & (drive_v - emf >= -v_b) & (v_b > 0)
+        current = np.where(dead, 0.0, current)
         q = (current - i0) / k - qf
         # a speed at the free-running speed to rounding is the free-running state, not overspeed
-        tol = 64 * np.finfo(float).eps * (np.abs(q_stall) + qf + np.abs(q))
+        # (Q is a difference of currents: its rounding scales with I + I0, not with Q itself)
+        scale = np.abs(q_stall) + qf + np.abs(q) + (np.abs(current) + i0) / k
+        tol = 64 * np.finfo(float).eps * scale
         snap = (q < 0) & (q >= -tol)
         current = np.where(snap, motor.free_current_a, current)
-        emf = np.where(snap, drive_v - current * r_t, emf)
+        emf = np.where(snap, drive_eff - current * r_t, emf)
         omega = np.where(snap, emf * kv / n, omega)
         q = np.where(snap, 0.0, q)
         negative = omega < 0
         over = ~negative & (q < 0)
         invalid = negative | over
         stalled = np.zeros(shape, dtype=bool)
-        omega_free = (drive_v - motor.free_current_a * r_t) * kv / n
+        omega_free = (drive_eff - motor.free_current_a * r_t) * kv / n
         for idx in _indices(negative):
             reason[idx] = f"negative speed {omega[idx]:.6g} rad/s (the motor runs one way)"
         for idx in _indices(over):
@@ -512,6 +578,7 @@ def _state(
     p_elec = drive_v * current
     copper = current**2 * r_t
     source = current**2 * source_r
+    brush = v_b * current
     no_load = i0 * emf
     p_shaft = q * omega
     friction = qf * omega
@@ -533,6 +600,7 @@ def _state(
         efficiency=efficiency,
         loss_copper_w=copper,
         loss_source_w=source,
+        loss_brush_w=brush,
         loss_no_load_w=no_load,
         loss_gear_w=gear,
         loss_friction_w=friction,
@@ -558,13 +626,14 @@ def operate(
         Thr = 0, :func:`duty`) and the averaged source voltage ``V = D V_s``.
     load_torque_nm : array_like, optional
         Output load torque Q >= 0 [N m]. Then ``I = I0 + Kv (Q + Q_f) / (N eta)``,
-        ``E = V - I (R + R_s)``, ``omega = Kv E / N``. If E < 0 the motor cannot turn the load:
-        the element is not feasible, its reason says so, and the stall state is reported
-        (omega = 0, I = I_stall, torque = the stall torque), never a negative speed.
+        ``E = V - V_b - I (R + R_s)``, ``omega = Kv E / N``. If E < 0 the motor cannot turn the
+        load: the element is not feasible, its reason says so, and the stall state is reported
+        (omega = 0, I = I_stall = max(V - V_b, 0) / (R + R_s), torque = the stall torque), never
+        a negative speed. Where V <= V_b no current flows and the motor cannot turn at all.
     omega_rad_s : array_like, optional
         Output speed omega >= 0 [rad/s] instead of a torque. Then
-        ``I = (V - omega N / Kv) / (R + R_s)`` and ``Q = (I - I0) N eta / Kv - Q_f``; a speed
-        that needs a negative load torque (above the free-running speed) is not feasible.
+        ``I = (V - V_b - omega N / Kv) / (R + R_s)`` and ``Q = (I - I0) N eta / Kv - Q_f``; a
+        speed that needs a negative load torque (above the free-running speed) is not feasible.
 
     Returns
     -------
@@ -599,8 +668,9 @@ def operate_at_voltage(
     """Operating state with the motor terminals held at ``voltage_v`` [V] (no source stage).
 
     What a bench measuring at the motor terminals sees: ``V_s`` and ``R_s`` are not used,
-    ``U = voltage_v``, ``P_elec = U I`` and ``loss_source_w = 0``. ``throttle_pct`` is only
-    carried into the state as a label; ``duty`` is NaN. Otherwise as :func:`operate`.
+    ``U = voltage_v = I R + V_b + E``, ``P_elec = U I`` and ``loss_source_w = 0``.
+    ``throttle_pct`` is only carried into the state as a label; ``duty`` is NaN. Otherwise as
+    :func:`operate`.
     """
     u = np.asarray(voltage_v, dtype=float)
     if not np.all(np.isfinite(u)) or np.any(u < 0):
@@ -666,8 +736,10 @@ def operate_on_load_law(
     q0 = q_load(np.zeros(thr.shape)) + 0.0  # no -0.0 in the reasons
     q_free = q_load(np.where(can_turn, w_free, 0.0))
     stalled = q0 > q_stall
-    over = ~stalled & (~can_turn | (q_free < 0))
-    at_zero = ~stalled & ~over & (q0 == q_stall)
+    # standing, the load exactly at the stall torque (when the motor cannot turn: a zero load
+    # on a drag-free motor in the brush's dead band, no current)
+    at_zero = ~stalled & (q0 == q_stall) & (can_turn | (q0 == 0))
+    over = ~stalled & ~at_zero & (~can_turn | (q_free < 0))
     at_free = ~stalled & ~over & ~at_zero & (q_free == 0)
     solve = ~stalled & ~over & ~at_zero & ~at_free
     omega = np.where(at_free, w_free, 0.0)
@@ -775,10 +847,18 @@ class BenchFit:
     ui_ratio_min_ohm, ui_ratio_max_ohm : U/I over the throttle range [Ohm] (0.3205-0.3250).
     kv_rad_s_per_v : the assumed Kv [rad/s/V].
     crank_ratio : the assumed flap crank ratio [-].
-    resistance_ohm : winding R, least squares of the relative flap current error [Ohm].
-    resistance_slope_ohm : winding R from the slopes alone (the high-throttle limit) [Ohm].
-    resistance_max_error : max relative flap-current error with ``resistance_ohm`` [-].
-    unexplained_offset_v : U - I R at zero throttle (where f = 0) with the slope R [V].
+    resistance_ohm : winding R fitted with ``brush_drop_v`` to ``U - omega_m / Kv = I R + V_b``
+        (least squares of the relative flap current error; exact for straight lines) [Ohm]
+        (0.2471).
+    brush_drop_v : the brush contact drop V_b fitted with it [V] (0.0453).
+    resistance_max_error : max relative flap-current error with ``resistance_ohm`` and
+        ``brush_drop_v`` [-] (rounding only).
+    resistance_slope_ohm : winding R from the slopes alone [Ohm] (the same 0.2471 for lines).
+    unexplained_offset_v : U - I R at zero throttle (where f = 0) with the slope R [V]: the
+        brush drop of the slopes (0.0453), what motor1 (V_b = 0) cannot carry.
+    resistance_motor1_ohm : winding R without a brush drop (motor1), least squares of the
+        relative flap current error [Ohm] (0.258).
+    resistance_motor1_max_error : max relative flap-current error with it [-] (0.082).
     gear_ratio_times_efficiency : N eta = Kv a_M / a_I [-].
     free_current_a : current at zero output torque, I0 + Kv Q_f / (N eta) [A].
     no_load_current_a : the assumed I0 [A].
@@ -800,9 +880,12 @@ class BenchFit:
     kv_rad_s_per_v: float
     crank_ratio: float
     resistance_ohm: float
-    resistance_slope_ohm: float
+    brush_drop_v: float
     resistance_max_error: float
+    resistance_slope_ohm: float
     unexplained_offset_v: float
+    resistance_motor1_ohm: float
+    resistance_motor1_max_error: float
     gear_ratio_times_efficiency: float
     free_current_a: float
     no_load_current_a: float
@@ -861,19 +944,23 @@ def fit_to_bench(
     """Fit the DC parameters to the bench lines of Eqs 17-18 over ``throttle_pct``.
 
     What the lines identify, reading Eq 17's U and I as the motor's terminal voltage and
-    current (``U = I R + omega_m / Kv``):
+    current (``U = I R + V_b + omega_m / Kv``):
 
     * **Eq 17 alone** fixes ``dU/dI = a_U / a_I = 0.320 Ohm`` and ``U/I = 0.320..0.325 Ohm``
       at every throttle: the bench ran close to stall, so ``I ~ U / R_total`` and the back-emf
       is a small remainder. It does not split 0.32 Ohm between winding resistance and back-emf
       (i.e. Kv and the speed), nor the winding from the source.
     * **A speed** fixes the split. The paper gives no rotor speed; the flap frequency of Eq 18
-      through the crank ratio (assumed 8:1) does: ``a_U = a_I R + 2 pi N_c a_f / Kv``, one
-      equation in R and Kv. With Kv from Table 2 (assumed 15,000 rpm/V) this gives
-      R = 0.247 Ohm from the slopes and 0.258 Ohm by least squares of the relative current
-      error (``resistance_ohm``). No constant R fits all throttles: at f = 0 Eq 17's offsets
-      need U/I = 0.334 Ohm, more than the slopes allow (``unexplained_offset_v``, about 45 mV,
-      what a brush contact drop would supply; motor1 has none).
+      through the crank ratio (assumed 8:1) does: with Kv from Table 2 (assumed
+      15,000 rpm/V), ``U - 2 pi N_c f / Kv = I R + V_b`` along Eq 17 is a straight line in I,
+      whose slope is R and whose intercept is the brush contact drop V_b:
+      ``a_U = a_I R + 2 pi N_c a_f / Kv`` and ``b_U = b_I R + V_b + 2 pi N_c b_f / Kv``. Fitted
+      as a bounded linear least squares of the relative flap current error over
+      ``throttle_pct`` (:func:`scipy.optimize.lsq_linear` in 1/R and V_b/R, both >= 0):
+      R = 0.2471 Ohm, V_b = 0.0453 V, exact (``resistance_ohm``, ``brush_drop_v``). Without
+      the drop (motor1) no constant R fits all throttles: at f = 0 Eq 17's offsets need
+      U/I = 0.334 Ohm, more than the slopes allow; the best R is 0.258 Ohm with 8.2 % error
+      (``resistance_motor1_ohm``).
     * **Eq 17 I with Eq 18 M** fixes ``N eta = Kv a_M / a_I = 25.5`` (so N eta / Kv, not N or
       eta, nor Kv) and the current at zero output torque, ``I0 + Kv Q_f / (N eta) = 0.515 A``
       (not its split: ``friction_torque_nm`` is for the assumed I0).
@@ -891,9 +978,14 @@ def fit_to_bench(
     kv = kv_rad_s_per_v(kv_rpm_per_v)
     r_app = a_u / a_i
     emf = 2.0 * math.pi * crank_ratio * freq / kv
-    x = (volt - emf) / cur  # I_model / I_bench = x / R
-    g = float(np.sum(x) / np.sum(x * x))  # least squares of (x g - 1), g = 1/R
-    r_fit = 1.0 / g
+    # I_model = (U - E - V_b) / R = g (U - E) - h with g = 1/R, h = V_b/R: the relative error
+    # I_model / I - 1 is linear in (g, h); bounded least squares (R > 0, V_b >= 0)
+    design = np.column_stack([(volt - emf) / cur, -1.0 / cur])
+    res = lsq_linear(design, np.ones(thr.shape), bounds=([0.0, 0.0], [np.inf, np.inf]), tol=1e-14)
+    g, h = float(res.x[0]), float(res.x[1])
+    r_fit, v_b = 1.0 / g, h / g
+    x = (volt - emf) / cur  # motor1: I_model / I_bench = x / R
+    g1 = float(np.sum(x) / np.sum(x * x))  # least squares of (x g1 - 1), g1 = 1/R
     r_slope = (a_u - 2.0 * math.pi * crank_ratio * bench.frequency_slope_hz_per_pct / kv) / a_i
     n_eta = kv * bench.torque_slope_nm_per_pct / a_i
     i_free = b_i - a_i * bench.torque_offset_nm / bench.torque_slope_nm_per_pct
@@ -907,9 +999,12 @@ def fit_to_bench(
         kv_rad_s_per_v=kv,
         crank_ratio=float(crank_ratio),
         resistance_ohm=r_fit,
+        brush_drop_v=v_b,
+        resistance_max_error=float(np.max(np.abs(design @ res.x - 1.0))),
         resistance_slope_ohm=r_slope,
-        resistance_max_error=float(np.max(np.abs(x * g - 1.0))),
         unexplained_offset_v=b_u - b_i * r_slope,
+        resistance_motor1_ohm=1.0 / g1,
+        resistance_motor1_max_error=float(np.max(np.abs(x * g1 - 1.0))),
         gear_ratio_times_efficiency=n_eta,
         free_current_a=i_free,
         no_load_current_a=float(no_load_current_a),
@@ -948,7 +1043,8 @@ def bench_comparison(
     motor turns its crank at Eq 18's frequency, omega = 2 pi f(Thr). Two drives:
 
     * ``*_terminal``: the motor terminals at Eq 17's voltage U(Thr) (:func:`operate_at_voltage`);
-      this tests Kv, R, I0, the gear and the friction, which the bench constrains.
+      this tests Kv, R, the brush drop, I0, the gear and the friction, which the bench
+      constrains.
     * ``*_supply``: the full chain at the duty D(Thr) of the motor's supply (:func:`operate`,
       :func:`duty`); this also tests the source stage (V_s, R_s and the duty offset).
 
@@ -1003,6 +1099,7 @@ def motors_from_config(params: Any) -> dict[str, DCMotor]:
         supply_voltage_v=params.supply_voltage_v,
         source_resistance_ohm=params.source_resistance_ohm,
         duty_offset=params.duty_offset,
+        brush_drop_v=params.brush_drop_v,
     )
     return {
         "rotation": rotation_motor(

@@ -81,7 +81,7 @@ class PointBatch:
         return upstroke_force_coefficient(m["c_z_up"], m["c_x_up"])
 
 
-LOSS_PARTS = ("power_shaft_w", "loss_copper_w", "loss_no_load_w", "loss_gear_w")
+LOSS_PARTS = ("power_shaft_w", "loss_copper_w", "loss_brush_w", "loss_no_load_w", "loss_gear_w")
 
 
 def _energy_flow(state: Any, use: NDArray[np.bool_]) -> dict[str, FloatArray]:
