@@ -117,7 +117,8 @@ def rotation_drive(
     ``n_motors`` identical motors at the same throttle on one rotor gear add their torques.
     readings.motor_model "fit": Eq 18's torque, capped at eta times Eq 17's power, no slope.
     "dc": the [motor] DC model through its gear, a torque line falling with speed,
-    T(Omega) = n (N eta ((D V_s / R_t - I0) / Kv) - friction) - n N^2 eta / (Kv^2 R_t) Omega,
+    T(Omega) = n (N eta (((D V_s - V_b) / R_t - I0) / Kv) - friction) - n N^2 eta / (Kv^2 R_t) Omega
+    (D = hfwr.motor.duty of the throttle, V_b the brush drop),
     with no separate cap (the DC model conserves energy). Motor off (throttle 0): no torque.
     """
     thr = np.atleast_1d(np.asarray(throttle_rot, float))
@@ -143,7 +144,7 @@ def flap_drive(cfg: Config, throttle_flap: FloatArray) -> tuple[FloatArray, Floa
     """(torque at rest [N m], torque slope [N m s/rad]) of the DC flap motor at its crank.
 
     The crank turns once per flapping cycle (omega_c = 2 pi f); its torque line is
-    T(omega_c) = N eta ((D V_s / R_t - I0) / Kv) - friction - N^2 eta omega_c / (Kv^2 R_t)
+    T(omega_c) = N eta (((D V_s - V_b) / R_t - I0) / Kv) - friction - N^2 eta omega_c / (Kv^2 R_t)
     (hfwr.motor.torque_speed_line). Zero outside the throttle range (0, 100] %.
     """
     from hfwr.motor import motors_from_config, torque_speed_line
