@@ -372,3 +372,38 @@ def test_rotor_at_rest_reports_pitch_as_angle_of_attack():
     phi_rest = m.cfg.pitch.phi_rest
     np.testing.assert_allclose(detail.alpha, phi_rest, atol=1e-12)
     np.testing.assert_allclose(detail.c_l, A_LIFT * phi_rest, rtol=1e-12)
+
+
+def test_newton_that_cannot_settle_is_bracketed_locally_and_matches_the_scan(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Where the Dickinson polar's C_L jump (alpha* = 0) leaves no exact torque balance,
+    Newton runs out of iterations near it; the point is then bracketed within +-2 % of
+    Newton's last Omega (after the spin-up screen) instead of the full scan. It must land
+    where the reference path (cold_start = "bracket": scan from rest) does."""
+    import hfwr.rotor as rotor_mod
+    from hfwr.config import default_config
+    from hfwr.point import evaluate_points
+
+    widths: list[np.ndarray] = []
+    find_root = rotor_mod.elementwise.find_root
+
+    def spy(f, init, **kw):  # type: ignore[no-untyped-def]
+        lo, hi = (np.asarray(x, float) for x in init)
+        widths.append(hi / np.where(lo > 0, lo, np.nan))
+        return find_root(f, init, **kw)
+
+    cfg = default_config()
+    p, r = np.array([12.621, 19.28]), np.array([0.03408, 0.8474])
+    monkeypatch.setattr(rotor_mod.elementwise, "find_root", spy)
+    fast = evaluate_points(build_model(cfg), p, r, 0.5)
+    monkeypatch.undo()
+    # the local bracket (0.98, 1.02) x Omega_Newton was used, for both points
+    local = [w for w in widths if np.allclose(w, 1.02 / 0.98, rtol=1e-12)]
+    assert local and sum(w.size for w in local) == 2
+    ref = evaluate_points(
+        build_model(cfg.with_updates({"numerics.cold_start": "bracket"})), p, r, 0.5
+    )
+    assert np.all(fast.equilibrium.converged) and np.all(ref.equilibrium.converged)
+    np.testing.assert_allclose(fast.equilibrium.omega, ref.equilibrium.omega, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(fast.lift_g, ref.lift_g, rtol=1e-7)

@@ -811,13 +811,39 @@ def _solve_given_f(model: Model, drive: Drive, guess: Guess | None = None) -> Eq
         fi = np.flatnonzero(free)
         d_n = sub(drive, free)
         o_n, v_n, _, c_n, it_n = _newton_equilibrium(model, d_n, guess[0][fi], guess[1][fi])
-        c_n &= _no_earlier_crossing(model, d_n, o_n, v_n, friction)
+        screened = _no_earlier_crossing(model, d_n, o_n, v_n, friction)
+        c_n &= screened
         omega[fi[c_n]] = o_n[c_n]
         nit[fi] = it_n
         v_newton = np.full(npts, np.nan)
         v_newton[fi[c_n]] = v_n[c_n]
         free = free.copy()
         free[fi[c_n]] = False
+        # Newton stopped near a balance it cannot settle (a polar whose C_L jumps leaves no
+        # exact root): bracket locally around its last Omega where no earlier crossing shows
+        # and h changes sign within +-2 %, instead of the full scan below
+        near = np.flatnonzero(~c_n & screened & (o_n > 0.0) & np.isfinite(o_n))
+        if near.size:
+            d_l = sub(d_n, near)
+            args_l = (d_l.f, d_l.mu, d_l.torque_fit_nm, d_l.power_limit_w, d_l.torque_slope_nm_s)
+            lo_l, hi_l = 0.98 * o_n[near], 1.02 * o_n[near]
+            both = h(np.concatenate([lo_l, hi_l]), *(np.concatenate([a, a]) for a in args_l))
+            ok_l = (both[: near.size] > 0.0) & (both[near.size :] <= 0.0)
+            if np.any(ok_l):
+                res = elementwise.find_root(
+                    h,
+                    (lo_l[ok_l], hi_l[ok_l]),
+                    args=tuple(a[ok_l] for a in args_l),
+                    tolerances=dict(
+                        xatol=cfg.numerics.omega_xtol_rad_s, xrtol=4 * np.finfo(float).eps
+                    ),
+                    maxiter=200,
+                )
+                safe = np.where(res.f_bracket[0] >= 0.0, res.bracket[0], res.bracket[1])
+                took = fi[near[ok_l]][res.success]
+                omega[took] = safe[res.success]
+                nit[took] += res.nit[res.success]
+                free[took] = False
     if np.any(free):
         d = sub(drive, free)
         args = (d.f, d.mu, d.torque_fit_nm, d.power_limit_w, d.torque_slope_nm_s)
