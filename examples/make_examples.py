@@ -9,11 +9,14 @@
   shipped prototype has 0.9 and 0.5), 3 repeated trials per point with Gaussian noise 0.5 g on
   the lift, 20 rpm on the rotation speed and 0.1 Hz on the flapping frequency.
 - ``bench_motor_speed.csv``: a known first-order DC motor (``hfwr.motor``: Kv = 16,000 rpm/V,
-  winding R = 0.22 Ohm, I0 = 0.12 A) through the default ``[motor]`` rotation gear (N = 28,
-  eta = 0.91, Q_f = 5.92e-3 N m) at throttle 10, 15, ..., 100 %: chosen terminal voltages
+  winding R = 0.22 Ohm, I0 = 0.12 A, and the brush contact drop of the default ``[motor]``,
+  V_b = 0.0453 V, read from ``hfwr.config.DCMotors().brush_drop_v``, so that ``hfwr calibrate
+  motor --dc``, which holds V_b at the configuration's value, fits the file on the default
+  configuration) through the default ``[motor]`` rotation gear (N = 28, eta = 0.91,
+  Q_f = 5.92e-3 N m) at throttle 10, 15, ..., 100 %: chosen terminal voltages
   U = 0.25 V + 0.0375 V/% Thr and rotor torques M = 0.001 N m + 0.0003 N m/% Thr, the current
-  and the motor shaft speed from the model, plus Gaussian noise (current 0.005 A, voltage
-  0.002 V, torque 2e-5 N m, speed 20 rpm); seed SEED + 1.
+  and the motor shaft speed from the model (U = R I + V_b + omega_m/Kv), plus Gaussian noise
+  (current 0.005 A, voltage 0.002 V, torque 2e-5 N m, speed 20 rpm); seed SEED + 1.
 
 The seeds are fixed (SEED below): running the script again rewrites identical files.
 """
@@ -25,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hfwr.config import default_config
+from hfwr.config import DCMotors, default_config
 from hfwr.io import write_csv
 from hfwr.motor import DCMotor, kv_rad_s_per_v, operate_at_voltage
 from hfwr.point import evaluate_points
@@ -47,9 +50,16 @@ EQ17_18 = {
     "torque_nm": (0.00143, 0.000108, 2e-5),
 }
 
-# bench_motor_speed.csv: the "true" DC motor (not the [motor] defaults, so a fit is visible) and
-# the default [motor] rotation gear, which `hfwr calibrate motor --dc` refers torque_nm through
-DC_TRUTH = {"kv_rpm_per_v": 16000.0, "resistance_ohm": 0.22, "no_load_current_a": 0.12}
+# bench_motor_speed.csv: the "true" DC motor (Kv, R, I0 not the [motor] defaults, so a fit is
+# visible; the brush drop V_b the [motor] default, 0.0453 V, which `hfwr calibrate motor --dc`
+# holds fixed, read from the config so that it cannot drift) and the default [motor] rotation
+# gear, which `hfwr calibrate motor --dc` refers torque_nm through
+DC_TRUTH = {
+    "kv_rpm_per_v": 16000.0,
+    "resistance_ohm": 0.22,
+    "no_load_current_a": 0.12,
+    "brush_drop_v": DCMotors().brush_drop_v,
+}
 DC_GEAR = {"gear_ratio": 28.0, "gear_efficiency": 0.91, "friction_torque_nm": 5.92e-3}
 DC_NOISE = {"current_a": 0.005, "voltage_v": 0.002, "torque_nm": 2e-5, "rpm": 20.0}
 
@@ -73,6 +83,7 @@ def bench_speed_rows(rng: np.random.Generator) -> tuple[list[str], list[list[flo
         kv_rad_s_per_v=kv_rad_s_per_v(DC_TRUTH["kv_rpm_per_v"]),
         resistance_ohm=DC_TRUTH["resistance_ohm"],
         no_load_current_a=DC_TRUTH["no_load_current_a"],
+        brush_drop_v=DC_TRUTH["brush_drop_v"],
         **DC_GEAR,
     )
     thr = np.arange(10.0, 100.0 + 1e-9, 5.0)

@@ -806,8 +806,10 @@ DC_KV_RPM, DC_R, DC_I0 = 16000.0, 0.22, 0.12
 DC_GEAR = (28.0, 0.91, 5.92e-3)  # N, eta, Q_f [N m]
 DC_THR = np.arange(10.0, 100.1, 5.0)
 # the brush contact drop of the default [motor] (docs/motor.md: fitted to Eq 17-18), which
-# fit_motor holds fixed; the example file's motor has none (motor1, V_b = 0)
+# fit_motor holds fixed; the example file's motor has the same (make_examples.py reads it from
+# the config), so the example fits on the default configuration
 CFG_VB = 0.0453
+DC_VB = 0.0453  # V_b of the example file's "true" motor
 
 
 def dc_columns(
@@ -1052,11 +1054,11 @@ def test_dc_torque_at_the_wrong_place_is_flagged_and_i0_kept() -> None:
 def test_cli_motor_dc_json_on_the_example_file(tmp_path: Path) -> None:
     out = tmp_path / "motor.toml"
     data = str(EXAMPLES / "bench_motor_speed.csv")
-    # the example's motor is motor1 without a brush drop: fit it with V_b = 0 (the DC fit holds
-    # V_b at the base configuration's value)
-    base = write(tmp_path / "base.toml", config_toml(CFG.with_updates({"motor.brush_drop_v": 0.0})))
+    # the example's motor has the default [motor] brush drop, which the DC fit holds fixed: the
+    # documented command works on the default configuration (no --config)
+    assert CFG.motor.brush_drop_v == DC_VB
     args = ["calibrate", "motor", "--data", data, "--dc", "--out", str(out), "--json"]
-    result = runner.invoke(app, [*args, "--config", str(base)])
+    result = runner.invoke(app, args)
     assert result.exit_code == 0, result.stderr
     d = strict_json(result.stdout)
     assert {"fits", "motors", "dc", "config_out"} <= set(d)
@@ -1078,7 +1080,7 @@ def test_cli_motor_dc_json_on_the_example_file(tmp_path: Path) -> None:
         "warnings",
     } <= set(dc)
     assert dc["voltage_at"] == "terminals" and dc["torque_at"] == "rotor"
-    assert dc["brush_drop_v"]["value"] == 0.0 and dc["brush_drop_v"]["fitted"] is False
+    assert dc["brush_drop_v"]["value"] == DC_VB and dc["brush_drop_v"]["fitted"] is False
     assert "brush_drop_v" in dc["kept_from_config"]
     params = dc["parameters"]
     assert set(params) == {
@@ -1087,7 +1089,7 @@ def test_cli_motor_dc_json_on_the_example_file(tmp_path: Path) -> None:
         "kv_torque_rpm_per_v",
         "no_load_current_a",
     }
-    # examples/make_examples.py: Kv 16,000 rpm/V, R 0.22 ohm, I0 0.12 A
+    # examples/make_examples.py: Kv 16,000 rpm/V, R 0.22 ohm, I0 0.12 A (V_b 0.0453 V)
     for name, true in (
         ("kv_rpm_per_v", DC_KV_RPM),
         ("resistance_ohm", DC_R),
@@ -1102,6 +1104,7 @@ def test_cli_motor_dc_json_on_the_example_file(tmp_path: Path) -> None:
         assert dc[key]["n"] == 19
     assert {"z", "p_value", "consistent", "gear_product_implied"} <= set(dc["kv_consistency"])
     assert dc["kv_consistency"]["consistent"] is True
+    assert dc["warnings"] == [] and d["warnings"] == []
     assert set(dc["config_fields"]) == {"kv_rpm_per_v", "resistance_ohm", "no_load_current_a"}
     assert "source_resistance_ohm" in dc["kept_from_config"]
     assert any(n.startswith("resistance_ohm") for n in dc["identifiable"])
@@ -1113,6 +1116,30 @@ def test_cli_motor_dc_json_on_the_example_file(tmp_path: Path) -> None:
     text = runner.invoke(app, ["calibrate", "motor", "--data", data, "--dc"])
     assert text.exit_code == 0, text.stderr
     assert "DC motor fit" in text.stdout and "no_load_current_a" in text.stdout
+    # the printed voltage equation is the one fitted, with the brush drop held fixed
+    assert "U − V_b = R I + ω_m/Kv (V_b = 0.0453 V held fixed)" in text.stdout
+    # a wrong V_b (0, motor1) fits the voltage as well but moves R and Kv off the truth; along
+    # the file's load line I = alpha + beta omega_m (exactly, for the noiseless truth), so V_b = 0
+    # gives R + V_b/alpha and 1/Kv - V_b beta/alpha; the torque's Kv (known gear) gives it away
+    true = dc_columns(brush_drop_v=DC_VB)
+    beta, alpha = np.polyfit(true["rpm"] * math.pi / 30.0, true["current_a"], 1)
+    r_biased = DC_R + DC_VB / alpha
+    kv_biased = 30.0 / math.pi / (30.0 / math.pi / DC_KV_RPM - DC_VB * beta / alpha)
+    base = write(tmp_path / "base.toml", config_toml(CFG.with_updates({"motor.brush_drop_v": 0.0})))
+    wrong = runner.invoke(
+        app, ["calibrate", "motor", "--data", data, "--dc", "--json", "--config", str(base)]
+    )
+    assert wrong.exit_code == 0, wrong.stderr
+    w = strict_json(wrong.stdout)["dc"]
+    r_w, kv_w = w["parameters"]["resistance_ohm"], w["parameters"]["kv_rpm_per_v"]
+    assert w["brush_drop_v"]["value"] == 0.0 and w["voltage_fit"]["r2"] > 0.99999
+    assert not r_w["ci95"][0] <= DC_R <= r_w["ci95"][1]
+    assert not kv_w["ci95"][0] <= DC_KV_RPM <= kv_w["ci95"][1]
+    assert r_w["ci95"][0] <= r_biased <= r_w["ci95"][1], (r_w, r_biased)
+    assert kv_w["ci95"][0] <= kv_biased <= kv_w["ci95"][1], (kv_w, kv_biased)
+    assert r_biased - DC_R == pytest.approx(0.086, abs=0.002)  # docs/calibration.md
+    assert w["kv_consistency"]["consistent"] is False and w["kv_consistency"]["z"] > 10
+    assert "no_load_current_a" not in w["config_fields"]
     plain = runner.invoke(app, ["calibrate", "motor", "--data", data, "--json"])
     assert plain.exit_code == 0 and "dc" not in strict_json(plain.stdout)
 

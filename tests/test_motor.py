@@ -873,6 +873,12 @@ def test_calibrate_dc_keeps_the_duty_offset(tmp_path: Path) -> None:
     data = Path(__file__).resolve().parents[1] / "examples" / "bench_motor_speed.csv"
     base = default_config().with_updates({"motor.duty_offset": 0.0321})
     fit = fit_motor(load_bench_csv(data), base, dc=True)
+    # the example's motor (examples/make_examples.py: Kv 16,000 rpm/V, R 0.22 ohm, I0 0.12 A) has
+    # the default brush drop, which the fit holds: the truth is recovered, the Kv estimates agree
+    assert fit.dc is not None and fit.dc.brush_drop_v == VB_FIT == base.motor.brush_drop_v
+    assert fit.dc.kv.covers(16000.0) and fit.dc.resistance.covers(0.22)
+    assert fit.dc.no_load_current is not None and fit.dc.no_load_current.covers(0.12)
+    assert fit.dc.kv_consistency is not None and fit.dc.kv_consistency["consistent"]
     assert fit.config.motor.duty_offset == 0.0321
     assert "motor.duty_offset" not in fit.dc_fields
     assert any(n.startswith("duty_offset kept") and "0.0321" in n for n in fit.dc_notes)

@@ -160,8 +160,11 @@ def _print_dc(fit: MotorFit) -> None:
         _estimate_row(table, "kv_rpm_per_v (torque)", d.kv_torque)
         _estimate_row(table, "no_load_current_a", d.no_load_current)
     console.print(table)
+    # what fit_dc_motor fits: U - V_b = R I + omega_m/Kv, V_b held at the base brush_drop_v
+    r_sym = "R" if d.voltage_at == "terminals" else "(R + R_s)"
     console.print(
-        f"U = R I + omega_m/Kv: R² = {d.voltage_r2:.6f}, RMSE {d.voltage_rmse_v:.3g} V, "
+        f"U − V_b = {r_sym} I + ω_m/Kv (V_b = {d.brush_drop_v:g} V held fixed): "
+        f"R² = {d.voltage_r2:.6f}, RMSE {d.voltage_rmse_v:.3g} V, "
         f"n = {d.voltage_n}, correlation(R, 1/Kv) = {d.correlation:+.3f}"
     )
     if d.kv_consistency is not None:
@@ -222,8 +225,8 @@ def motor(
 
     CSV columns: throttle_pct, current_a, voltage_v, optionally frequency_hz, torque_nm, rpm.
     Lines that are not measured keep the base configuration's coefficients. With --dc (needs
-    rpm, the motor shaft speed) also U = R I + omega_m/Kv and, with torque_nm, I = I0 + Kv Q_m
-    for the [motor] DC parameters.
+    rpm, the motor shaft speed) also U - V_b = R I + omega_m/Kv (V_b = motor.brush_drop_v
+    held fixed) and, with torque_nm, I = I0 + Kv Q_m for the DC parameters of the `motor` section.
     """
     with _one_line_errors():
         if not dc:
