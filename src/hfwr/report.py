@@ -363,10 +363,12 @@ def _claim_values(res: ReadingResult, crit: str) -> dict[str, tuple[Any, bool | 
 def _why_optimum(res: ReadingResult, crit: str, opts: list[Any]) -> str:
     where = ", ".join(_fmt(v) for v in opts)
     if crit == "lift":
+        sw = res.sweep
+        f_max = float(sw["frequency_hz"].where(sw["feasible"]).max())
         return (
             f"physical lift peaks at ϑ = {where}: moving power to the flap motor slows the rotor "
-            "(dynamic pressure ∝ Ω²) faster than flapping at ≤ 20 Hz adds lift, so the best lift "
-            "is near the rotor end once the pitch flips onto φ_max for the upstroke"
+            f"(dynamic pressure ∝ Ω²) faster than flapping at ≤ {f_max:.0f} Hz adds lift, so the "
+            "best lift is near the rotor end once the pitch flips onto φ_max for the upstroke"
         )
     if res.cfg.readings.mu_coupling == "weight":
         d15 = res.sweep.sel(power=FIG_POWER, method="nearest")
