@@ -244,7 +244,9 @@ def gain_decomposition(decs: Mapping[str, Sequence[Mapping[str, Any]]]) -> Figur
             ax.set_xticks(x, [f"{r['lift_g']:g} g" for r in rows])
             ax.set_title(name, fontsize=8)
         axes[0, 0].set_ylabel("efficiency gain factor [-]")
-        axes[0, -1].legend(fontsize=7)
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        # one legend below the panels, clear of every bar
+        fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
         fig.suptitle("C9 — where the gain over the plain rotor comes from", fontsize=10)
-        fig.tight_layout()
+        fig.tight_layout(rect=(0.0, 0.07, 1.0, 1.0))
     return fig
