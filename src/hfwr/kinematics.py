@@ -3,7 +3,10 @@
 Time enters as the cycle phase ``s = t f`` in [0, 1): the upstroke is s in [0, mu), the
 downstroke s in [mu, 1); t = 0 is the start of the upstroke, with beta at its minimum. Writing
 the equations in phase keeps f = 0 (a static wing, hybrid ratio 0) free of any division by f.
-All functions broadcast: batch dimensions first, time last.
+All functions broadcast: batch dimensions first, time last. Each equation is written once, as
+a scalar function compiled by numba (``*_scalar``); the array functions apply it elementwise
+(:func:`hfwr.elementwise.apply`) and the cycle evaluation on its (points x time) grid
+(:func:`cycle_motion`), without numpy temporaries.
 
 Readings (``readings.kinematics``):
 
@@ -17,21 +20,42 @@ Readings (``readings.kinematics``):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Config
+from hfwr.elementwise import apply
 
 FloatArray = NDArray[np.float64]
 KinematicsReading = Literal["periodic", "paper"]
 
 
-def _safe(x: FloatArray) -> FloatArray:
+@njit(cache=True)
+def _safe(x: float) -> float:
     """x where x != 0, else 1 (a denominator whose zero case is masked out by the caller)."""
-    return np.where(x != 0.0, x, 1.0)
+    return x if x != 0.0 else 1.0
+
+
+@njit(cache=True)
+def _phases(mu: FloatArray, n: int) -> tuple[FloatArray, FloatArray]:
+    """Phases and weights (P, 2n) for a 1-D batch of mu: upstroke samples mu (j + 1/2) / n with
+    weight mu / n, downstroke samples mu + (1 - mu)(j + 1/2) / n with weight (1 - mu) / n."""
+    s = np.empty((mu.size, 2 * n))
+    w = np.empty((mu.size, 2 * n))
+    for p in range(mu.size):
+        m = mu[p]
+        for j in range(n):
+            u = (j + 0.5) / n
+            s[p, j] = m * u
+            s[p, n + j] = m + (1.0 - m) * u
+            w[p, j] = m / n
+            w[p, n + j] = (1 - m) / n
+    return s, w
 
 
 def stroke_phases(mu: ArrayLike, n: int) -> tuple[FloatArray, FloatArray]:
@@ -40,17 +64,183 @@ def stroke_phases(mu: ArrayLike, n: int) -> tuple[FloatArray, FloatArray]:
     Returns (s, weight): the phase s = t/T and each sample's share of the cycle (mu/n in the
     upstroke, (1 - mu)/n in the downstroke), so ``sum(weight * x)`` is the cycle time-mean of x.
     """
-    m = np.asarray(mu, float)[..., None]
-    u = (np.arange(n) + 0.5) / n
-    s = np.concatenate([m * u, m + (1.0 - m) * u], axis=-1)
-    w = np.concatenate(
-        [
-            np.broadcast_to(m / n, (*m.shape[:-1], n)),
-            np.broadcast_to((1 - m) / n, (*m.shape[:-1], n)),
-        ],
-        axis=-1,
+    m = np.asarray(mu, float)
+    s, w = _phases(np.ascontiguousarray(m.ravel()), int(n))
+    return s.reshape((*m.shape, 2 * n)), w.reshape((*m.shape, 2 * n))
+
+
+@njit(cache=True)
+def motion_grid(
+    f: FloatArray,
+    s: FloatArray,
+    mu: FloatArray,
+    k: float,
+    beta_init: float,
+    beta_amp: float,
+    beta_rest: float,
+    phi_min: float,
+    phi_max: float,
+    phi_rest: float,
+    periodic: bool,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`motion_scalar` on a grid: point p (``f[p]`` [Hz], ``mu[p]``) at phases ``s[p, :]``;
+    returns (beta, beta_dot, phi, beta_ddot), each shaped like ``s``."""
+    out = np.empty((4, *s.shape))
+    for p in range(s.shape[0]):
+        for t in range(s.shape[1]):
+            out[0, p, t], out[1, p, t], out[2, p, t], out[3, p, t] = motion_scalar(
+                s[p, t],
+                f[p],
+                mu[p],
+                k,
+                beta_init,
+                beta_amp,
+                beta_rest,
+                phi_min,
+                phi_max,
+                phi_rest,
+                periodic,
+            )
+    return out[0], out[1], out[2], out[3]
+
+
+@njit(cache=True)
+def flap_angle_scalar(
+    s: float, mu: float, beta_init: float, beta_amp: float, periodic: bool
+) -> float:
+    """Flap angle beta [rad] at one phase (Eq 4; see :func:`flap_angle`)."""
+    if s < mu:
+        amp_up = beta_amp if periodic else beta_amp * mu
+        return beta_init - amp_up * math.cos(math.pi * s / _safe(mu))
+    amp_down = beta_amp if periodic else beta_amp * (1.0 - mu)
+    return beta_init + amp_down * math.cos(math.pi * (s - mu) / _safe(1.0 - mu))
+
+
+@njit(cache=True)
+def _rate_terms(
+    s: float, f: float, mu: float, beta_amp: float, periodic: bool
+) -> tuple[float, float, float]:
+    """Eq 3's pieces for the stroke that holds phase ``s``: (rate amplitude [rad/s], stroke
+    angle [rad], its rate pi f / mu or pi f / (1 - mu) [rad/s]), signed negative on the
+    downstroke through the amplitude."""
+    if s < mu:
+        w = math.pi * f / _safe(mu)
+        k = beta_amp * w if periodic else math.pi * beta_amp * f
+        return k, math.pi * s / _safe(mu), w
+    w = math.pi * f / _safe(1.0 - mu)
+    k = beta_amp * w if periodic else math.pi * beta_amp * f
+    return -k, math.pi * (s - mu) / _safe(1.0 - mu), w
+
+
+@njit(cache=True)
+def flap_rate_scalar(s: float, f: float, mu: float, beta_amp: float, periodic: bool) -> float:
+    """Flap rate dbeta/dt [rad/s] at one phase (Eq 3; see :func:`flap_rate`)."""
+    k, x, _ = _rate_terms(s, f, mu, beta_amp, periodic)
+    return k * math.sin(x)
+
+
+@njit(cache=True)
+def flap_acceleration_scalar(
+    s: float, f: float, mu: float, beta_amp: float, periodic: bool
+) -> float:
+    """Flap acceleration d^2beta/dt^2 [rad/s^2] at one phase (see :func:`flap_acceleration`)."""
+    k, x, w = _rate_terms(s, f, mu, beta_amp, periodic)
+    return k * w * math.cos(x)
+
+
+@njit(cache=True)
+def pitch_angle_scalar(
+    s: float, mu: float, k: float, phi_min: float, phi_max: float, periodic: bool
+) -> float:
+    """Passive pitch angle phi [rad] at one phase (Eqs 5-12; see :func:`pitch_angle`)."""
+    mid = 0.5 * (phi_max + phi_min)
+    half = 0.5 * (phi_max - phi_min)
+    d_up = (1.0 - k) * mu
+    d_down = (1.0 - k) * (1.0 - mu)
+    if s <= 0.5 * d_up:
+        return mid + half * math.sin(math.pi * s / _safe(d_up))  # Eq 5
+    if s < mu - 0.5 * d_up:
+        return phi_max  # Eq 6
+    if s < mu:
+        return mid + half * math.sin(math.pi * (mu - s) / _safe(d_up))  # Eq 7
+    if s <= mu + 0.5 * d_down:
+        return mid - half * math.sin(math.pi * (s - mu) / _safe(d_down))  # Eq 8
+    if s < 1.0 - 0.5 * d_down:
+        return phi_min  # Eq 9
+    eq10_den = _safe(d_down) if periodic else _safe(1.0 - mu)
+    return mid - half * math.sin(math.pi * (1.0 - s) / eq10_den)  # Eq 10
+
+
+@njit(cache=True)
+def motion_scalar(
+    s: float,
+    f: float,
+    mu: float,
+    k: float,
+    beta_init: float,
+    beta_amp: float,
+    beta_rest: float,
+    phi_min: float,
+    phi_max: float,
+    phi_rest: float,
+    periodic: bool,
+) -> tuple[float, float, float, float]:
+    """(beta [rad], beta_dot [rad/s], phi [rad], beta_ddot [rad/s^2]) at one phase (Eqs 3-12;
+    see :func:`wing_motion`); the static wing's rest state where f <= 0."""
+    if not f > 0.0:
+        return beta_rest, 0.0, phi_rest, 0.0
+    return (
+        flap_angle_scalar(s, mu, beta_init, beta_amp, periodic),
+        flap_rate_scalar(s, f, mu, beta_amp, periodic),
+        pitch_angle_scalar(s, mu, k, phi_min, phi_max, periodic),
+        flap_acceleration_scalar(s, f, mu, beta_amp, periodic),
     )
-    return s, w
+
+
+@njit(cache=True)
+def _flap_angle_loop(s, mu, beta_init, beta_amp, periodic):
+    out = np.empty(s.size)
+    for i in range(s.size):
+        out[i] = flap_angle_scalar(s[i], mu[i], beta_init[i], beta_amp[i], periodic)
+    return out
+
+
+@njit(cache=True)
+def _flap_rate_loop(s, f, mu, beta_amp, periodic):
+    out = np.empty(s.size)
+    for i in range(s.size):
+        out[i] = flap_rate_scalar(s[i], f[i], mu[i], beta_amp[i], periodic)
+    return out
+
+
+@njit(cache=True)
+def _flap_acceleration_loop(s, f, mu, beta_amp, periodic):
+    out = np.empty(s.size)
+    for i in range(s.size):
+        out[i] = flap_acceleration_scalar(s[i], f[i], mu[i], beta_amp[i], periodic)
+    return out
+
+
+@njit(cache=True)
+def _pitch_angle_loop(s, mu, k, phi_min, phi_max, periodic):
+    out = np.empty(s.size)
+    for i in range(s.size):
+        out[i] = pitch_angle_scalar(s[i], mu[i], k[i], phi_min[i], phi_max[i], periodic)
+    return out
+
+
+@njit(cache=True)
+def _motion_loop(s, f, mu, k, b0, ba, b_rest, lo, hi, phi_rest, periodic):
+    out = np.empty((4, s.size))
+    for i in range(s.size):
+        out[0, i], out[1, i], out[2, i], out[3, i] = motion_scalar(
+            s[i], f[i], mu[i], k[i], b0, ba, b_rest, lo, hi, phi_rest, periodic
+        )
+    return out[0], out[1], out[2], out[3]
+
+
+def _periodic(reading: KinematicsReading) -> bool:
+    return reading == "periodic"
 
 
 def flap_angle(
@@ -67,38 +257,7 @@ def flap_angle(
     paper: the printed Eq 4, whose amplitudes are beta_AMP f mu T = beta_AMP mu and
     beta_AMP (1 - mu).
     """
-    s = np.asarray(s, float)
-    m = np.asarray(mu, float)
-    b0 = np.asarray(beta_init, float)
-    ba = np.asarray(beta_amp, float)
-    up = s < m
-    amp_up = ba if reading == "periodic" else ba * m
-    amp_down = ba if reading == "periodic" else ba * (1.0 - m)
-    x_up = np.pi * s / _safe(m)
-    x_down = np.pi * (s - m) / _safe(1.0 - m)
-    return np.where(up, b0 - amp_up * np.cos(x_up), b0 + amp_down * np.cos(x_down))
-
-
-def _rate_terms(
-    s: ArrayLike, f: ArrayLike, mu: ArrayLike, beta_amp: ArrayLike, reading: KinematicsReading
-) -> tuple[
-    NDArray[np.bool_], FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray
-]:
-    """Eq 3's pieces: (upstroke mask, rate amplitudes up/down [rad/s], stroke angles up/down
-    [rad], their rates pi f / mu and pi f / (1 - mu) [rad/s])."""
-    s = np.asarray(s, float)
-    fr = np.asarray(f, float)
-    m = np.asarray(mu, float)
-    ba = np.asarray(beta_amp, float)
-    w_up = np.pi * fr / _safe(m)
-    w_down = np.pi * fr / _safe(1.0 - m)
-    if reading == "periodic":
-        k_up, k_down = ba * w_up, ba * w_down
-    else:
-        k_up = k_down = np.pi * ba * fr
-    x_up = np.pi * s / _safe(m)
-    x_down = np.pi * (s - m) / _safe(1.0 - m)
-    return s < m, k_up, k_down, x_up, x_down, w_up, w_down
+    return apply(_flap_angle_loop, (s, mu, beta_init, beta_amp), (_periodic(reading),))[0]
 
 
 def flap_rate(
@@ -114,8 +273,7 @@ def flap_rate(
     the exact derivative of :func:`flap_angle`. paper: the printed +-pi beta_AMP f sin(...).
     Zero for f = 0.
     """
-    up, k_up, k_down, x_up, x_down, _, _ = _rate_terms(s, f, mu, beta_amp, reading)
-    return np.where(up, k_up * np.sin(x_up), -k_down * np.sin(x_down))
+    return apply(_flap_rate_loop, (s, f, mu, beta_amp), (_periodic(reading),))[0]
 
 
 def flap_acceleration(
@@ -132,8 +290,7 @@ def flap_acceleration(
     cos(...) down; paper: the derivative of the printed rate, pi^2 beta_AMP f^2 / mu cos(...)
     up and -pi^2 beta_AMP f^2 / (1 - mu) cos(...) down. Zero for f = 0.
     """
-    up, k_up, k_down, x_up, x_down, w_up, w_down = _rate_terms(s, f, mu, beta_amp, reading)
-    return np.where(up, k_up * w_up * np.cos(x_up), -k_down * w_down * np.cos(x_down))
+    return apply(_flap_acceleration_loop, (s, f, mu, beta_amp), (_periodic(reading),))[0]
 
 
 def pitch_angle(
@@ -151,35 +308,8 @@ def pitch_angle(
     to mid by s = mu (Eq 7), falls to phi_min over Delta_down/2 (Eq 8), rests (Eq 9) and returns
     to mid at s = 1 (Eq 10; the paper's reading divides by T_down there instead of Delta T_down).
     """
-    s = np.asarray(s, float)
-    m = np.asarray(mu, float)
-    kk = np.asarray(k, float)
-    lo = np.asarray(phi_min, float)
-    hi = np.asarray(phi_max, float)
-    mid = 0.5 * (hi + lo)
-    half = 0.5 * (hi - lo)
-    d_up = (1.0 - kk) * m
-    d_down = (1.0 - kk) * (1.0 - m)
-    du = _safe(d_up)
-    dd = _safe(d_down)
-    eq10_den = dd if reading == "periodic" else _safe(1.0 - m)
-    return np.select(
-        [
-            s <= 0.5 * d_up,
-            s < m - 0.5 * d_up,
-            s < m,
-            s <= m + 0.5 * d_down,
-            s < 1.0 - 0.5 * d_down,
-        ],
-        [
-            mid + half * np.sin(np.pi * s / du),  # Eq 5
-            hi + 0.0 * s,  # Eq 6
-            mid + half * np.sin(np.pi * (m - s) / du),  # Eq 7
-            mid - half * np.sin(np.pi * (s - m) / dd),  # Eq 8
-            lo + 0.0 * s,  # Eq 9
-        ],
-        default=mid - half * np.sin(np.pi * (1.0 - s) / eq10_den),  # Eq 10
-    )
+    inputs = (s, mu, k, phi_min, phi_max)
+    return apply(_pitch_angle_loop, inputs, (_periodic(reading),))[0]
 
 
 @dataclass(frozen=True)
@@ -209,26 +339,50 @@ def wing_motion(
     stroke bottom; beta(0) in the periodic reading),
     beta_dot = beta_ddot = 0 and phi on the configured rest stop.
     """
-    reading = cfg.readings.kinematics
-    fr = np.asarray(f, float)
-    m = np.asarray(mu, float)
     ss = np.asarray(s, float)
-    kk = cfg.pitch.k if k is None else np.asarray(k, float)
-    flapping = fr > 0.0
-    beta = flap_angle(ss, m, cfg.flap.beta_init, cfg.flap.beta_amp, reading)
-    beta_dot = flap_rate(ss, fr, m, cfg.flap.beta_amp, reading)
-    beta_ddot = flap_acceleration(ss, fr, m, cfg.flap.beta_amp, reading)
-    phi = pitch_angle(ss, m, kk, cfg.pitch.phi_min, cfg.pitch.phi_max, reading)
-    beta, beta_dot, beta_ddot, phi, ss, flapping = np.broadcast_arrays(
-        beta, beta_dot, beta_ddot, phi, ss, flapping
+    kk = cfg.pitch.k if k is None else k
+    fl, pt = cfg.flap, cfg.pitch
+    extra = (
+        fl.beta_init,
+        fl.beta_amp,
+        fl.beta_rest,
+        pt.phi_min,
+        pt.phi_max,
+        pt.phi_rest,
+        _periodic(cfg.readings.kinematics),
     )
+    beta, beta_dot, phi, beta_ddot = apply(_motion_loop, (ss, f, mu, kk), extra)
     return WingMotion(
-        s=np.array(ss),
-        beta=np.where(flapping, beta, cfg.flap.beta_rest),
-        beta_dot=np.where(flapping, beta_dot, 0.0),
-        phi=np.where(flapping, phi, cfg.pitch.phi_rest),
-        beta_ddot=np.where(flapping, beta_ddot, 0.0),
+        s=np.array(np.broadcast_to(ss, beta.shape)),
+        beta=beta,
+        beta_dot=beta_dot,
+        phi=phi,
+        beta_ddot=beta_ddot,
     )
+
+
+def cycle_motion(cfg: Config, f: FloatArray, mu: FloatArray, s: FloatArray) -> WingMotion:
+    """The motion of a 1-D batch of points (f [Hz], mu) at phases ``s`` of shape (P, T), e.g.
+    from :func:`stroke_phases`: what :func:`wing_motion` gives for ``f[:, None], mu[:, None],
+    s`` (the configured k), in one compiled pass."""
+    f = np.ascontiguousarray(f, dtype=np.float64)
+    mu = np.ascontiguousarray(mu, dtype=np.float64)
+    s = np.ascontiguousarray(s, dtype=np.float64)
+    fl, pt = cfg.flap, cfg.pitch
+    beta, beta_dot, phi, beta_ddot = motion_grid(
+        f,
+        s,
+        mu,
+        float(pt.k),
+        fl.beta_init,
+        fl.beta_amp,
+        fl.beta_rest,
+        pt.phi_min,
+        pt.phi_max,
+        pt.phi_rest,
+        _periodic(cfg.readings.kinematics),
+    )
+    return WingMotion(s=s, beta=beta, beta_dot=beta_dot, phi=phi, beta_ddot=beta_ddot)
 
 
 def check_mu(mu: ArrayLike) -> None:

@@ -24,18 +24,11 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import elementwise
 
-from hfwr.aero.blade_element import (
-    Blade,
-    discretise,
-    effective_aoa,
-    element_forces,
-    force_coefficients,
-    inflow_angle,
-    inflow_velocity,
-)
+from hfwr.aero.blade_element import Blade, discretise
 from hfwr.aero.coefficients import Polar, make_polar
+from hfwr.aero.kernel import HISTORY_FIELDS, span_sums
 from hfwr.config import Config
-from hfwr.kinematics import stroke_phases, wing_motion
+from hfwr.kinematics import WingMotion, cycle_motion, stroke_phases
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -122,40 +115,20 @@ def _evaluate(
     v_i: FloatArray,
     detail: bool = False,
 ) -> tuple[CycleLoads, dict[str, Any]]:
-    """Blade-element loads over one cycle for each point (Eqs 1-16); the single code path."""
+    """Blade-element loads over one cycle for each point (Eqs 1-16); the single code path.
+
+    Kinematics (Eqs 3-12) and Eqs 1-2, 13-16 with the polar and the span sums are compiled
+    (:func:`hfwr.kinematics.cycle_motion`, :func:`hfwr.aero.kernel.span_sums`); the time means
+    and the flap drive's inertial load are numpy over (P, 2n).
+    """
     cfg, blade = model.cfg, model.blade
     n = model.n_samples
     WORK["point_evaluations"] += f.size
     WORK["sample_evaluations"] += f.size * blade.r.size * 2 * n
     s, w = stroke_phases(mu, n)  # (P, 2n)
-    motion = wing_motion(cfg, f[:, None], mu[:, None], s)
-    beta = motion.beta[:, None, :]
-    beta_dot = motion.beta_dot[:, None, :]
-    phi = motion.phi[:, None, :]
-    r = blade.r[None, :, None]
-    w_x, _, w_z = inflow_velocity(
-        r,
-        blade.hinge_offset,
-        omega[:, None, None],
-        beta,
-        beta_dot,
-        v_i[:, None, None],
-        cfg.environment.hub_inflow_m_s,
-        np.radians(cfg.environment.azimuth_deg),
-    )
-    b_star = inflow_angle(w_x, w_z)
-    alpha = effective_aoa(phi, b_star)
-    c_l, c_d = model.polar(alpha)
-    c_z, c_x = force_coefficients(c_l, c_d, b_star)
-    rho = cfg.environment.air_density_kg_m3
-    chord = blade.chord[None, :, None]
-    dr = blade.dr[None, :, None]
-    d_fz, d_fx = element_forces(c_z, c_x, w_x, w_z, rho, chord, dr)
-    cos_b = np.cos(beta)
+    motion = cycle_motion(cfg, f, mu, s)
+    thrust_t, torque_t, flap_power_t, hist = _span_sums(model, omega, v_i, motion, detail)
     nw = blade.n_wings
-    thrust_t = nw * np.sum(d_fz * cos_b, axis=1)
-    torque_t = nw * np.sum(d_fx * (blade.hinge_offset + r * cos_b), axis=1)
-    flap_power_t = nw * np.sum(-d_fz * r * beta_dot, axis=1)
     flap_power_w = np.sum(w * flap_power_t, axis=-1)
     if cfg.readings.flap_inertia == "dissipated":
         # hinge moment the drive supplies to move the wing's mass: I_b beta'' plus the
@@ -177,24 +150,47 @@ def _evaluate(
     )
     if not detail:
         return loads, {}
-    extra = dict(
+    extra: dict[str, Any] = dict(zip(HISTORY_FIELDS, hist, strict=True))
+    extra.update(
         s=s,
         w=w,
         motion=motion,
-        alpha=alpha,
-        b_star=b_star,
-        c_l=c_l,
-        c_d=c_d,
-        c_z=c_z,
-        c_x=c_x,
-        w_x=w_x,
-        w_z=w_z,
         thrust_t=thrust_t,
         torque_t=torque_t,
-        chord=chord,
-        dr=dr,
+        chord=blade.chord[None, :, None],
+        dr=blade.dr[None, :, None],
     )
     return loads, extra
+
+
+def _span_sums(
+    model: Model, omega: FloatArray, v_i: FloatArray, motion: WingMotion, detail: bool
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Thrust [N], torque [N m] and flap power [W] of all wings per time sample, (P, 2n) each,
+    from the fused kernel; with ``detail`` also its per-element histories
+    (HISTORY_FIELDS x P x n_elements x 2n), else a placeholder."""
+    blade, env = model.blade, model.cfg.environment
+    shape = (len(HISTORY_FIELDS), *motion.beta.shape[:1], blade.r.size, motion.beta.shape[1])
+    hist = np.empty(shape if detail else (1, 1, 1, 1))
+    sums = span_sums(
+        blade.r,
+        blade.chord,
+        blade.dr,
+        float(blade.hinge_offset),
+        float(blade.n_wings),
+        float(env.air_density_kg_m3),
+        np.asarray(env.hub_inflow_m_s, dtype=np.float64),
+        float(np.radians(env.azimuth_deg)),
+        np.ascontiguousarray(omega, dtype=np.float64),
+        np.ascontiguousarray(v_i, dtype=np.float64),
+        np.ascontiguousarray(motion.beta, dtype=np.float64),
+        np.ascontiguousarray(motion.beta_dot, dtype=np.float64),
+        np.ascontiguousarray(motion.phi, dtype=np.float64),
+        *model.polar.kernel_args(),
+        detail,
+        hist,
+    )
+    return sums[0], sums[1], sums[2], hist
 
 
 def cycle_loads(

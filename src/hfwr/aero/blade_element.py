@@ -8,16 +8,23 @@ an element at span position r (from the flap hinge, hinge offset e from the axis
 Omega (e + r cos beta) along x_bl and r beta_dot along z_bl.
 
 Arrays broadcast with batch dimensions first: ``(..., n_elements, n_time)``.
+
+Each equation is written once, as a scalar function compiled by numba (``*_scalar``). The array
+functions apply it elementwise (:func:`hfwr.elementwise.apply`); the fused cycle kernel
+(:mod:`hfwr.aero.kernel`) calls the same scalar functions per element and time sample.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Geometry
+from hfwr.elementwise import apply
 
 FloatArray = NDArray[np.float64]
 
@@ -69,6 +76,131 @@ def discretise(geometry: Geometry) -> Blade:
     )
 
 
+@njit(cache=True)
+def velocity_scalar(
+    r: float,
+    hinge_offset: float,
+    omega: float,
+    cos_beta: float,
+    sin_beta: float,
+    beta_dot: float,
+    v_i: float,
+    vx: float,
+    vy: float,
+    vz: float,
+    sin_psi: float,
+    cos_psi: float,
+) -> tuple[float, float, float]:
+    """(W_x, W_y, W_z) [m/s] of one element (Eqs 13-14, corrected; see :func:`inflow_velocity`),
+    with beta and the azimuth Psi given by their cosines and sines."""
+    radius = hinge_offset + r * cos_beta
+    in_plane_radial = vx * cos_psi + vy * sin_psi
+    normal_inflow = vz - v_i
+    w_x = -omega * radius - vx * sin_psi + vy * cos_psi
+    w_y = in_plane_radial * cos_beta + normal_inflow * sin_beta
+    w_z = normal_inflow * cos_beta - r * beta_dot - in_plane_radial * sin_beta
+    return w_x, w_y, w_z
+
+
+@njit(cache=True)
+def inflow_angle_scalar(w_x: float, w_z: float) -> float:
+    """Inflow angle beta* [rad] (Eq 1) of one element: atan2(-W_z, -W_x)."""
+    # 0.0 - x (not -x) so that still air (W = +-0) gives beta* = 0, not atan2(-0, -0) = -pi
+    return math.atan2(0.0 - w_z, 0.0 - w_x)
+
+
+@njit(cache=True)
+def effective_aoa_scalar(phi: float, beta_star: float) -> float:
+    """Effective angle of attack alpha* = phi - beta* [rad] (Eq 2)."""
+    return phi - beta_star
+
+
+@njit(cache=True)
+def inflow_direction_scalar(w_x: float, w_z: float) -> tuple[float, float]:
+    """(cos beta*, sin beta*) [-] of the inflow angle of Eq 1 without evaluating it:
+    (-W_x, -W_z) / |W|, and (1, 0) in still air (beta* = 0)."""
+    w = math.sqrt(w_x * w_x + w_z * w_z)
+    if w == 0.0:
+        return 1.0, 0.0
+    return -w_x / w, -w_z / w
+
+
+@njit(cache=True)
+def force_coefficients_scalar(
+    cl: float, cd: float, cos_beta_star: float, sin_beta_star: float
+) -> tuple[float, float]:
+    """(C_z, C_x) [-] of one element (Eq 15; see :func:`force_coefficients`), with beta*
+    given by its cosine and sine."""
+    c, s = cos_beta_star, sin_beta_star
+    return cl * c - cd * s, cd * c + cl * s
+
+
+@njit(cache=True)
+def element_forces_scalar(
+    c_z: float, c_x: float, w_x: float, w_z: float, rho: float, chord: float, dr: float
+) -> tuple[float, float]:
+    """(dF_z, dF_x) [N] of one element (Eq 16; see :func:`element_forces`)."""
+    q_area = 0.5 * rho * (w_x * w_x + w_z * w_z) * chord * dr
+    return q_area * c_z, q_area * c_x
+
+
+@njit(cache=True)
+def _velocity_loop(r, e, omega, beta, beta_dot, v_i, psi, vx, vy, vz):
+    w = np.empty((3, r.size))
+    for i in range(r.size):
+        b, p = beta[i], psi[i]
+        w[0, i], w[1, i], w[2, i] = velocity_scalar(
+            r[i],
+            e[i],
+            omega[i],
+            math.cos(b),
+            math.sin(b),
+            beta_dot[i],
+            v_i[i],
+            vx,
+            vy,
+            vz,
+            math.sin(p),
+            math.cos(p),
+        )
+    return w[0], w[1], w[2]
+
+
+@njit(cache=True)
+def _inflow_angle_loop(w_x, w_z):
+    out = np.empty(w_x.size)
+    for i in range(w_x.size):
+        out[i] = inflow_angle_scalar(w_x[i], w_z[i])
+    return out
+
+
+@njit(cache=True)
+def _effective_aoa_loop(phi, beta_star):
+    out = np.empty(phi.size)
+    for i in range(phi.size):
+        out[i] = effective_aoa_scalar(phi[i], beta_star[i])
+    return out
+
+
+@njit(cache=True)
+def _force_coefficients_loop(cl, cd, beta_star):
+    out = np.empty((2, cl.size))
+    for i in range(cl.size):
+        c, s = math.cos(beta_star[i]), math.sin(beta_star[i])
+        out[0, i], out[1, i] = force_coefficients_scalar(cl[i], cd[i], c, s)
+    return out[0], out[1]
+
+
+@njit(cache=True)
+def _element_forces_loop(c_z, c_x, w_x, w_z, chord, dr, rho):
+    out = np.empty((2, c_z.size))
+    for i in range(c_z.size):
+        out[0, i], out[1, i] = element_forces_scalar(
+            c_z[i], c_x[i], w_x[i], w_z[i], rho, chord[i], dr[i]
+        )
+    return out[0], out[1]
+
+
 def inflow_velocity(
     r: ArrayLike,
     hinge_offset: ArrayLike,
@@ -95,17 +227,9 @@ def inflow_velocity(
     reduces alpha*); W_z's in-plane term is -(V_x cos Psi + V_y sin Psi) sin beta (printed
     +V_x cos Psi sin beta); W_y gains (V_z - v_i) sin beta. All hub-inflow terms vanish in hover.
     """
-    rr = np.asarray(r, float)
-    b = np.asarray(beta, float)
-    cb, sb = np.cos(b), np.sin(b)
-    vx, vy, vz = hub_inflow
-    p = np.asarray(psi, float)
-    radius = np.asarray(hinge_offset, float) + rr * cb
-    in_plane_radial = vx * np.cos(p) + vy * np.sin(p)
-    normal_inflow = vz - np.asarray(v_i, float)
-    w_x = -np.asarray(omega, float) * radius - vx * np.sin(p) + vy * np.cos(p)
-    w_y = in_plane_radial * cb + normal_inflow * sb
-    w_z = normal_inflow * cb - rr * np.asarray(beta_dot, float) - in_plane_radial * sb
+    vx, vy, vz = (float(v) for v in hub_inflow)
+    inputs = (r, hinge_offset, omega, beta, beta_dot, v_i, psi)
+    w_x, w_y, w_z = apply(_velocity_loop, inputs, (vx, vy, vz))
     return w_x, w_y, w_z
 
 
@@ -115,13 +239,12 @@ def inflow_angle(w_x: ArrayLike, w_z: ArrayLike) -> FloatArray:
     The two agree wherever the element moves forward (W_x < 0); atan2 stays defined and
     continuous through W_x = 0 (a flapping wing on a rotor at rest); still air gives 0.
     """
-    # 0.0 - x (not -x) so that still air (W = +-0) gives beta* = 0, not atan2(-0, -0) = -pi
-    return np.arctan2(0.0 - np.asarray(w_z, float), 0.0 - np.asarray(w_x, float))
+    return apply(_inflow_angle_loop, (w_x, w_z))[0]
 
 
 def effective_aoa(phi: ArrayLike, beta_star: ArrayLike) -> FloatArray:
     """Effective angle of attack alpha* = phi - beta* [rad] (Eq 2)."""
-    return np.asarray(phi, float) - np.asarray(beta_star, float)
+    return apply(_effective_aoa_loop, (phi, beta_star))[0]
 
 
 def force_coefficients(
@@ -132,9 +255,8 @@ def force_coefficients(
     C_z = C_L cos beta* - C_D sin beta* along z_bl (up);
     C_x = C_D cos beta* + C_L sin beta* along -x_bl (positive resists the rotation).
     """
-    c, s = np.cos(beta_star), np.sin(beta_star)
-    cl_, cd_ = np.asarray(cl, float), np.asarray(cd, float)
-    return cl_ * c - cd_ * s, cd_ * c + cl_ * s
+    c_z, c_x = apply(_force_coefficients_loop, (cl, cd, beta_star))
+    return c_z, c_x
 
 
 def element_forces(
@@ -151,5 +273,5 @@ def element_forces(
     dF = 1/2 rho (W_x^2 + W_z^2) c dr C; the spanwise W_y does not enter (blade-element
     independence).
     """
-    q_area = 0.5 * rho * (np.square(w_x) + np.square(w_z)) * np.asarray(chord) * np.asarray(dr)
-    return q_area * np.asarray(c_z), q_area * np.asarray(c_x)
+    f_z, f_x = apply(_element_forces_loop, (c_z, c_x, w_x, w_z, chord, dr), (float(rho),))
+    return f_z, f_x

@@ -1,8 +1,14 @@
 """Aerofoil coefficients C_L(alpha*), C_D(alpha*) of a flapping/rotating wing section.
 
 Every model takes the local angle of attack ``alpha`` in radians as an array of any shape and
-returns ``(cl, cd)``, two float64 arrays of the same shape (0-d for a scalar). The functions are
-pure numpy: no printing and no file I/O, except :func:`load_polar_table`, which reads a CSV polar.
+returns ``(cl, cd)``, two float64 arrays of the same shape (0-d for a scalar). No printing and no
+file I/O, except :func:`load_polar_table`, which reads a CSV polar.
+
+Each formula is written once, as a scalar function compiled by numba (``*_scalar``), and
+:func:`polar_scalar` picks one by its code. The array functions apply that scalar form
+elementwise (:func:`hfwr.elementwise.apply`), and the fused cycle kernel
+(:mod:`hfwr.aero.kernel`) calls it per blade element and time sample, so both paths evaluate
+the same formula.
 
 Models
 ------
@@ -30,8 +36,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from hfwr.elementwise import apply
 from hfwr.errors import ConfigError, DataError
 
 if TYPE_CHECKING:
@@ -87,26 +95,136 @@ def _require_finite(**params: float) -> None:
         raise ConfigError(bad)
 
 
-def _wrap_deg_half_open_above(alpha_deg: FloatArray) -> FloatArray:
-    """Wrap angles into (-180, 180] [deg]."""
-    return 180.0 - np.mod(180.0 - alpha_deg, 360.0)
+# Polar codes: which scalar formula :func:`polar_scalar` evaluates.
+CODE_DICKINSON_ODD = 0
+CODE_DICKINSON_RAW = 1
+CODE_SINUSOIDAL = 2
+CODE_LINEAR = 3
+CODE_TABLE = 4
+
+_DEG_PER_RAD = 180.0 / math.pi  # as numpy.degrees
+_RAD_PER_DEG = math.pi / 180.0  # as numpy.radians
+_TWO_PI = 2.0 * math.pi
+_NO_TABLE = np.zeros(2)  # placeholder table column for polars without a table
 
 
-def _wrap_rad_half_open_above(alpha: FloatArray) -> FloatArray:
-    """Wrap angles into (-pi, pi] [rad]."""
-    return math.pi - np.mod(math.pi - alpha, 2.0 * math.pi)
-
-
-def _wrap_rad_half_open_below(alpha: FloatArray) -> FloatArray:
-    """Wrap angles into [-pi, pi) [rad]."""
-    return np.mod(alpha + math.pi, 2.0 * math.pi) - math.pi
-
-
-def _dickinson_fit_deg(alpha_deg: FloatArray) -> Coefficients:
+@njit(cache=True)
+def _dickinson_fit_deg(alpha_deg: float) -> tuple[float, float]:
     """The raw Dickinson et al. (1999) formulas with alpha in degrees."""
-    cl = _DLS_CL0 + _DLS_CL_AMP * np.sin(np.radians(_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG))
-    cd = _DLS_CD0 - _DLS_CD_AMP * np.cos(np.radians(_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG))
-    return np.asarray(cl, dtype=np.float64), np.asarray(cd, dtype=np.float64)
+    x_l = (_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG) * _RAD_PER_DEG
+    x_d = (_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG) * _RAD_PER_DEG
+    cl = _DLS_CL0 + _DLS_CL_AMP * math.sin(x_l)
+    cd = _DLS_CD0 - _DLS_CD_AMP * math.cos(x_d)
+    return cl, cd
+
+
+@njit(cache=True)
+def dickinson_scalar(alpha: float, odd: bool) -> tuple[float, float]:
+    """(C_L, C_D) [-] of the Dickinson fit at alpha [rad]; ``odd`` selects the extension
+    (see :func:`dickinson`)."""
+    a_deg = alpha * _DEG_PER_RAD
+    if not odd:
+        return _dickinson_fit_deg(a_deg)
+    x = 180.0 - a_deg
+    # into (-180, 180] [deg]; x % 360 is x itself on [0, 360): skip the slow fmod there
+    wrapped = 180.0 - (x if 0.0 <= x < 360.0 else x % 360.0)
+    sign = 1.0 if wrapped >= 0.0 else -1.0
+    mag = abs(wrapped)
+    beyond = mag > 90.0
+    folded = 180.0 - mag if beyond else mag
+    cl_fit, cd_fit = _dickinson_fit_deg(folded)
+    return sign * (-1.0 if beyond else 1.0) * cl_fit, cd_fit  # NaN alpha stays NaN
+
+
+@njit(cache=True)
+def sinusoidal_scalar(alpha: float, cl_max: float, cd0: float, cd90: float) -> tuple[float, float]:
+    """(C_L, C_D) [-] of the flat-plate sinusoidal polar at alpha [rad] (see
+    :func:`sinusoidal`)."""
+    s = math.sin(alpha)
+    return cl_max * math.sin(2.0 * alpha), cd0 + (cd90 - cd0) * (s * s)
+
+
+@njit(cache=True)
+def linear_scalar(alpha: float, lift_slope: float, cd0: float) -> tuple[float, float]:
+    """(C_L, C_D) [-] of the linear polar at alpha [rad], wrapped into (-pi, pi] (see
+    :func:`linear`)."""
+    a = math.pi - (math.pi - alpha) % _TWO_PI
+    return lift_slope * a, (math.nan if math.isnan(a) else cd0)
+
+
+@njit(cache=True)
+def _interp(x: float, xp: FloatArray, fp: FloatArray) -> float:
+    """numpy.interp at one point: linear between the bracketing entries, end values beyond."""
+    n = xp.size
+    if x < xp[0]:
+        return float(fp[0])
+    if x > xp[n - 1]:
+        return float(fp[n - 1])
+    j = int(np.searchsorted(xp, x, side="right")) - 1
+    if j >= n - 1 or xp[j] == x:
+        return float(fp[min(j, n - 1)])
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    y = slope * (x - xp[j]) + fp[j]
+    if math.isnan(y):
+        y = slope * (x - xp[j + 1]) + fp[j + 1]
+        if math.isnan(y) and fp[j] == fp[j + 1]:
+            y = fp[j]
+    return float(y)
+
+
+@njit(cache=True)
+def tabulated_scalar(
+    alpha: float, t_alpha: FloatArray, t_cl: FloatArray, t_cd: FloatArray
+) -> tuple[float, float]:
+    """(C_L, C_D) [-] interpolated in a table at alpha [rad], wrapped into [-pi, pi) (see
+    :func:`tabulated`)."""
+    a = (alpha + math.pi) % _TWO_PI - math.pi
+    return _interp(a, t_alpha, t_cl), _interp(a, t_alpha, t_cd)
+
+
+@njit(cache=True)
+def polar_scalar(
+    code: int,
+    params: FloatArray,
+    t_alpha: FloatArray,
+    t_cl: FloatArray,
+    t_cd: FloatArray,
+    alpha: float,
+) -> tuple[float, float]:
+    """(C_L, C_D) [-] at alpha [rad] of the polar with this code and parameters.
+
+    ``params``: sinusoidal (cl_max, cd0, cd90), linear (lift_slope, cd0), else unused;
+    ``t_alpha`` [rad], ``t_cl``, ``t_cd``: the table (CODE_TABLE only).
+    """
+    if code == CODE_DICKINSON_ODD:
+        return dickinson_scalar(alpha, True)
+    if code == CODE_DICKINSON_RAW:
+        return dickinson_scalar(alpha, False)
+    if code == CODE_SINUSOIDAL:
+        return sinusoidal_scalar(alpha, params[0], params[1], params[2])
+    if code == CODE_LINEAR:
+        return linear_scalar(alpha, params[0], params[1])
+    return tabulated_scalar(alpha, t_alpha, t_cl, t_cd)
+
+
+@njit(cache=True)
+def _polar_loop(alpha, code, params, t_alpha, t_cl, t_cd):
+    out = np.empty((2, alpha.size))
+    for i in range(alpha.size):
+        out[0, i], out[1, i] = polar_scalar(code, params, t_alpha, t_cl, t_cd, alpha[i])
+    return out[0], out[1]
+
+
+def _apply(
+    alpha: ArrayLike,
+    code: int,
+    params: tuple[float, ...] = (0.0,),
+    table: PolarTable | None = None,
+) -> Coefficients:
+    """Evaluate the scalar polar ``code`` elementwise over ``alpha`` [rad]."""
+    cols = (_NO_TABLE,) * 3 if table is None else (table.alpha, table.cl, table.cd)
+    cl, cd = apply(_polar_loop, (alpha,), (code, np.asarray(params, dtype=np.float64), *cols))
+    return cl, cd
 
 
 def dickinson(alpha: ArrayLike, extension: Literal["odd", "raw"] = "odd") -> Coefficients:
@@ -153,19 +271,15 @@ def dickinson(alpha: ArrayLike, extension: Literal["odd", "raw"] = "odd") -> Coe
     Dickinson, M. H., Lehmann, F.-O. & Sane, S. P. (1999). Wing rotation and the aerodynamic
     basis of insect flight. *Science* 284(5422), 1954-1960.
     """
-    a_deg = np.degrees(_as_float_array(alpha))
+    return _apply(alpha, _dickinson_code(extension))
+
+
+def _dickinson_code(extension: str) -> int:
     if extension == "raw":
-        return _dickinson_fit_deg(a_deg)
+        return CODE_DICKINSON_RAW
     if extension != "odd":
         raise ConfigError(f"extension = {extension!r}: must be 'odd' or 'raw'")
-    wrapped = _wrap_deg_half_open_above(a_deg)
-    sign = np.where(wrapped >= 0.0, 1.0, -1.0)
-    mag = np.abs(wrapped)
-    beyond = mag > 90.0
-    folded = np.where(beyond, 180.0 - mag, mag)
-    cl_fit, cd_fit = _dickinson_fit_deg(folded)
-    cl = sign * np.where(beyond, -1.0, 1.0) * cl_fit  # NaN alpha stays NaN through cl_fit
-    return np.asarray(cl, dtype=np.float64), cd_fit
+    return CODE_DICKINSON_ODD
 
 
 def sinusoidal(alpha: ArrayLike, cl_max: float, cd0: float, cd90: float) -> Coefficients:
@@ -202,10 +316,7 @@ def sinusoidal(alpha: ArrayLike, cl_max: float, cd0: float, cd90: float) -> Coef
     Wang, Z. J., Birch, J. M. & Dickinson, M. H. (2004). *J. Exp. Biol.* 207, 449-460.
     """
     _require_finite(cl_max=cl_max, cd0=cd0, cd90=cd90)
-    a = _as_float_array(alpha)
-    cl = cl_max * np.sin(2.0 * a)
-    cd = cd0 + (cd90 - cd0) * np.sin(a) ** 2
-    return np.asarray(cl, dtype=np.float64), np.asarray(cd, dtype=np.float64)
+    return _apply(alpha, CODE_SINUSOIDAL, (cl_max, cd0, cd90))
 
 
 def linear(alpha: ArrayLike, lift_slope: float, cd0: float) -> Coefficients:
@@ -240,11 +351,7 @@ def linear(alpha: ArrayLike, lift_slope: float, cd0: float) -> Coefficients:
     Anderson, J. D. (2017). *Fundamentals of Aerodynamics*, 6th ed., Sec. 4.7 (thin aerofoil).
     """
     _require_finite(lift_slope=lift_slope, cd0=cd0)
-    a = _wrap_rad_half_open_above(_as_float_array(alpha))
-    cl = lift_slope * a
-    cd = np.full_like(a, float(cd0))
-    cd[np.isnan(a)] = np.nan
-    return np.asarray(cl, dtype=np.float64), cd
+    return _apply(alpha, CODE_LINEAR, (lift_slope, cd0))
 
 
 @dataclass(frozen=True, eq=False)
@@ -439,7 +546,7 @@ def load_polar_table(path: str | Path) -> PolarTable:
 def tabulated(alpha: ArrayLike, table: PolarTable) -> Coefficients:
     """Linearly interpolated tabulated polar.
 
-    Alpha is wrapped into [-pi, pi) and interpolated with :func:`numpy.interp`; beyond the
+    Alpha is wrapped into [-pi, pi) and interpolated as :func:`numpy.interp` does; beyond the
     table's ends (only possible within the 1e-9 deg coverage tolerance) the end values hold.
 
     Parameters
@@ -454,13 +561,7 @@ def tabulated(alpha: ArrayLike, table: PolarTable) -> Coefficients:
     cl, cd : ndarray of float64
         Lift and drag coefficients [-], shaped like ``alpha``.
     """
-    a = _wrap_rad_half_open_below(_as_float_array(alpha))
-    cl = np.interp(a, table.alpha, table.cl)
-    cd = np.interp(a, table.alpha, table.cd)
-    return (
-        np.asarray(cl, dtype=np.float64).reshape(a.shape),
-        np.asarray(cd, dtype=np.float64).reshape(a.shape),
-    )
+    return _apply(alpha, CODE_TABLE, table=table)
 
 
 @dataclass(frozen=True)
@@ -473,14 +574,29 @@ class Polar:
         The model's name, as in ``aero.polar`` ("dickinson", "sinusoidal", "linear", "table").
     function : callable
         ``alpha [rad] -> (cl, cd)`` with the parameters bound.
+    code : int
+        The scalar formula :func:`polar_scalar` evaluates (``CODE_*``).
+    params : tuple of float
+        Its parameters (see :func:`polar_scalar`).
+    table : PolarTable or None
+        The table, for ``code == CODE_TABLE``.
     """
 
     name: str
     function: Callable[[ArrayLike], Coefficients] = field(repr=False, compare=False)
+    code: int = CODE_DICKINSON_ODD
+    params: tuple[float, ...] = (0.0,)
+    table: PolarTable | None = field(default=None, repr=False, compare=False)
 
     def __call__(self, alpha: ArrayLike) -> Coefficients:
         """Lift and drag coefficients [-] at angle of attack ``alpha`` [rad]."""
         return self.function(alpha)
+
+    def kernel_args(self) -> tuple[int, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """(code, params, table alpha [rad], table cl, table cd) for :func:`polar_scalar`."""
+        t = self.table
+        cols = (_NO_TABLE,) * 3 if t is None else (t.alpha, t.cl, t.cd)
+        return (self.code, np.asarray(self.params, dtype=np.float64), *cols)
 
 
 def make_polar(aero: Aero, resolve: Callable[[str], Path] | None = None) -> Polar:
@@ -511,19 +627,22 @@ def make_polar(aero: Aero, resolve: Callable[[str], Path] | None = None) -> Pola
     """
     name = aero.polar
     if name == "dickinson":
-        return Polar(name, partial(dickinson, extension=aero.dickinson_extension))
+        code = _dickinson_code(aero.dickinson_extension)
+        return Polar(name, partial(dickinson, extension=aero.dickinson_extension), code)
     if name == "sinusoidal":
         _require_finite(cl_max=aero.cl_max, cd0=aero.cd0, cd90=aero.cd90)
-        return Polar(name, partial(sinusoidal, cl_max=aero.cl_max, cd0=aero.cd0, cd90=aero.cd90))
+        fn = partial(sinusoidal, cl_max=aero.cl_max, cd0=aero.cd0, cd90=aero.cd90)
+        return Polar(name, fn, CODE_SINUSOIDAL, (aero.cl_max, aero.cd0, aero.cd90))
     if name == "linear":
         _require_finite(lift_slope_per_rad=aero.lift_slope_per_rad, cd0_linear=aero.cd0_linear)
-        return Polar(name, partial(linear, lift_slope=aero.lift_slope_per_rad, cd0=aero.cd0_linear))
+        fn = partial(linear, lift_slope=aero.lift_slope_per_rad, cd0=aero.cd0_linear)
+        return Polar(name, fn, CODE_LINEAR, (aero.lift_slope_per_rad, aero.cd0_linear))
     if name == "table":
         if not aero.table_file:
             raise ConfigError("aero.polar = 'table' needs aero.table_file (a CSV polar)")
         path = (resolve or Path)(aero.table_file)
         table = load_polar_table(path)
-        return Polar(name, partial(tabulated, table=table))
+        return Polar(name, partial(tabulated, table=table), CODE_TABLE, table=table)
     raise ConfigError(
         f"aero.polar = {name!r}: must be one of 'dickinson', 'sinusoidal', 'linear', 'table'"
     )
