@@ -262,3 +262,26 @@ def test_cli_motor_model_option_on_point_and_sweep(tmp_path: object) -> None:
     assert bad.exit_code == 2
     lines = [ln for ln in bad.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and "readings.motor_model" in lines[0]
+
+
+def test_energy_checks_name_the_motor_and_its_cap() -> None:
+    """A shaft or flap load above what the motor gives makes the point infeasible, with the
+    need and the cap in the reason: eta*P under the fits, the DC draw under "dc"."""
+    cfg = CFG
+    b = evaluate_points(build_model(cfg), [5.0, 20.0], [0.2, 0.5], 0.5, omega=[400.0, np.nan])
+    assert not b.feasible[0] and b.feasible[1]
+    cap = cfg.motors.efficiency * float(b.split.power_rot_w[0])
+    assert b.reason[0] == (
+        f"rotor needs {float(b.power_rot_aero_w[0]):.3g} W of shaft power, more than the "
+        f"rotation motor gives, eta*P_rot = {cap:.3g} W"
+    )
+    d = evaluate_points(build_model(DC), 5.0, 0.2, 0.5, omega=400.0)
+    assert d.reason[0].endswith(f"its DC draw = {float(d.power_rot_electrical_w[0]):.3g} W")
+    weak = CFG.with_updates({"motors.efficiency": 0.01})
+    w = evaluate_points(build_model(weak), 25.0, 0.99, 0.5)
+    cap_f = 0.01 * float(w.split.power_flap_w[0])
+    need = float(w.equilibrium.loads.flap_drive_w[0])
+    assert need > cap_f
+    assert w.reason[0] == (
+        f"flapping needs {need:.3g} W, more than the flap motor gives, eta*P_flap = {cap_f:.3g} W"
+    )

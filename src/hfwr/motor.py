@@ -214,6 +214,22 @@ FLAP_GEAR_EFFICIENCY = 0.9
 FLAP_FRICTION_NM = 1.67e-3
 
 
+def _fitted_8520(
+    gear_ratio: float, gear_efficiency: float, friction_nm: float, overrides: dict[str, float]
+) -> DCMotor:
+    """The fitted 8520 motor and source (R, V_b, R_s, D0) behind a given gear, with overrides."""
+    base = DCMotor(
+        resistance_ohm=R_FIT_OHM,
+        brush_drop_v=BRUSH_DROP_FIT_V,
+        source_resistance_ohm=SOURCE_FIT_OHM,
+        duty_offset=DUTY_OFFSET_FIT,
+        gear_ratio=gear_ratio,
+        gear_efficiency=gear_efficiency,
+        friction_torque_nm=friction_nm,
+    )
+    return replace(base, **overrides)
+
+
 def rotation_motor(**overrides: float) -> DCMotor:
     """The rotation motor: an 8520 (fitted R = 0.2471 Ohm, brush drop 0.0453 V) through a
     N = 28, eta = 0.91 reduction (N eta = 25.5), behind the fitted source (R_s = 0.13 Ohm,
@@ -221,16 +237,9 @@ def rotation_motor(**overrides: float) -> DCMotor:
 
     Keyword arguments override any :class:`DCMotor` field.
     """
-    base = DCMotor(
-        resistance_ohm=R_FIT_OHM,
-        brush_drop_v=BRUSH_DROP_FIT_V,
-        source_resistance_ohm=SOURCE_FIT_OHM,
-        duty_offset=DUTY_OFFSET_FIT,
-        gear_ratio=ROTATION_GEAR_RATIO,
-        gear_efficiency=ROTATION_GEAR_EFFICIENCY,
-        friction_torque_nm=ROTATION_FRICTION_NM,
+    return _fitted_8520(
+        ROTATION_GEAR_RATIO, ROTATION_GEAR_EFFICIENCY, ROTATION_FRICTION_NM, overrides
     )
-    return replace(base, **overrides)
 
 
 def flap_motor(**overrides: float) -> DCMotor:
@@ -240,16 +249,7 @@ def flap_motor(**overrides: float) -> DCMotor:
 
     Keyword arguments override any :class:`DCMotor` field.
     """
-    base = DCMotor(
-        resistance_ohm=R_FIT_OHM,
-        brush_drop_v=BRUSH_DROP_FIT_V,
-        source_resistance_ohm=SOURCE_FIT_OHM,
-        duty_offset=DUTY_OFFSET_FIT,
-        gear_ratio=FLAP_GEAR_RATIO,
-        gear_efficiency=FLAP_GEAR_EFFICIENCY,
-        friction_torque_nm=FLAP_FRICTION_NM,
-    )
-    return replace(base, **overrides)
+    return _fitted_8520(FLAP_GEAR_RATIO, FLAP_GEAR_EFFICIENCY, FLAP_FRICTION_NM, overrides)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -92,6 +92,20 @@ def _energy_flow(state: Any, use: NDArray[np.bool_]) -> dict[str, FloatArray]:
     }
 
 
+def _over_cap(
+    reason: NDArray[Any], need_w: FloatArray, cap_w: FloatArray, head: str, tail: str
+) -> NDArray[Any]:
+    """Where no reason is set yet and ``need_w`` exceeds ``cap_w`` (beyond 1e-9 relative plus
+    1e-9 W), the reason ``head <need> tail= <cap> W``: an energy check of one motor."""
+    tol = 1e-9
+    over = need_w > cap_w * (1 + tol) + tol
+    text = np.char.add(
+        np.char.add(head, np.char.mod("%.3g", need_w)),
+        np.char.add(tail + "= ", np.char.mod("%.3g W", cap_w)),
+    )
+    return np.asarray(np.where((reason == "") & over, text, reason))
+
+
 def _concat(parts: list[Any]) -> Any:
     """Concatenate dataclasses of 1-D (or (P, ...)) arrays, dicts of arrays, recursively."""
     first = parts[0]
@@ -273,41 +287,27 @@ def evaluate_points(
     detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
     p_rot_aero = eq.omega * (eq.loads.torque_nm + cfg.motors.friction_torque_nm)
     p_flap_aero = eq.loads.flap_power_w
-    tol = 1e-9
     rot_cap = p_rot_el if dc else eta * split.power_rot_w
-    rot_over = p_rot_aero > rot_cap * (1 + tol) + tol
-    flap_cap = p_flap_el if flap_from_load(cfg) else eta * split.power_flap_w
+    flap_cap = p_flap_el if load_f else eta * split.power_flap_w
     # the flap drive must deliver the aerodynamic and (readings.flap_inertia) inertial load
     p_flap_drive = eq.loads.flap_drive_w
-    flap_over = p_flap_drive > flap_cap * (1 + tol) + tol
     reason = split.reason.astype(object)
     reason = np.where(reason == "", eq.reason, reason)
     reason = np.where(reason == "", flap_why, reason)
-    reason = np.where(
-        (reason == "") & rot_over,
-        np.char.add(
-            np.char.add("rotor needs ", np.char.mod("%.3g", p_rot_aero)),
-            np.char.add(
-                " W of shaft power, more than the rotation motor gives, "
-                + ("its DC draw " if dc else "eta*P_rot ")
-                + "= ",
-                np.char.mod("%.3g W", rot_cap),
-            ),
-        ),
+    reason = _over_cap(
         reason,
+        p_rot_aero,
+        rot_cap,
+        "rotor needs ",
+        " W of shaft power, more than the rotation motor gives, "
+        + ("its DC draw " if dc else "eta*P_rot "),
     )
-    reason = np.where(
-        (reason == "") & flap_over,
-        np.char.add(
-            np.char.add("flapping needs ", np.char.mod("%.3g", p_flap_drive)),
-            np.char.add(
-                " W, more than the flap motor gives, "
-                + ("its DC draw " if flap_from_load(cfg) else "eta*P_flap ")
-                + "= ",
-                np.char.mod("%.3g W", flap_cap),
-            ),
-        ),
+    reason = _over_cap(
         reason,
+        p_flap_drive,
+        flap_cap,
+        "flapping needs ",
+        " W, more than the flap motor gives, " + ("its DC draw " if load_f else "eta*P_flap "),
     )
     reason = reason.astype(str)
     return PointBatch(

@@ -387,7 +387,7 @@ def available_torque(drive: Drive, omega: FloatArray, friction: float) -> FloatA
 def _flap_residual(d: Drive, f: FloatArray, flap_drive_w: FloatArray) -> FloatArray:
     """Flap motor torque at the crank minus the mean load torque [N m], where f follows from
     the load (0 elsewhere): T0 - slope 2 pi f - P_drive / (2 pi f)."""
-    load = d.flap_torque_nm > 0.0
+    load = d.flap_from_load
     w = 2.0 * np.pi * np.where(load, f, 1.0)
     return np.asarray(
         np.where(load, d.flap_torque_nm - d.flap_slope_nm_s * w - flap_drive_w / w, 0.0)
@@ -422,7 +422,7 @@ def _newton_equilibrium(
         [cfg.numerics.omega_xtol_rad_s, cfg.numerics.inflow_xtol_m_s, cfg.numerics.flap_xtol_hz]
     )[:, None]
     n = omega0.size
-    load = drive.flap_torque_nm > 0.0
+    load = drive.flap_from_load
     f_hi = np.where(load, drive.flap_max_hz * (1.0 - 1e-9), np.inf)
     f_lo = np.where(load, drive.flap_max_hz * 1e-4, 0.0)
     x = np.stack(
@@ -444,7 +444,7 @@ def _newton_equilibrium(
         if not np.any(act):
             break
         a = np.flatnonzero(act)
-        d = Drive(*(getattr(drive, k)[a] for k in drive.__dataclass_fields__))
+        d = _sub(drive, a)
         xa = x[:, a]
         o, vv, ff = xa
         ld = load[a]
@@ -472,7 +472,7 @@ def _newton_equilibrium(
         xx = np.concatenate(xs, axis=1)
         sel = np.concatenate(pts)
         loads = _evaluate(model, xx[2], d.mu[sel], xx[0], xx[1])[0]
-        dd = Drive(*(getattr(d, k)[sel] for k in d.__dataclass_fields__))
+        dd = _sub(d, sel)
         r_all = np.stack(
             [
                 available_torque(dd, xx[0], friction) - loads.torque_nm,
@@ -607,19 +607,26 @@ def initial_guess(model: Model, drive: Drive) -> tuple[FloatArray, FloatArray]:
 Guess = tuple[FloatArray, ...]  # (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])
 
 
+def _flap_reference(d: Drive) -> FloatArray:
+    """The reference f [Hz] of a cold start: Eq 18's f (drive.f), inside the crank's range,
+    or half the no-load frequency where Eq 18 gives none."""
+    f_max = d.flap_max_hz
+    return np.asarray(np.where(d.f > 0, np.minimum(d.f, 0.9 * f_max), 0.5 * f_max))
+
+
 def _flap_guess(model: Model, d: Drive, om: FloatArray, v: FloatArray) -> FloatArray:
     """A starting f [Hz] for a load-driven crank from one evaluation at a reference f.
 
     The flapping load torque grows about as (2 pi f)^2, so with P_ref at omega_ref the
     balance T0 - slope w = c w^2, c = P_ref / omega_ref^3, is a quadratic in w = 2 pi f.
     """
-    f_max = d.flap_max_hz
-    f_ref = np.where(d.f > 0, np.minimum(d.f, 0.9 * f_max), 0.5 * f_max)
+    f_ref = _flap_reference(d)
     w_ref = 2.0 * np.pi * f_ref
     p_ref = _evaluate(model, f_ref, d.mu, om, v)[0].flap_drive_w
     c = np.maximum(p_ref, 1e-12) / w_ref**3
     s_ = d.flap_slope_nm_s
     w = (-s_ + np.sqrt(s_ * s_ + 4.0 * c * d.flap_torque_nm)) / (2.0 * c)
+    f_max = d.flap_max_hz
     return np.asarray(np.clip(w / (2.0 * np.pi), 0.05 * f_max, 0.95 * f_max))
 
 
@@ -711,8 +718,7 @@ def solve_equilibrium(model: Model, drive: Drive, guess: Guess | None = None) ->
             f0 = guess[2][idx] if len(guess) > 2 else _flap_guess(model, d, o0, v0)
             f0 = np.where(np.isfinite(f0) & (f0 > 0), f0, _flap_guess(model, d, o0, v0))
         else:
-            f_ref = np.where(d.f > 0, np.minimum(d.f, 0.9 * d.flap_max_hz), 0.5 * d.flap_max_hz)
-            o0, v0 = initial_guess(model, dataclasses.replace(d, f=f_ref))
+            o0, v0 = initial_guess(model, dataclasses.replace(d, f=_flap_reference(d)))
             f0 = _flap_guess(model, d, o0, v0)
             o0, v0 = initial_guess(model, dataclasses.replace(d, f=f0))
         o_n, v_n, f_n, c_n, _ = _newton_equilibrium(model, d, o0, v0, f0)
@@ -779,8 +785,6 @@ def _solve_given_f(model: Model, drive: Drive, guess: Guess | None = None) -> Eq
     prescribed = np.isfinite(drive.omega_prescribed)
     omega[prescribed] = drive.omega_prescribed[prescribed]
 
-    sub = _sub
-
     def h(
         om: FloatArray,
         f_: FloatArray,
@@ -800,12 +804,12 @@ def _solve_given_f(model: Model, drive: Drive, guess: Guess | None = None) -> Eq
         guess = tuple(np.zeros(npts) for _ in range(2))
         assert guess is not None
         fi0 = np.flatnonzero(free)
-        g_o, g_v = initial_guess(model, sub(drive, free))
+        g_o, g_v = initial_guess(model, _sub(drive, free))
         guess[0][fi0], guess[1][fi0] = g_o, g_v
     if guess is not None and np.any(free):
         # fast path: Newton from the warm start; points it cannot settle fall back below
         fi = np.flatnonzero(free)
-        d_n = sub(drive, free)
+        d_n = _sub(drive, free)
         o_n, v_n, _, c_n, it_n = _newton_equilibrium(model, d_n, guess[0][fi], guess[1][fi])
         screened = _no_earlier_crossing(model, d_n, o_n, v_n, friction)
         c_n &= screened
@@ -820,7 +824,7 @@ def _solve_given_f(model: Model, drive: Drive, guess: Guess | None = None) -> Eq
         # and h changes sign within +-2 %, instead of the full scan below
         near = np.flatnonzero(~c_n & screened & (o_n > 0.0) & np.isfinite(o_n))
         if near.size:
-            d_l = sub(d_n, near)
+            d_l = _sub(d_n, near)
             args_l = (d_l.f, d_l.mu, d_l.torque_fit_nm, d_l.power_limit_w, d_l.torque_slope_nm_s)
             lo_l, hi_l = 0.98 * o_n[near], 1.02 * o_n[near]
             both = h(np.concatenate([lo_l, hi_l]), *(np.concatenate([a, a]) for a in args_l))
@@ -841,7 +845,7 @@ def _solve_given_f(model: Model, drive: Drive, guess: Guess | None = None) -> Eq
                 nit[took] += res.nit[res.success]
                 free[took] = False
     if np.any(free):
-        d = sub(drive, free)
+        d = _sub(drive, free)
         args = (d.f, d.mu, d.torque_fit_nm, d.power_limit_w, d.torque_slope_nm_s)
         om_max = cfg.numerics.omega_max_rad_s
         # spin-up rule: the rotor starts from rest and settles at the FIRST crossing of
