@@ -81,10 +81,6 @@ _TABLE_ALPHA_TOL_DEG = 1e-9
 _MAX_REPORTED_PROBLEMS = 25
 
 
-def _as_float_array(alpha: ArrayLike) -> FloatArray:
-    return np.asarray(alpha, dtype=np.float64)
-
-
 def _require_finite(**params: float) -> None:
     bad = [
         f"{name} = {value!r}: must be a finite number"
