@@ -121,3 +121,14 @@ def test_report_explains_the_decomposition_from_its_numbers(run: tuple[Path, dic
     # the DC reading flaps where its flap motor meets the load, recorded as such
     assert doc["readings"]["one-pass-dc:cz"]["flap_frequency"] == "load"
     assert doc["readings"]["one-pass:cz"]["flap_frequency"] == "fit"
+
+
+def test_claims_are_unchanged_from_the_stored_fixture(run: tuple[Path, dict]) -> None:
+    """Issue 12: claims.json of reproduce equals tests/regression/claims.json (numbers within
+    1e-12 relative, verdicts identical)."""
+    from test_regression import HERE, assert_same
+
+    out, _ = run
+    doc = json.loads((out / "claims.json").read_text())
+    doc.pop("timing_s", None)
+    assert_same(doc, json.loads((HERE / "claims.json").read_text()), "claims")
