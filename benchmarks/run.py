@@ -30,10 +30,10 @@ from typing import Any
 import numpy as np
 
 from hfwr import __version__
-from hfwr.analysis import solve_sweep
+from hfwr.analysis.sweeps import solve_sweep
 from hfwr.config import Config, default_config
+from hfwr.equilibrium import WORK, build_model
 from hfwr.point import evaluate_points
-from hfwr.rotor import WORK, build_model
 
 # Floating-point operations of one (element, time) sample of rotor._evaluate, counting each
 # arithmetic operation, comparison and transcendental call as one: kinematics (beta, beta_dot,

@@ -1,4 +1,4 @@
-"""Tests of hfwr.aero.blade_element (Eqs 1-2, 13-16).
+"""Tests of hfwr.physics.aero.blade_element (Eqs 1-2, 13-16).
 
 Every expected value is computed here independently: the relative air velocity from explicit
 rotation matrices (hub axes -> blade axes), the force coefficients from the geometric meaning
@@ -14,7 +14,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hfwr.aero.blade_element import (
+from hfwr.config import Geometry
+from hfwr.physics.aero.blade_element import (
     discretise,
     effective_aoa,
     element_forces,
@@ -22,7 +23,6 @@ from hfwr.aero.blade_element import (
     inflow_angle,
     inflow_velocity,
 )
-from hfwr.config import Geometry
 
 finite = dict(allow_nan=False, allow_infinity=False)
 speeds = st.floats(-20.0, 20.0, **finite)

@@ -38,12 +38,12 @@ from hfwr.calibrate import (
     parse_parameters,
     predict_lift,
 )
-from hfwr.cli_calibrate import calibrate_app
+from hfwr.cli.calibrate import calibrate_app
 from hfwr.config import Config, default_config, load_config
+from hfwr.equilibrium import build_model
 from hfwr.errors import ConfigError, DataError, InputError
-from hfwr.io import dumps_json
+from hfwr.output.io import dumps_json
 from hfwr.point import evaluate_points
-from hfwr.rotor import build_model
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -985,7 +985,7 @@ def test_dc_fit_errors_name_the_column() -> None:
 
 def test_dc_toml_loads_and_the_motor_model_reproduces_the_bench(tmp_path: Path) -> None:
     from hfwr import cli
-    from hfwr.motor import motors_from_config, operate_at_voltage
+    from hfwr.physics.motor import motors_from_config, operate_at_voltage
 
     assert CFG.motor.brush_drop_v == CFG_VB
     cols = dc_columns(brush_drop_v=CFG_VB)  # the motor has the base configuration's V_b

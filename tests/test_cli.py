@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 
 from hfwr import cli
 from hfwr.config import load_config, validate_config
-from hfwr.io import read_dataset
+from hfwr.output.io import read_dataset
 
 runner = CliRunner()
 SRC = Path(__file__).resolve().parents[1] / "src"

@@ -1,4 +1,4 @@
-"""Tests of hfwr.aero.coefficients: every expected value is computed here independently."""
+"""Tests of hfwr.physics.aero.coefficients: every expected value is computed here independently."""
 
 from __future__ import annotations
 
@@ -10,7 +10,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from hfwr.aero.coefficients import (
+from hfwr.config import Aero, Config
+from hfwr.errors import ConfigError, DataError
+from hfwr.physics.aero.coefficients import (
     Polar,
     PolarTable,
     dickinson,
@@ -20,8 +22,6 @@ from hfwr.aero.coefficients import (
     sinusoidal,
     tabulated,
 )
-from hfwr.config import Aero, Config
-from hfwr.errors import ConfigError, DataError
 
 D = math.radians
 TOL = 1e-12

@@ -1,4 +1,4 @@
-"""Tests of hfwr.cycle: Eqs 23-25 and the self-consistent mu solver.
+"""Tests of hfwr.physics.cycle: Eqs 23-25 and the self-consistent mu solver.
 
 Expected values are computed by hand (closed forms written out in the tests) or by an
 independent re-implementation of Eq 25 in this file; nothing is taken from the code under test.
@@ -12,13 +12,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from hfwr.cycle import (
+from hfwr.errors import InputError
+from hfwr.physics.cycle import (
     cycle_lift_coefficient,
     solve_mu_fixed_point,
     upstroke_force_coefficient,
     upstroke_fraction,
 )
-from hfwr.errors import InputError
 
 FACTOR = 0.65
 FLOOR = 0.05

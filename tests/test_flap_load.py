@@ -21,11 +21,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hfwr.aero.blade_element import discretise
 from hfwr.config import default_config
-from hfwr.kinematics import flap_acceleration, flap_rate
+from hfwr.equilibrium import build_model
+from hfwr.physics.aero.blade_element import discretise
+from hfwr.physics.kinematics import flap_acceleration, flap_rate
 from hfwr.point import evaluate_points
-from hfwr.rotor import build_model
 
 CFG = default_config()
 DC = CFG.with_updates({"readings.motor_model": "dc"})
@@ -82,7 +82,7 @@ def _vacuum(inertia: str, n: int = 400) -> object:
 
 @pytest.mark.parametrize("mu", [0.3, 0.5, 0.7])
 def test_dissipated_inertial_power_in_vacuum_is_the_kinetic_energy_per_stroke(mu: float) -> None:
-    from hfwr.rotor import cycle_loads
+    from hfwr.equilibrium import cycle_loads
 
     model = _vacuum("dissipated")
     f = 15.0
@@ -103,7 +103,7 @@ def test_dissipated_inertial_power_in_vacuum_is_the_kinetic_energy_per_stroke(mu
 def test_centrifugal_moment_by_hand() -> None:
     """A wing held still at beta (f -> 0 is static, so probe through the inertial power at
     low f): compare the drive power's centrifugal part with the point-mass hand formula."""
-    from hfwr.rotor import cycle_loads
+    from hfwr.equilibrium import cycle_loads
 
     # no wing acceleration term at this f is negligible against Omega^2: f = 0.01 Hz,
     # Omega = 200 rad/s; the upstroke's positive work is the potential-energy rise
@@ -162,7 +162,7 @@ def test_newton_on_three_unknowns_equals_the_bracketing_reference(inertia: str) 
 
 
 def test_load_driven_f_balances_the_crank_and_conserves_energy() -> None:
-    from hfwr.motor import motors_from_config, operate
+    from hfwr.physics.motor import motors_from_config, operate
 
     b = evaluate_points(build_model(DC), GRID_P, GRID_R, 0.5)
     ok = b.feasible & (b.split.throttle_flap > 0)
@@ -205,7 +205,7 @@ def test_energy_flows_electrical_to_losses_to_shaft_to_air_at_every_point() -> N
     """Under "dc" the sweep reports each motor's shaft power and losses; they add up to its
     electrical draw, the rotation shaft power is the rotor's Omega (Q + friction) (0 when the
     drive freewheels), and the flap shaft power is the flap drive's load."""
-    from hfwr.analysis import sweep
+    from hfwr.analysis.sweeps import sweep
 
     ds = sweep(DC, [6.0, 15.0, 24.0], np.linspace(0.0, 1.0, 6))
     parts = ("power_shaft_w", "loss_copper_w", "loss_brush_w", "loss_no_load_w", "loss_gear_w")

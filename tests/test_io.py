@@ -1,4 +1,4 @@
-"""hfwr.io: JSON without NaN, atomic writes, CSV, netCDF round trip, figures."""
+"""hfwr.output.io: JSON without NaN, atomic writes, CSV, netCDF round trip, figures."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from hfwr import io
+from hfwr.output import io
 
 
 def _strict_loads(text: str) -> object:

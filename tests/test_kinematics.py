@@ -1,4 +1,4 @@
-"""Tests of hfwr.kinematics (paper Eqs 3-12): expected values computed here by hand.
+"""Tests of hfwr.physics.kinematics (paper Eqs 3-12): expected values computed here by hand.
 
 The functions take the cycle phase s = t f in [0, 1); t = 0 is the upstroke start (beta minimum).
 """
@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hfwr.config import default_config
-from hfwr.kinematics import (
+from hfwr.physics.kinematics import (
     WingMotion,
     flap_angle,
     flap_rate,

@@ -1,4 +1,5 @@
-"""Tests of hfwr.motor: closed forms of the motor1 model, energy balance, load sharing, bench.
+"""Tests of hfwr.physics.motor: closed forms of the motor1 model, energy balance, load sharing,
+bench.
 
 Expected values are computed here from the equations (or typed in from the paper), not read
 back from the module.
@@ -19,7 +20,7 @@ from typer.testing import CliRunner
 from hfwr.cli import app
 from hfwr.config import default_config
 from hfwr.errors import InputError
-from hfwr.motor import (
+from hfwr.physics.motor import (
     JSON_KEYS,
     DCMotor,
     MotorState,

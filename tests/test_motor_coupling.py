@@ -1,4 +1,4 @@
-"""Coupling of the DC motor model (hfwr.motor) to the rotor: rotation_drive, evaluate_points
+"""Coupling of the DC motor model (hfwr.physics.motor) to the rotor: rotation_drive, evaluate_points
 under readings.motor_model = "dc", the gain decomposition, and the ``motor`` / ``efficiency``
 commands.
 
@@ -22,12 +22,12 @@ import pytest
 from scipy.optimize import brentq
 from typer.testing import CliRunner
 
-from hfwr.analysis import decompose_gain, efficiency, shared_rotor
+from hfwr.analysis.sweeps import decompose_gain, efficiency, shared_rotor
 from hfwr.cli import app
 from hfwr.config import Config, default_config
-from hfwr.motor import motors_from_config, operate
+from hfwr.equilibrium import Drive, Model, build_model, solve_equilibrium
+from hfwr.physics.motor import motors_from_config, operate
 from hfwr.point import G0, PointBatch, evaluate_points, flap_from_load, rotation_drive
-from hfwr.rotor import Drive, Model, build_model, solve_equilibrium
 
 # Eq 17 / Eq 18, typed in from the paper
 A_I, B_I = 0.08811, 0.5217

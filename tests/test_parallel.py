@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from hfwr.analysis import sweep
+from hfwr.analysis.parallel import STORE, load_grid, run_sweep
+from hfwr.analysis.sweeps import sweep
 from hfwr.config import default_config
 from hfwr.errors import ConfigError, InputError
-from hfwr.parallel import STORE, load_grid, run_sweep
 
 POWERS = [8.0, 12.0, 16.0]
 RATIOS = [0.0, 0.5, 1.0]

@@ -1,4 +1,4 @@
-"""Tests of hfwr.power (paper Eqs 17-22): every expected value is computed here by hand."""
+"""Tests of hfwr.physics.power (paper Eqs 17-22): every expected value is computed here by hand."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from hfwr.config import Motors, default_config
 from hfwr.errors import ConfigError, InputError
-from hfwr.power import (
+from hfwr.physics.power import (
     flapping_frequency,
     idle_power,
     motor_current,

@@ -79,7 +79,7 @@ def test_efficiency_and_decomposition_are_unchanged(
     reading: str, stored_full: dict[str, Any]
 ) -> None:
     import hfwr
-    from hfwr.analysis import decompose_gain
+    from hfwr.analysis.sweeps import decompose_gain
 
     cfg = hfwr.load_config().with_updates(generate.READINGS[reading])
     eff = hfwr.efficiency(cfg)

@@ -1,8 +1,9 @@
-"""Tests of hfwr.rotor: cycle loads, momentum inflow and the rotation-speed equilibrium.
+"""Tests of hfwr.equilibrium: cycle loads, momentum inflow and the rotation-speed equilibrium.
 
 Expected values are independent of the code under test: classic blade-element/momentum theory
 of a hovering rotor (Leishman, Principles of Helicopter Aerodynamics, ch. 3), exact midpoint
-sums, scaling laws, and the energy bounds of the motors (hfwr.power only supplies the inputs).
+sums, scaling laws, and the energy bounds of the motors (hfwr.physics.power only supplies
+the inputs).
 """
 
 from __future__ import annotations
@@ -16,8 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hfwr.config import Config, default_config
-from hfwr.power import split_power
-from hfwr.rotor import (
+from hfwr.equilibrium import (
     Drive,
     Equilibrium,
     Model,
@@ -27,6 +27,7 @@ from hfwr.rotor import (
     solve_equilibrium,
     solve_inflow,
 )
+from hfwr.physics.power import split_power
 
 ALLOWED_CLOSURES = {"torque", "power", "passive", "stalled", "prescribed"}
 CFG0 = default_config()
@@ -48,7 +49,7 @@ def _arr(x: object, n: int | None = None) -> np.ndarray:
 
 
 def drive_from_power(power_w, ratio, mu, cfg: Config = CFG0, omega=np.nan):
-    """The motors' outputs for (P_total, ratio) as a Drive (Eqs 17-22 via hfwr.power)."""
+    """The motors' outputs for (P_total, ratio) as a Drive (Eqs 17-22 via hfwr.physics.power)."""
     sp = split_power(power_w, ratio, cfg.motors)
     f = _arr(sp.frequency_hz)
     n = f.shape[0]
@@ -381,7 +382,7 @@ def test_newton_that_cannot_settle_is_bracketed_locally_and_matches_the_scan(
     Newton runs out of iterations near it; the point is then bracketed within +-2 % of
     Newton's last Omega (after the spin-up screen) instead of the full scan. It must land
     where the reference path (cold_start = "bracket": scan from rest) does."""
-    import hfwr.rotor as rotor_mod
+    import hfwr.equilibrium as rotor_mod
     from hfwr.config import default_config
     from hfwr.point import evaluate_points
 

@@ -27,16 +27,16 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:
-    from hfwr.analysis import efficiency, sweep
+    from hfwr.analysis.sweeps import efficiency, sweep
     from hfwr.config import load_config
+    from hfwr.output.report import reproduce
     from hfwr.point import operating_point
-    from hfwr.report import reproduce
 
 
 def __getattr__(name: str) -> Any:
     """Import the public functions lazily (keeps ``import hfwr`` and the CLI start fast)."""
     if name in ("sweep", "efficiency"):
-        from hfwr import analysis
+        from hfwr.analysis import sweeps as analysis
 
         return getattr(analysis, name)
     if name == "load_config":
@@ -48,7 +48,7 @@ def __getattr__(name: str) -> Any:
 
         return operating_point
     if name == "reproduce":
-        from hfwr.report import reproduce
+        from hfwr.output.report import reproduce
 
         return reproduce
     raise AttributeError(f"module 'hfwr' has no attribute {name!r}")

@@ -247,14 +247,14 @@ class DCMotors(BaseModel):
         le=100,
         description="winding resistance R [ohm] (fit: Eq 17's U and I with Eq 18's f through "
         "the 8:1 crank at 15,000 rpm/V, U - omega_m/Kv = I R + V_b, 0.24708 ohm, "
-        "hfwr.motor.fit_to_bench)",
+        "hfwr.physics.motor.fit_to_bench)",
     )
     brush_drop_v: float = Field(
         0.0453,
         ge=0,
         le=10,
         description="brush contact drop V_b [V]: U = I R + V_b + omega_m/Kv while current flows "
-        "(fit: the same line's intercept, 0.04530 V, hfwr.motor.fit_to_bench; 0 = motor1)",
+        "(fit: the same line's intercept, 0.04530 V, hfwr.physics.motor.fit_to_bench; 0 = motor1)",
     )
     no_load_current_a: float = Field(0.15, ge=0, le=100, description="no-load current I0 [A]")
     supply_voltage_v: float = Field(4.2, gt=0, le=100, description="supply (battery) [V]")
@@ -263,14 +263,14 @@ class DCMotors(BaseModel):
         ge=0,
         le=100,
         description="ESC + wiring R_s [ohm] (fit: Eq 17's U line at 4.2 V with its I line, "
-        "0.1295 ohm, hfwr.motor.fit_source)",
+        "0.1295 ohm, hfwr.physics.motor.fit_source)",
     )
     duty_offset: float = Field(
         0.0576,
         ge=0,
         lt=1,
         description="throttle-to-duty offset D0 [-]: D = D0 + (1 - D0) Thr/100, D = 0 at Thr = 0 "
-        "(fit: Eq 17's U line at 4.2 V with its I line, 0.05756, hfwr.motor.fit_source)",
+        "(fit: Eq 17's U line at 4.2 V with its I line, 0.05756, hfwr.physics.motor.fit_source)",
     )
     rotation_gear_ratio: float = Field(28.0, gt=0, le=1000, description="rotor reduction N [-]")
     rotation_gear_efficiency: float = Field(0.91, gt=0, le=1, description="rotor gear eta [-]")
@@ -289,7 +289,7 @@ class Aero(BaseModel):
 
     model_config = _STRICT
     polar: Literal["dickinson", "sinusoidal", "linear", "table"] = Field(
-        "dickinson", description="C_L, C_D model by name (hfwr.aero.coefficients)"
+        "dickinson", description="C_L, C_D model by name (hfwr.physics.aero.coefficients)"
     )
     cl_max: float = Field(1.8, gt=0, le=10, description="sinusoidal: C_L = cl_max sin 2a [-]")
     cd0: float = Field(0.4, ge=0, le=10, description="sinusoidal: C_D at a = 0 [-]")

@@ -16,18 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Config
-from hfwr.cycle import cycle_lift_coefficient, upstroke_force_coefficient
-from hfwr.errors import InputError
-from hfwr.kinematics import check_mu
-from hfwr.power import (
-    PowerSplit,
-    check_power,
-    check_ratio,
-    motor_power,
-    rotor_torque,
-    split_power,
-)
-from hfwr.rotor import (
+from hfwr.equilibrium import (
     CycleDetail,
     Drive,
     Equilibrium,
@@ -35,6 +24,17 @@ from hfwr.rotor import (
     build_model,
     cycle_detail,
     solve_equilibrium,
+)
+from hfwr.errors import InputError
+from hfwr.physics.cycle import cycle_lift_coefficient, upstroke_force_coefficient
+from hfwr.physics.kinematics import check_mu
+from hfwr.physics.power import (
+    PowerSplit,
+    check_power,
+    check_ratio,
+    motor_power,
+    rotor_torque,
+    split_power,
 )
 
 FloatArray = NDArray[np.float64]
@@ -55,7 +55,7 @@ class PointBatch:
     reason: NDArray[np.str_]
     power_rot_electrical_w: FloatArray
     power_flap_electrical_w: FloatArray
-    rotation_motor: Any = None  # hfwr.motor.MotorState under readings.motor_model = "dc"
+    rotation_motor: Any = None  # hfwr.physics.motor.MotorState under readings.motor_model = "dc"
     # per-point energy flow of the DC motors (keys in MOTOR_LOSS_KEYS), None without them
     motor_losses: dict[str, FloatArray] | None = None
 
@@ -132,7 +132,7 @@ def rotation_drive(
     readings.motor_model "fit": Eq 18's torque, capped at eta times Eq 17's power, no slope.
     "dc": the [motor] DC model through its gear, a torque line falling with speed,
     T(Omega) = n (N eta (((D V_s - V_b) / R_t - I0) / Kv) - friction) - n N^2 eta / (Kv^2 R_t) Omega
-    (D = hfwr.motor.duty of the throttle, V_b the brush drop),
+    (D = hfwr.physics.motor.duty of the throttle, V_b the brush drop),
     with no separate cap (the DC model conserves energy). Motor off (throttle 0): no torque.
     """
     thr = np.atleast_1d(np.asarray(throttle_rot, float))
@@ -140,7 +140,7 @@ def rotation_drive(
         m = cfg.motors
         torque = n_motors * rotor_torque(thr, m)
         return torque, n_motors * m.efficiency * motor_power(thr, m), np.zeros_like(thr)
-    from hfwr.motor import motors_from_config, torque_speed_line
+    from hfwr.physics.motor import motors_from_config, torque_speed_line
 
     rot = motors_from_config(cfg.motor)["rotation"]
     stall, slope = torque_speed_line(rot, throttle_pct=thr)
@@ -159,9 +159,9 @@ def flap_drive(cfg: Config, throttle_flap: FloatArray) -> tuple[FloatArray, Floa
 
     The crank turns once per flapping cycle (omega_c = 2 pi f); its torque line is
     T(omega_c) = N eta (((D V_s - V_b) / R_t - I0) / Kv) - friction - N^2 eta omega_c / (Kv^2 R_t)
-    (hfwr.motor.torque_speed_line). Zero outside the throttle range (0, 100] %.
+    (hfwr.physics.motor.torque_speed_line). Zero outside the throttle range (0, 100] %.
     """
-    from hfwr.motor import motors_from_config, torque_speed_line
+    from hfwr.physics.motor import motors_from_config, torque_speed_line
 
     fm = motors_from_config(cfg.motor)["flap"]
     in_range = (throttle_flap > 0.0) & (throttle_flap <= 100.0)
@@ -242,7 +242,7 @@ def evaluate_points(
     eq = solve_equilibrium(model, drive, guess=guess)
     losses: dict[str, FloatArray] = {}
     if load_f:
-        from hfwr.motor import motors_from_config, operate
+        from hfwr.physics.motor import motors_from_config, operate
 
         split = dataclasses.replace(split, frequency_hz=eq.f)
         fm = motors_from_config(cfg.motor)["flap"]
@@ -256,7 +256,7 @@ def evaluate_points(
     rot_state = None
     p_rot_el = split.power_rot_w
     if dc:
-        from hfwr.motor import motors_from_config, operate
+        from hfwr.physics.motor import motors_from_config, operate
 
         rot = motors_from_config(cfg.motor)["rotation"]
         # the DC state only inside the throttle range: a point past it is already infeasible
@@ -431,7 +431,7 @@ def operating_point(
     """Solve one operating point (Eqs 1-24). ``mu`` defaults to ``cycle.mu_fixed``.
 
     The cycle coefficients use the point's own kinematic mu as Eq 23's weight; Eq 25's mu needs
-    a whole ratio sweep (:func:`hfwr.analysis.sweep`).
+    a whole ratio sweep (:func:`hfwr.analysis.sweeps.sweep`).
     """
     model = model or build_model(cfg)
     m = cfg.cycle.mu_fixed if mu is None else mu

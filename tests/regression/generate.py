@@ -96,7 +96,7 @@ def _jsonable(values: Any) -> Any:
 def full() -> dict[str, Any]:
     """Every sweep variable under each reading, efficiency, decomposition and points."""
     import hfwr
-    from hfwr.analysis import decompose_gain
+    from hfwr.analysis.sweeps import decompose_gain
 
     base = hfwr.load_config()
     out: dict[str, Any] = {"sweeps": {}, "efficiency": {}, "decomposition": {}, "points": {}}

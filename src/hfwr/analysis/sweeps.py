@@ -18,17 +18,17 @@ from scipy.optimize import elementwise
 
 from hfwr import __version__
 from hfwr.config import Config
-from hfwr.cycle import (
+from hfwr.equilibrium import Model, build_model
+from hfwr.errors import InputError
+from hfwr.physics.cycle import (
     MuSolution,
     cycle_lift_coefficient,
     solve_mu_fixed_point,
     upstroke_force_coefficient,
     upstroke_fraction,
 )
-from hfwr.errors import InputError
+from hfwr.physics.power import check_power, check_ratio, idle_power, motor_throttle_for_power
 from hfwr.point import PointBatch, evaluate_points
-from hfwr.power import check_power, check_ratio, idle_power, motor_throttle_for_power
-from hfwr.rotor import Model, build_model
 
 FloatArray = NDArray[np.float64]
 
@@ -475,7 +475,7 @@ def config_from_attrs(ds: xr.Dataset) -> dict[str, Any]:
 
 def max_power(ratio: ArrayLike, cfg: Config) -> FloatArray:
     """Largest total power [W] with both motor throttles inside their range (Eqs 17, 19)."""
-    from hfwr.power import total_power
+    from hfwr.physics.power import total_power
 
     r = np.asarray(ratio, float)
     thr = cfg.motors.throttle_max_pct / np.maximum(np.maximum(r, 1.0 - r), 1e-12)
@@ -725,8 +725,8 @@ def shared_rotor(
     Returns (lift [g], feasible, electrical power drawn [W]: P_total under the fits, the two
     DC motors' draw under "dc").
     """
+    from hfwr.equilibrium import Drive, solve_equilibrium
     from hfwr.point import G0, rotation_drive
-    from hfwr.rotor import Drive, solve_equilibrium
 
     cfg = model.cfg
     m = cfg.motors
@@ -745,7 +745,7 @@ def shared_rotor(
     eq = solve_equilibrium(model, drive)
     feasible = (thr <= m.throttle_max_pct) & eq.converged
     if cfg.readings.motor_model == "dc":
-        from hfwr.motor import motors_from_config, operate
+        from hfwr.physics.motor import motors_from_config, operate
 
         rot = motors_from_config(cfg.motor)["rotation"]
         in_range = thr <= 100.0  # past it the point is infeasible (flagged below)
@@ -832,6 +832,6 @@ def decompose_gain(
 
 
 def _motor_power_max(cfg: Config) -> float:
-    from hfwr.power import motor_power
+    from hfwr.physics.power import motor_power
 
     return float(motor_power(cfg.motors.throttle_max_pct, cfg.motors))

@@ -36,12 +36,12 @@ from numpy.typing import NDArray
 from scipy import optimize, stats
 
 from hfwr.config import Config
+from hfwr.equilibrium import build_model
 from hfwr.errors import ConfigError, DataError, InputError
-from hfwr.io import toml_lines
-from hfwr.motor import RPM_PER_RAD_S
+from hfwr.output.io import toml_lines
+from hfwr.physics.motor import RPM_PER_RAD_S
+from hfwr.physics.power import idle_power
 from hfwr.point import evaluate_points
-from hfwr.power import idle_power
-from hfwr.rotor import build_model
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -507,7 +507,8 @@ def _r2(y: FloatArray, resid: FloatArray) -> float:
 
 @dataclass(frozen=True)
 class DCMotorFit:
-    """First-order DC motor (Drela's motor1 with a brush drop, :mod:`hfwr.motor`) fitted to bench
+    """First-order DC motor (Drela's motor1 with a brush drop,
+    :mod:`hfwr.physics.motor`) fitted to bench
     data with speed.
 
     Voltage equation, rows with ``rpm``: ``U - V_b = R I + omega_m / Kv`` (no intercept), linear
@@ -563,7 +564,7 @@ class DCMotorFit:
 
     @property
     def kv_rad_s_per_v(self) -> float:
-        """The voltage-equation Kv in rad/s/V (what :class:`hfwr.motor.DCMotor` takes)."""
+        """The voltage-equation Kv in rad/s/V (what :class:`hfwr.physics.motor.DCMotor` takes)."""
         return self.kv.value / RPM_PER_RAD_S
 
     def to_dict(self) -> dict[str, Any]:
@@ -1341,7 +1342,7 @@ def predict_lift(
     Weight reading: :func:`hfwr.point.evaluate_points` at ``mu = cycle.mu_fixed`` (the sweep's
     physical lift), warm-started from ``guess`` (a previous Prediction's ``guess``) if given.
     Kinematic reading: the Eq 25 fixed point over the grid of the file's powers x ratios
-    (:func:`hfwr.analysis.solve_sweep`), Eq 25 normalising over the file's ratios.
+    (:func:`hfwr.analysis.sweeps.solve_sweep`), Eq 25 normalising over the file's ratios.
     """
     _check_powers(cfg, data)
     model = build_model(cfg)
@@ -1353,7 +1354,7 @@ def predict_lift(
         b = evaluate_points(model, uniq[:, 0], uniq[:, 1], cfg.cycle.mu_fixed, guess=guess)
         mu_ok = True
     else:
-        from hfwr.analysis import solve_sweep
+        from hfwr.analysis.sweeps import solve_sweep
 
         pu, pi = np.unique(power, return_inverse=True)
         ru, ri = np.unique(ratio, return_inverse=True)

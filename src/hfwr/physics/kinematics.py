@@ -5,7 +5,7 @@ downstroke s in [mu, 1); t = 0 is the start of the upstroke, with beta at its mi
 the equations in phase keeps f = 0 (a static wing, hybrid ratio 0) free of any division by f.
 All functions broadcast: batch dimensions first, time last. Each equation is written once, as
 a scalar function compiled by numba (``*_scalar``); the array functions apply it elementwise
-(:func:`hfwr.elementwise.apply`) and the cycle evaluation on its (points x time) grid
+(:func:`hfwr.physics.elementwise.apply`) and the cycle evaluation on its (points x time) grid
 (:func:`cycle_motion`), without numpy temporaries.
 
 Readings (``readings.kinematics``):
@@ -29,7 +29,7 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Config
-from hfwr.elementwise import apply
+from hfwr.physics.elementwise import apply
 
 FloatArray = NDArray[np.float64]
 KinematicsReading = Literal["periodic", "paper"]

@@ -2,9 +2,9 @@
 
 One compiled loop over points, time samples and blade elements; no ``(P, n_elements, n_time)``
 temporary exists unless the histories are asked for. Every equation is the scalar function
-of :mod:`hfwr.aero.blade_element` or :mod:`hfwr.aero.coefficients` that the array functions
-there also apply, so the kernel holds no copy of any formula: it only wires them together and
-sums the element forces over the span.
+of :mod:`hfwr.physics.aero.blade_element` or :mod:`hfwr.physics.aero.coefficients` that the
+array functions there also apply, so the kernel holds no copy of any formula: it only wires
+them together and sums the element forces over the span.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from hfwr.aero.blade_element import (
+from hfwr.physics.aero.blade_element import (
     effective_aoa_scalar,
     element_forces_scalar,
     force_coefficients_scalar,
@@ -23,7 +23,7 @@ from hfwr.aero.blade_element import (
     inflow_direction_scalar,
     velocity_scalar,
 )
-from hfwr.aero.coefficients import polar_scalar
+from hfwr.physics.aero.coefficients import polar_scalar
 
 FloatArray = NDArray[np.float64]
 
@@ -59,9 +59,9 @@ def span_sums(
     Per point p (``omega`` [rad/s], ``v_i`` [m/s]) and time sample t (``beta`` [rad],
     ``beta_dot`` [rad/s], ``phi`` [rad], shape ``(P, T)``), and per element (``r``, ``chord``,
     ``dr`` [m]): W from Eqs 13-14, beta* (Eq 1), alpha* (Eq 2), the polar ``code`` (see
-    :func:`hfwr.aero.coefficients.polar_scalar`), C_z, C_x (Eq 15, with cos beta* and sin beta*
-    taken from W rather than from beta*: two transcendental calls fewer per sample) and dF_z,
-    dF_x (Eq 16), then summed over the span in element order and times ``n_wings``:
+    :func:`hfwr.physics.aero.coefficients.polar_scalar`), C_z, C_x (Eq 15, with cos beta* and
+    sin beta* taken from W rather than from beta*: two transcendental calls fewer per sample) and
+    dF_z, dF_x (Eq 16), then summed over the span in element order and times ``n_wings``:
 
     - thrust: dF_z cos beta;
     - torque about the rotation axis: dF_x (e + r cos beta);

@@ -6,8 +6,8 @@ file I/O, except :func:`load_polar_table`, which reads a CSV polar.
 
 Each formula is written once, as a scalar function compiled by numba (``*_scalar``), and
 :func:`polar_scalar` picks one by its code. The array functions apply that scalar form
-elementwise (:func:`hfwr.elementwise.apply`), and the fused cycle kernel
-(:mod:`hfwr.aero.kernel`) calls it per blade element and time sample, so both paths evaluate
+elementwise (:func:`hfwr.physics.elementwise.apply`), and the fused cycle kernel
+(:mod:`hfwr.physics.aero.kernel`) calls it per blade element and time sample, so both paths evaluate
 the same formula.
 
 Models
@@ -39,8 +39,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from hfwr.elementwise import apply
 from hfwr.errors import ConfigError, DataError
+from hfwr.physics.elementwise import apply
 
 if TYPE_CHECKING:
     from hfwr.config import Aero

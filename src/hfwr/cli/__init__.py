@@ -26,7 +26,7 @@ from rich.console import Console
 from rich.table import Table
 from typer.core import TyperGroup
 
-from hfwr.analysis import (
+from hfwr.analysis.sweeps import (
     DEFAULT_LIFTS,
     DEFAULT_POWERS,
     VARIABLES,
@@ -34,9 +34,9 @@ from hfwr.analysis import (
     parse_range,
     sweep_with_optimum,
 )
-from hfwr.analysis import efficiency as analysis_efficiency
-from hfwr.cli_calibrate import calibrate_app
-from hfwr.cli_options import (
+from hfwr.analysis.sweeps import efficiency as analysis_efficiency
+from hfwr.cli.calibrate import calibrate_app
+from hfwr.cli.options import (
     ConfigOpt,
     JsonOpt,
     MotorModelOpt,
@@ -50,10 +50,10 @@ from hfwr.cli_options import (
 )
 from hfwr.config import Config, load_config
 from hfwr.errors import ConfigError, HfwrError, InputError
-from hfwr.io import toml_lines, write_csv, write_dataset, write_json
-from hfwr.kinematics import check_mu, wing_motion
+from hfwr.output.io import toml_lines, write_csv, write_dataset, write_json
+from hfwr.physics.kinematics import check_mu, wing_motion
+from hfwr.physics.power import split_power
 from hfwr.point import OperatingPoint, operating_point
-from hfwr.power import split_power
 
 FloatArray = NDArray[np.float64]
 
@@ -400,7 +400,7 @@ def kinematics(
         ]
         written.append(write_csv(csv_path, header, rows))
     if plot is not None:
-        from hfwr.plots import plot_kinematics
+        from hfwr.output.plots import plot_kinematics
 
         written.append(plot_kinematics(records, plot))
     if json_out:
@@ -485,7 +485,7 @@ def point(
     check_output(plot, "--plot")
     op = operating_point(cfg, power_w, ratio, mu, omega)
     if plot is not None:
-        from hfwr.plots import plot_point
+        from hfwr.output.plots import plot_point
 
         plot_point(op, plot)
     if json_out:
@@ -645,7 +645,7 @@ def _chunked_sweep(
     silent: bool,
     json_out: bool,
 ) -> None:
-    """The chunked, resumable, parallel path of `hfwr sweep` (hfwr.parallel)."""
+    """The chunked, resumable, parallel path of `hfwr sweep` (hfwr.analysis.parallel)."""
     import tempfile
 
     from rich.progress import (
@@ -657,7 +657,7 @@ def _chunked_sweep(
         TimeRemainingColumn,
     )
 
-    from hfwr import parallel
+    from hfwr.analysis import parallel
 
     if resume and out is None:
         raise InputError("--resume needs --out DIR (the folder holding the finished chunks)")
@@ -757,7 +757,7 @@ def motor(
 
     The JSON has the throttle in % (``throttle``) and the PWM duty it gives (``duty``).
     """
-    from hfwr.motor import motors_from_config, operate, state_as_dict
+    from hfwr.physics.motor import motors_from_config, operate, state_as_dict
 
     cfg = load_config(config)
     motors = motors_from_config(cfg.motor)
@@ -891,7 +891,7 @@ def reproduce(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress messages.")] = False,
 ) -> None:
     """The paper's analysis in one command: figures 14, 16-19, 21, data, claims, report.html."""
-    from hfwr.report import reproduce as run_reproduce
+    from hfwr.output.report import reproduce as run_reproduce
 
     cfg = load_config(config)
     console = Console(stderr=True)

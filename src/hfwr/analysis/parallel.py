@@ -36,11 +36,11 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from hfwr.analysis import _dataset, _grid, parse_range, solve_sweep
+from hfwr.analysis.sweeps import _dataset, _grid, parse_range, solve_sweep
 from hfwr.config import Config, validate_config
+from hfwr.equilibrium import build_model
 from hfwr.errors import ConfigError, HfwrError, InputError
-from hfwr.io import read_dataset, write_json, write_netcdf
-from hfwr.rotor import build_model
+from hfwr.output.io import read_dataset, write_json, write_netcdf
 
 STORE = "sweep.chunks"
 

@@ -31,11 +31,11 @@ import numpy as np
 import xarray as xr
 
 from hfwr import __version__
-from hfwr.analysis import decompose_gain, efficiency, sweep_with_optimum
+from hfwr.analysis.sweeps import decompose_gain, efficiency, sweep_with_optimum
 from hfwr.config import Config
-from hfwr.kinematics import wing_motion
+from hfwr.equilibrium import build_model
+from hfwr.physics.kinematics import wing_motion
 from hfwr.point import evaluate_points, flap_from_load
-from hfwr.rotor import build_model
 
 READINGS: dict[str, dict[str, Any]] = {
     "one-pass": {"readings.mu_coupling": "weight", "readings.kinematics": "periodic"},
@@ -474,7 +474,7 @@ def reproduce(
     progress: Callable[[str], None] | None = None,
 ) -> ReproduceOutput:
     """Run the paper's analysis under every reading and write figures, data, claims, report."""
-    from hfwr import figures, io
+    from hfwr.output import figures, io
 
     t0 = time.perf_counter()
     out = Path(out_dir)

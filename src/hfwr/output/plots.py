@@ -1,7 +1,7 @@
 """Figures at the edge of hfwr: wing kinematics and one operating point over a cycle.
 
 Figures are built on :class:`matplotlib.figure.Figure` directly (no pyplot, no GUI backend, no
-global state) and saved atomically through :func:`hfwr.io.save_figure`. Angles in degrees.
+global state) and saved atomically through :func:`hfwr.output.io.save_figure`. Angles in degrees.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from hfwr.io import PathLike, save_figure
+from hfwr.output.io import PathLike, save_figure
 from hfwr.point import OperatingPoint
 
 

@@ -10,8 +10,8 @@ Omega (e + r cos beta) along x_bl and r beta_dot along z_bl.
 Arrays broadcast with batch dimensions first: ``(..., n_elements, n_time)``.
 
 Each equation is written once, as a scalar function compiled by numba (``*_scalar``). The array
-functions apply it elementwise (:func:`hfwr.elementwise.apply`); the fused cycle kernel
-(:mod:`hfwr.aero.kernel`) calls the same scalar functions per element and time sample.
+functions apply it elementwise (:func:`hfwr.physics.elementwise.apply`); the fused cycle kernel
+(:mod:`hfwr.physics.aero.kernel`) calls the same scalar functions per element and time sample.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Geometry
-from hfwr.elementwise import apply
+from hfwr.physics.elementwise import apply
 
 FloatArray = NDArray[np.float64]
 

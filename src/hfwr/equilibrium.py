@@ -24,11 +24,11 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import elementwise
 
-from hfwr.aero.blade_element import Blade, discretise
-from hfwr.aero.coefficients import Polar, make_polar
-from hfwr.aero.kernel import HISTORY_FIELDS, span_sums
 from hfwr.config import Config
-from hfwr.kinematics import WingMotion, cycle_motion, stroke_phases
+from hfwr.physics.aero.blade_element import Blade, discretise
+from hfwr.physics.aero.coefficients import Polar, make_polar
+from hfwr.physics.aero.kernel import HISTORY_FIELDS, span_sums
+from hfwr.physics.kinematics import WingMotion, cycle_motion, stroke_phases
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -118,7 +118,8 @@ def _evaluate(
     """Blade-element loads over one cycle for each point (Eqs 1-16); the single code path.
 
     Kinematics (Eqs 3-12) and Eqs 1-2, 13-16 with the polar and the span sums are compiled
-    (:func:`hfwr.kinematics.cycle_motion`, :func:`hfwr.aero.kernel.span_sums`); the time means
+    (:func:`hfwr.physics.kinematics.cycle_motion`, :func:`hfwr.physics.aero.kernel.span_sums`);
+    the time means
     and the flap drive's inertial load are numpy over (P, 2n).
     """
     cfg, blade = model.cfg, model.blade

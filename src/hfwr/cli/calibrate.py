@@ -40,7 +40,7 @@ from hfwr.calibrate import (
     parse_assignments,
     parse_parameters,
 )
-from hfwr.cli_options import (
+from hfwr.cli.options import (
     BaseConfigOpt,
     JsonOpt,
     check_output,
@@ -52,7 +52,7 @@ from hfwr.cli_options import (
 )
 from hfwr.config import load_config
 from hfwr.errors import HfwrError, InputError
-from hfwr.io import atomic_write_text, save_figure
+from hfwr.output.io import atomic_write_text, save_figure
 
 calibrate_app = typer.Typer(
     no_args_is_help=True,

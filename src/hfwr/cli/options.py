@@ -1,6 +1,6 @@
-"""Option types and small helpers shared by :mod:`hfwr.cli` and :mod:`hfwr.cli_calibrate`.
+"""Option types and small helpers shared by :mod:`hfwr.cli` and :mod:`hfwr.cli.calibrate`.
 
-``hfwr.cli`` mounts ``hfwr.cli_calibrate``, so the calibrate commands cannot import ``hfwr.cli``;
+``hfwr.cli`` mounts ``hfwr.cli.calibrate``, so the calibrate commands cannot import ``hfwr.cli``;
 what both need lives here: the ``--config`` and ``--json`` option types, the one-line error
 format (``error: ...`` on stderr; exit 2 for a :class:`hfwr.errors.ConfigError`, 1 for any other
 :class:`hfwr.errors.HfwrError`), JSON printing, the plain console and the output-path check.
@@ -15,7 +15,7 @@ import typer
 from rich.console import Console
 
 from hfwr.errors import ConfigError, HfwrError, InputError
-from hfwr.io import dumps_json
+from hfwr.output.io import dumps_json
 
 FIGURE_FORMATS = ("png", "pdf", "svg")
 

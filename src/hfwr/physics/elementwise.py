@@ -1,9 +1,10 @@
 """Apply a compiled scalar formula elementwise over broadcast numpy arrays.
 
 The model's equations are scalar functions compiled by numba (``*_scalar`` in
-:mod:`hfwr.kinematics`, :mod:`hfwr.aero.blade_element`, :mod:`hfwr.aero.coefficients`). The
-array API runs each through a compiled loop over 1-D arrays; :func:`apply` broadcasts the
-inputs, flattens them for the loop and gives the results the broadcast shape (0-d for scalars).
+:mod:`hfwr.physics.kinematics`, :mod:`hfwr.physics.aero.blade_element`,
+:mod:`hfwr.physics.aero.coefficients`). The array API runs each through a compiled loop over
+1-D arrays; :func:`apply` broadcasts the inputs, flattens them for the loop and gives the
+results the broadcast shape (0-d for scalars).
 """
 
 from __future__ import annotations

@@ -1,0 +1,5 @@
+"""``python -m hfwr.cli``: the same entry point as the ``hfwr`` script."""
+
+from hfwr.cli import main
+
+main()
