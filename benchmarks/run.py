@@ -32,8 +32,9 @@ import numpy as np
 from hfwr import __version__
 from hfwr.analysis.sweeps import solve_sweep
 from hfwr.config import Config, default_config
-from hfwr.equilibrium import WORK, build_model
+from hfwr.equilibrium import WORK
 from hfwr.point import evaluate_points
+from hfwr.readings import build_model
 
 # Floating-point operations of one (element, time) sample of rotor._evaluate, counting each
 # arithmetic operation, comparison and transcendental call as one: kinematics (beta, beta_dot,

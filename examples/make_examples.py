@@ -8,9 +8,9 @@
   at 4 powers x 5 hybrid ratios with the "true" parameters k = 0.85 and mu_fixed = 0.45 (the
   shipped prototype has 0.9 and 0.5), 3 repeated trials per point with Gaussian noise 0.5 g on
   the lift, 20 rpm on the rotation speed and 0.1 Hz on the flapping frequency.
-- ``bench_motor_speed.csv``: a known first-order DC motor (``hfwr.physics.motor``: Kv = 16,000 rpm/V,
-  winding R = 0.22 Ohm, I0 = 0.12 A, and the brush contact drop of the default ``[motor]``,
-  V_b = 0.0453 V, read from ``hfwr.config.DCMotors().brush_drop_v``, so that ``hfwr calibrate
+- ``bench_motor_speed.csv``: a known first-order DC motor (``hfwr.physics.motor``:
+  Kv = 16,000 rpm/V, winding R = 0.22 Ohm, I0 = 0.12 A, and the brush contact drop of the
+  default ``[motor]``, V_b = 0.0453 V, read from ``hfwr.config.DCMotors().brush_drop_v``, so that ``hfwr calibrate
   motor --dc``, which holds V_b at the configuration's value, fits the file on the default
   configuration) through the default ``[motor]`` rotation gear (N = 28, eta = 0.91,
   Q_f = 5.92e-3 N m) at throttle 10, 15, ..., 100 %: chosen terminal voltages
@@ -32,7 +32,7 @@ from hfwr.config import DCMotors, default_config
 from hfwr.output.io import write_csv
 from hfwr.physics.motor import DCMotor, kv_rad_s_per_v, operate_at_voltage
 from hfwr.point import evaluate_points
-from hfwr.equilibrium import build_model
+from hfwr.readings import build_model
 
 SEED = 20261214
 TRUE_K = 0.85

@@ -19,11 +19,11 @@ import xarray as xr
 import hfwr
 from hfwr.analysis import sweeps as analysis
 from hfwr.config import Config, default_config
-from hfwr.equilibrium import Model, build_model
 from hfwr.errors import InputError
 from hfwr.physics.cycle import upstroke_fraction
 from hfwr.physics.power import split_power
 from hfwr.point import operating_point
+from hfwr.readings import Model, build_model
 
 CFG = default_config()
 CFG_KP = CFG.with_updates({"readings.mu_coupling": "kinematic", "readings.kinematics": "paper"})

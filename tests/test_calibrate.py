@@ -40,10 +40,10 @@ from hfwr.calibrate import (
 )
 from hfwr.cli.calibrate import calibrate_app
 from hfwr.config import Config, default_config, load_config
-from hfwr.equilibrium import build_model
 from hfwr.errors import ConfigError, DataError, InputError
 from hfwr.output.io import dumps_json
 from hfwr.point import evaluate_points
+from hfwr.readings import build_model
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"

@@ -22,10 +22,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hfwr.config import default_config
-from hfwr.equilibrium import build_model
 from hfwr.physics.aero.blade_element import discretise
 from hfwr.physics.kinematics import flap_acceleration, flap_rate
 from hfwr.point import evaluate_points
+from hfwr.readings import build_model
 
 CFG = default_config()
 DC = CFG.with_updates({"readings.motor_model": "dc"})

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from hfwr.config import default_config
-from hfwr.equilibrium import build_model
 from hfwr.point import evaluate_points
+from hfwr.readings import build_model
 
 P = 12.0
 MU = 0.5

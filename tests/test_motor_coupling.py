@@ -25,9 +25,10 @@ from typer.testing import CliRunner
 from hfwr.analysis.sweeps import decompose_gain, efficiency, shared_rotor
 from hfwr.cli import app
 from hfwr.config import Config, default_config
-from hfwr.equilibrium import Drive, Model, build_model, solve_equilibrium
+from hfwr.equilibrium import Drive, solve_equilibrium
 from hfwr.physics.motor import motors_from_config, operate
 from hfwr.point import G0, PointBatch, evaluate_points, flap_from_load, rotation_drive
+from hfwr.readings import Model, build_model
 
 # Eq 17 / Eq 18, typed in from the paper
 A_I, B_I = 0.08811, 0.5217

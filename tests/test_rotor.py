@@ -20,14 +20,13 @@ from hfwr.config import Config, default_config
 from hfwr.equilibrium import (
     Drive,
     Equilibrium,
-    Model,
-    build_model,
     cycle_detail,
     cycle_loads,
     solve_equilibrium,
     solve_inflow,
 )
 from hfwr.physics.power import split_power
+from hfwr.readings import Model, build_model
 
 ALLOWED_CLOSURES = {"torque", "power", "passive", "stalled", "prescribed"}
 CFG0 = default_config()

@@ -24,11 +24,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import elementwise
 
-from hfwr.config import Config
-from hfwr.physics.aero.blade_element import Blade, discretise
-from hfwr.physics.aero.coefficients import Polar, make_polar
 from hfwr.physics.aero.kernel import HISTORY_FIELDS, span_sums
 from hfwr.physics.kinematics import WingMotion, cycle_motion, stroke_phases
+from hfwr.readings import Model
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -37,27 +35,6 @@ BoolArray = NDArray[np.bool_]
 # Work counter for benchmarks: cycle evaluations of one point, and of one (element, time)
 # sample. Read and reset by benchmarks/run.py; never used by the model itself.
 WORK: dict[str, int] = {"point_evaluations": 0, "sample_evaluations": 0}
-
-
-@dataclass(frozen=True)
-class Model:
-    """A configuration made ready to evaluate: the discretised wing and the loaded polar."""
-
-    cfg: Config
-    blade: Blade
-    polar: Polar
-
-    @property
-    def n_samples(self) -> int:
-        """Time samples per stroke."""
-        return self.cfg.numerics.samples_per_stroke
-
-
-def build_model(cfg: Config) -> Model:
-    """Discretise the wing and load the polar once for a configuration."""
-    return Model(
-        cfg=cfg, blade=discretise(cfg.geometry), polar=make_polar(cfg.aero, cfg.resolve_path)
-    )
 
 
 @dataclass(frozen=True)

@@ -20,8 +20,6 @@ from hfwr.equilibrium import (
     CycleDetail,
     Drive,
     Equilibrium,
-    Model,
-    build_model,
     cycle_detail,
     solve_equilibrium,
 )
@@ -36,6 +34,7 @@ from hfwr.physics.power import (
     rotor_torque,
     split_power,
 )
+from hfwr.readings import Model, build_model
 
 FloatArray = NDArray[np.float64]
 G0 = 9.80665  # standard gravity [m/s^2], for lift in grams-force

@@ -38,9 +38,9 @@ import xarray as xr
 
 from hfwr.analysis.sweeps import _dataset, _grid, parse_range, solve_sweep
 from hfwr.config import Config, validate_config
-from hfwr.equilibrium import build_model
 from hfwr.errors import ConfigError, HfwrError, InputError
 from hfwr.output.io import read_dataset, write_json, write_netcdf
+from hfwr.readings import build_model
 
 STORE = "sweep.chunks"
 

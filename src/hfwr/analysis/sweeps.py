@@ -18,7 +18,6 @@ from scipy.optimize import elementwise
 
 from hfwr import __version__
 from hfwr.config import Config
-from hfwr.equilibrium import Model, build_model
 from hfwr.errors import InputError
 from hfwr.physics.cycle import (
     MuSolution,
@@ -29,6 +28,7 @@ from hfwr.physics.cycle import (
 )
 from hfwr.physics.power import check_power, check_ratio, idle_power, motor_throttle_for_power
 from hfwr.point import PointBatch, evaluate_points
+from hfwr.readings import Model, build_model
 
 FloatArray = NDArray[np.float64]
 

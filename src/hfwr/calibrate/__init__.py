@@ -36,12 +36,12 @@ from numpy.typing import NDArray
 from scipy import optimize, stats
 
 from hfwr.config import Config
-from hfwr.equilibrium import build_model
 from hfwr.errors import ConfigError, DataError, InputError
 from hfwr.output.io import toml_lines
 from hfwr.physics.motor import RPM_PER_RAD_S
 from hfwr.physics.power import idle_power
 from hfwr.point import evaluate_points
+from hfwr.readings import build_model
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
