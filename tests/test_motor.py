@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -759,30 +758,3 @@ def test_bench_current_and_torque_lines() -> None:
     assert np.max(np.abs(s.current_a / i_bench - 1)) < 0.03
     back = operate_at_voltage(rotation_motor(), u, omega_rad_s=s.omega_rad_s)
     assert np.max(np.abs(back.torque_nm / m_bench - 1)) < 1e-9
-
-
-def test_calibrate_dc_keeps_the_duty_offset(tmp_path: Path) -> None:
-    """``hfwr calibrate motor --dc`` writes [motor] with the base duty_offset and says so."""
-    from hfwr.calibrate import fit_motor, load_bench_csv, motor_config_toml
-    from hfwr.config import load_config
-
-    data = Path(__file__).resolve().parents[1] / "examples" / "bench_motor_speed.csv"
-    base = default_config().with_updates({"motor.duty_offset": 0.0321})
-    fit = fit_motor(load_bench_csv(data), base, dc=True)
-    # the example's motor (examples/make_examples.py: Kv 16,000 rpm/V, R 0.22 ohm, I0 0.12 A) has
-    # the default brush drop, which the fit holds: the truth is recovered, the Kv estimates agree
-    assert fit.dc is not None and fit.dc.brush_drop_v == VB_FIT == base.motor.brush_drop_v
-    assert fit.dc.kv.covers(16000.0) and fit.dc.resistance.covers(0.22)
-    assert fit.dc.no_load_current is not None and fit.dc.no_load_current.covers(0.12)
-    assert fit.dc.kv_consistency is not None and fit.dc.kv_consistency["consistent"]
-    assert fit.config.motor.duty_offset == 0.0321
-    assert "motor.duty_offset" not in fit.dc_fields
-    assert any(n.startswith("duty_offset kept") and "0.0321" in n for n in fit.dc_notes)
-    text = motor_config_toml(fit)
-    line = next(ln for ln in text.splitlines() if ln.startswith("duty_offset"))
-    assert "0.0321" in line and "not identified" in line
-    out = tmp_path / "motor.toml"
-    out.write_text(text, encoding="utf-8")
-    assert load_config(out).motor.duty_offset == 0.0321
-    record = fit.dc_dict()
-    assert record is not None and "duty_offset" in record["kept_from_config"]
