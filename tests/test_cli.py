@@ -17,6 +17,7 @@ import pytest
 from typer.testing import CliRunner
 
 from hfwr import cli
+from hfwr.cli import render
 from hfwr.config import load_config, validate_config
 from hfwr.output.io import read_dataset
 
@@ -360,11 +361,11 @@ def test_sweep_text_mode() -> None:
 
 
 def test_delayed_status_only_after_the_delay(capsys: pytest.CaptureFixture[str]) -> None:
-    with cli._delayed_status("working", enabled=True, delay_s=0.01):
+    with render.delayed_status("working", enabled=True, delay_s=0.01):
         time.sleep(0.05)
-    with cli._delayed_status("working", enabled=True, delay_s=10.0):
+    with render.delayed_status("working", enabled=True, delay_s=10.0):
         pass
-    with cli._delayed_status("working", enabled=False):
+    with render.delayed_status("working", enabled=False):
         pass
     assert capsys.readouterr().out == ""
 

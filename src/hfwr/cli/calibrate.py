@@ -15,48 +15,36 @@ import math
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
-import numpy as np
 import typer
-from rich.table import Table
 
-from hfwr.calibrate import (
-    PARAMETERS,
-    TORQUE_AT,
-    VOLTAGE_AT,
-    DCMotorFit,
-    Estimate,
-    ModelFit,
-    MotorFit,
-    fit_model,
-    fit_motor,
-    load_bench_csv,
-    load_lift_csv,
-    model_config_toml,
-    model_fit_figure,
-    motor_config_toml,
-    motor_fit_figure,
-    parse_assignments,
-    parse_parameters,
-)
 from hfwr.cli.options import (
     BaseConfigOpt,
     JsonOpt,
+    QuietOpt,
     check_output,
     echo_error,
-    echo_json,
     error_exit_code,
     error_text,
-    plain_console,
+    new_typer,
 )
-from hfwr.config import load_config
+from hfwr.cli.render import Output, render, table
 from hfwr.errors import HfwrError, InputError
-from hfwr.output.io import atomic_write_text, save_figure
 
-calibrate_app = typer.Typer(
-    no_args_is_help=True,
-    help="Fit the model to measurements: motor bench data (Eqs 17-18) and lift tests.",
+if TYPE_CHECKING:
+    from rich.table import Table
+
+    from hfwr.calibrate import Estimate, ModelFit, MotorFit
+
+__all__ = ["FIT_PARAMETERS", "calibrate_app", "model", "motor"]
+
+FIT_PARAMETERS = ("k", "mu_factor", "mu_fixed", "cl_max", "cd0", "cd90", "friction", "efficiency")
+"""The names of :data:`hfwr.calibrate.PARAMETERS`, for ``--fit``'s help without importing the
+fit (a test pins them)."""
+
+calibrate_app = new_typer(
+    help="Fit the model to bench data (Eqs 17-18) and to lift tests.",
 )
 
 DataOpt = Annotated[
@@ -107,85 +95,108 @@ def _ci(lo: float, hi: float, value: float, se: float | None) -> str:
 
 # --------------------------------------------------------------------------- motor
 
+_ESTIMATE_COLUMNS = ("value", "± 1 s.e.", "95 % CI")
 
-def _print_motor(fit: MotorFit) -> None:
-    console = plain_console()
-    table = Table(title=f"Motor fit (Eqs 17-18) of {fit.data.path}")
-    for col in ("motors field", "value", "± 1 s.e.", "95 % CI"):
-        table.add_column(col, justify="left" if col == "motors field" else "right", no_wrap=True)
+
+def _estimate_table(title: str, first: str) -> Table:
+    cols = [{"header": c, "no_wrap": True} for c in (first, *_ESTIMATE_COLUMNS)]
+    return table(title, cols, [])
+
+
+def _motor_view(fit: MotorFit) -> list[Any]:
+    lines = _estimate_table(f"Motor fit (Eqs 17-18) of {fit.data.path}", "motors field")
     for f in fit.fits.values():
-        table.add_row(
+        lines.add_row(
             f.slope_field,
             f"{f.slope:.6g}",
             _g(f.slope_stderr, 2),
             _ci(*f.slope_ci95, f.slope, f.slope_stderr),
         )
-        table.add_row(
+        lines.add_row(
             f.offset_field,
             f"{f.offset:.6g}",
             "fixed at 0" if f.offset_fixed else _g(f.offset_stderr, 2),
             "—" if f.offset_fixed else _ci(*f.offset_ci95, f.offset, f.offset_stderr),
         )
-    console.print(table)
-    console.print(
-        "R² (rows): " + ", ".join(f"{f.column} {f.r2:.6f} ({f.n})" for f in fit.fits.values())
-    )
+    blocks: list[Any] = [
+        lines,
+        "R² (rows): " + ", ".join(f"{f.column} {f.r2:.6f} ({f.n})" for f in fit.fits.values()),
+    ]
     if fit.kept:
-        console.print("kept from the base configuration (not measured): " + ", ".join(fit.kept))
+        blocks.append("kept from the base configuration (not measured): " + ", ".join(fit.kept))
     if fit.data.ignored:
-        console.print("ignored columns: " + ", ".join(fit.data.ignored))
+        blocks.append("ignored columns: " + ", ".join(fit.data.ignored))
     if fit.dc is not None:
-        _print_dc(fit)
+        blocks += _dc_view(fit)
     elif fit.data.has("rpm"):
-        console.print("rpm measured: add --dc to fit the DC motor parameters ([motor])")
-    for w in fit.warnings:
-        console.print(f"warning: {w}")
+        blocks.append("rpm measured: add --dc to fit the DC motor parameters ([motor])")
+    blocks += [f"warning: {w}" for w in fit.warnings]
+    return blocks
 
 
-def _estimate_row(table: Table, name: str, e: Estimate) -> None:
-    table.add_row(name, f"{e.value:.6g}", _g(e.stderr, 2), _ci(*e.ci95, e.value, e.stderr))
+def _estimate_row(out: Table, name: str, e: Estimate) -> None:
+    out.add_row(name, f"{e.value:.6g}", _g(e.stderr, 2), _ci(*e.ci95, e.value, e.stderr))
 
 
-def _print_dc(fit: MotorFit) -> None:
-    console = plain_console()
-    d: DCMotorFit | None = fit.dc
+def _dc_view(fit: MotorFit) -> list[Any]:
+    d = fit.dc
     assert d is not None
-    table = Table(title="DC motor fit ([motor], first-order model)")
-    for col in ("parameter", "value", "± 1 s.e.", "95 % CI"):
-        table.add_column(col, justify="left" if col == "parameter" else "right", no_wrap=True)
+    params = _estimate_table("DC motor fit ([motor], first-order model)", "parameter")
     meaning = "winding R" if d.voltage_at == "terminals" else "R + R_s"
-    _estimate_row(table, "kv_rpm_per_v (speed)", d.kv)
-    _estimate_row(table, f"resistance_ohm ({meaning})", d.resistance)
+    _estimate_row(params, "kv_rpm_per_v (speed)", d.kv)
+    _estimate_row(params, f"resistance_ohm ({meaning})", d.resistance)
     if d.kv_torque is not None and d.no_load_current is not None:
-        _estimate_row(table, "kv_rpm_per_v (torque)", d.kv_torque)
-        _estimate_row(table, "no_load_current_a", d.no_load_current)
-    console.print(table)
+        _estimate_row(params, "kv_rpm_per_v (torque)", d.kv_torque)
+        _estimate_row(params, "no_load_current_a", d.no_load_current)
     # what fit_dc_motor fits: U - V_b = R I + omega_m/Kv, V_b held at the base brush_drop_v
     r_sym = "R" if d.voltage_at == "terminals" else "(R + R_s)"
-    console.print(
+    blocks: list[Any] = [
+        params,
         f"U − V_b = {r_sym} I + ω_m/Kv (V_b = {d.brush_drop_v:g} V held fixed): "
         f"R² = {d.voltage_r2:.6f}, RMSE {d.voltage_rmse_v:.3g} V, "
-        f"n = {d.voltage_n}, correlation(R, 1/Kv) = {d.correlation:+.3f}"
-    )
+        f"n = {d.voltage_n}, correlation(R, 1/Kv) = {d.correlation:+.3f}",
+    ]
     if d.kv_consistency is not None:
         c = d.kv_consistency
-        console.print(
+        blocks.append(
             f"I = I0 + Kv Q_m: R² = {d.current_r2:.6f}, RMSE {d.current_rmse_a:.3g} A, "
             f"n = {d.current_n} (gear N = {d.gear_ratio:g}, eta = {d.gear_efficiency:g}, "
             f"Q_f = {d.friction_torque_nm:g} N m, torque at the {fit.torque_at})"
         )
-        console.print(
+        blocks.append(
             f"Kv consistency: speed − torque = {c['difference_rpm_per_v']:+.4g} rpm/V "
             f"(z = {c['z']:+.2f}, p = {c['p_value']:.3g}): "
             + ("consistent" if c["consistent"] else "NOT consistent")
             + f"; implied N eta = {c['gear_product_implied']:.4g}"
         )
-    console.print(
+    blocks.append(
         "written to [motor]: "
         + ", ".join(f"{k.removeprefix('motor.')} = {v:.6g}" for k, v in fit.dc_fields.items())
     )
-    for note in (*d.identifiable, *fit.dc_notes):
-        console.print(f"note: {note}")
+    blocks += [f"note: {note}" for note in (*d.identifiable, *fit.dc_notes)]
+    return blocks
+
+
+def _check_dc_options(dc: bool, voltage_at: str | None, torque_at: str | None) -> None:
+    from hfwr.calibrate import TORQUE_AT, VOLTAGE_AT
+
+    if not dc:
+        given = [o for o, v in (("--voltage-at", voltage_at), ("--torque-at", torque_at)) if v]
+        if given:
+            raise InputError(f"{' and '.join(given)}: only apply with --dc")
+    if voltage_at is not None and voltage_at not in VOLTAGE_AT:
+        raise InputError(
+            f"--voltage-at = {voltage_at!r}: allowed values are {', '.join(VOLTAGE_AT)}"
+        )
+    if torque_at is not None and torque_at not in TORQUE_AT:
+        raise InputError(f"--torque-at = {torque_at!r}: allowed values are {', '.join(TORQUE_AT)}")
+
+
+def _fit_output(record: dict[str, Any], view: Any, out: Path | None, plot: Path | None) -> Output:
+    """The fit's JSON (with the files it wrote) and its text view."""
+    record["config_out"] = str(out) if out is not None else None
+    record["plot"] = str(plot) if plot is not None else None
+    return Output(record, view=view, written=[p for p in (out, plot) if p is not None])
 
 
 @calibrate_app.command("motor")
@@ -220,38 +231,34 @@ def motor(
             "[motor] rotation gear) or at the 'motor' shaft.",
         ),
     ] = None,
+    quiet: QuietOpt = False,
 ) -> None:
-    """Fit Eq 17 (I, U vs throttle) and Eq 18 (f, M vs throttle) by least squares.
+    """Fit Eq 17 (I, U vs throttle) and Eq 18 (f, M vs throttle).
 
+    Least squares.
     CSV columns: throttle_pct, current_a, voltage_v, optionally frequency_hz, torque_nm, rpm.
     Lines that are not measured keep the base configuration's coefficients. With --dc (needs
     rpm, the motor shaft speed) also U - V_b = R I + omega_m/Kv (V_b = motor.brush_drop_v
-    held fixed) and, with torque_nm, I = I0 + Kv Q_m for the DC parameters of the `motor` section.
+    held fixed) and, with torque_nm, I = I0 + Kv Q_m for the DC parameters of the 'motor'
+    section.
     """
     with _one_line_errors():
-        if not dc:
-            given = [o for o, v in (("--voltage-at", voltage_at), ("--torque-at", torque_at)) if v]
-            if given:
-                raise InputError(f"{' and '.join(given)}: only apply with --dc")
-        if voltage_at is not None and voltage_at not in VOLTAGE_AT:
-            raise InputError(
-                f"--voltage-at = {voltage_at!r}: allowed values are {', '.join(VOLTAGE_AT)}"
-            )
-        if torque_at is not None and torque_at not in TORQUE_AT:
-            raise InputError(
-                f"--torque-at = {torque_at!r}: allowed values are {', '.join(TORQUE_AT)}"
-            )
+        from hfwr.calibrate import fit_motor, load_bench_csv, motor_config_toml, motor_fit_figure
+        from hfwr.config import load_config
+        from hfwr.output.io import atomic_write_text, save_figure
+
+        _check_dc_options(dc, voltage_at, torque_at)
         check_output(out, "--out")
         check_output(plot, "--plot", figure=True)
         cfg = load_config(config)
-        table = load_bench_csv(data)
-        if dc and not table.has("rpm"):
+        bench = load_bench_csv(data)
+        if dc and not bench.has("rpm"):
             raise InputError(
                 f"--dc: {data} has no rpm column with values (the motor shaft speed [rpm]); the "
                 "DC motor fit needs it"
             )
         fit = fit_motor(
-            table,
+            bench,
             cfg,
             dc=dc,
             torque_at=torque_at or "rotor",
@@ -261,78 +268,80 @@ def motor(
             atomic_write_text(out, motor_config_toml(fit))
         if plot is not None:
             save_figure(motor_fit_figure(fit), plot)
-        if json_out:
-            record = fit.to_dict()
-            record["config_out"] = str(out) if out is not None else None
-            record["plot"] = str(plot) if plot is not None else None
-            echo_json(record)
-            return
-        _print_motor(fit)
-        for path in (out, plot):
-            if path is not None:
-                plain_console().print(f"wrote {path}")
+        result = _fit_output(fit.to_dict(), lambda _d: _motor_view(fit), out, plot)
+        render(result, json_out, quiet)
 
 
 # --------------------------------------------------------------------------- model
 
 
-def _print_model(fit: ModelFit, residual_rows: bool) -> None:
-    console = plain_console()
-    table = Table(title=f"Model fit of {fit.data.path} ({fit.data.n_rows} trials)")
-    for col in ("parameter", "start", "fitted", "± 1 s.e.", "95 % CI", "bounds"):
-        table.add_column(col, justify="left" if col == "parameter" else "right", no_wrap=True)
-    for i, name in enumerate(fit.names):
-        mark = " (at bound)" if fit.at_bound[i] else ""
-        table.add_row(
+def _residual_table(fit: ModelFit) -> Table:
+    d = fit.data
+    rows = [
+        (
+            str(i + 1),
+            f"{d['power_w'][i]:g}",
+            f"{d['ratio'][i]:g}",
+            f"{d['lift_g'][i]:.2f}",
+            f"{fit.prediction.lift_g[i]:.2f}" + ("" if fit.prediction.feasible[i] else " *"),
+            f"{fit.residuals_g[i]:+.2f}",
+        )
+        for i in range(d.n_rows)
+    ]
+    caption = None
+    if not fit.prediction.feasible.all():
+        caption = "* the fitted model calls the point infeasible (see --json for why)"
+    return table(
+        "Residuals per trial (predicted − measured)",
+        ["row", "P [W]", "ϑ", "lift [g]", "predicted [g]", "residual [g]"],
+        rows,
+        left=0,
+        caption=caption,
+    )
+
+
+def _model_view(fit: ModelFit, residual_rows: bool) -> list[Any]:
+    import numpy as np
+
+    cols = [
+        {"header": c, "no_wrap": True}
+        for c in ("parameter", "start", "fitted", "± 1 s.e.", "95 % CI", "bounds")
+    ]
+    rows = [
+        (
             name,
             _g(fit.start[i]),
-            _g(fit.values[i], 5) + mark,
+            _g(fit.values[i], 5) + (" (at bound)" if fit.at_bound[i] else ""),
             _g(fit.stderr[i], 2),
             _ci(fit.ci_low[i], fit.ci_high[i], fit.values[i], fit.stderr[i]),
             f"[{fit.lower[i]:g}, {fit.upper[i]:g}]",
         )
-    console.print(table)
-    console.print(
-        "config fields: "
-        + ", ".join(f"{n} = {f}" for n, f in zip(fit.names, fit.fields, strict=True))
-    )
+        for i, name in enumerate(fit.names)
+    ]
     start_rmse = float(np.sqrt(np.mean((fit.start_prediction.lift_g - fit.data["lift_g"]) ** 2)))
     rep = fit.replicate_std_g
-    console.print(
+    blocks: list[Any] = [
+        table(f"Model fit of {fit.data.path} ({fit.data.n_rows} trials)", cols, rows),
+        "config fields: "
+        + ", ".join(f"{n} = {f}" for n, f in zip(fit.names, fit.fields, strict=True)),
         f"RMSE {fit.rmse_g:.3g} g (start {start_rmse:.3g} g), R² = {fit.r2:.5f}, "
         f"residual s.d. {fit.residual_std_g:.3g} g ({fit.dof} dof)"
         + (f", repeat-trial s.d. {rep:.3g} g" if rep is not None else "")
-        + f", {fit.nfev} evaluations"
-    )
+        + f", {fit.nfev} evaluations",
+    ]
     if len(fit.names) > 1 and np.all(np.isfinite(fit.correlation)):
         pairs = [
             f"{fit.names[i]}/{fit.names[j]} {fit.correlation[i, j]:+.3f}"
             for i in range(len(fit.names))
             for j in range(i + 1, len(fit.names))
         ]
-        console.print("correlation: " + ", ".join(pairs))
+        blocks.append("correlation: " + ", ".join(pairs))
     if residual_rows:
-        res = Table(title="Residuals per trial (predicted − measured)")
-        for col in ("row", "P [W]", "ϑ", "lift [g]", "predicted [g]", "residual [g]"):
-            res.add_column(col, justify="right")
-        d = fit.data
-        for i in range(d.n_rows):
-            flag = "" if fit.prediction.feasible[i] else " *"
-            res.add_row(
-                str(i + 1),
-                f"{d['power_w'][i]:g}",
-                f"{d['ratio'][i]:g}",
-                f"{d['lift_g'][i]:.2f}",
-                f"{fit.prediction.lift_g[i]:.2f}{flag}",
-                f"{fit.residuals_g[i]:+.2f}",
-            )
-        if not fit.prediction.feasible.all():
-            res.caption = "* the fitted model calls the point infeasible (see --json for why)"
-        console.print(res)
+        blocks.append(_residual_table(fit))
     if fit.data.ignored:
-        console.print("ignored columns: " + ", ".join(fit.data.ignored))
-    for w in fit.warnings:
-        console.print(f"warning: {w}")
+        blocks.append("ignored columns: " + ", ".join(fit.data.ignored))
+    blocks += [f"warning: {w}" for w in fit.warnings]
+    return blocks
 
 
 @calibrate_app.command("model")
@@ -343,7 +352,7 @@ def model(
         typer.Option(
             "--fit",
             "-f",
-            help="Comma list of parameters to fit: " + ", ".join(PARAMETERS) + ".",
+            help="Comma list of parameters to fit: " + ", ".join(FIT_PARAMETERS) + ".",
         ),
     ],
     out: OutOpt = None,
@@ -365,33 +374,39 @@ def model(
         bool,
         typer.Option("--residuals/--no-residuals", help="Print the residual of every trial."),
     ] = True,
+    quiet: QuietOpt = False,
 ) -> None:
-    """Fit model parameters to measured lift (bounded least squares, 95 % intervals).
+    """Fit model parameters to measured lift (least squares).
 
-    CSV columns: power_w, ratio, lift_g, optionally rpm, frequency_hz; repeated trials allowed.
-    Parameters: k (pitch.k), mu_fixed, mu_factor (cycle.*), cl_max, cd0, cd90 (aero.*,
-    sinusoidal polar), friction (motors.friction_torque_nm), efficiency (motors.efficiency).
+    Bounded least squares with 95 % intervals.
+    CSV columns: power_w [W], ratio, lift_g [g], optionally rpm, frequency_hz [Hz]; repeated
+    trials allowed. Parameters: k (pitch.k), mu_fixed, mu_factor (cycle.*), cl_max, cd0, cd90
+    (aero.*, sinusoidal polar), friction (motors.friction_torque_nm [N m]), efficiency
+    (motors.efficiency).
     """
     with _one_line_errors():
+        from hfwr.calibrate import (
+            fit_model,
+            load_lift_csv,
+            model_config_toml,
+            model_fit_figure,
+            parse_assignments,
+            parse_parameters,
+        )
+        from hfwr.config import load_config
+        from hfwr.output.io import atomic_write_text, save_figure
+
         check_output(out, "--out")
         check_output(plot, "--plot", figure=True)
         names = parse_parameters(fit)
         starts = parse_assignments(start, "--start")
         ranges = parse_assignments(bounds, "--bounds", ranges=True)
         cfg = load_config(config)
-        table = load_lift_csv(data)
-        result = fit_model(cfg, table, names, start=starts, bounds=ranges, max_nfev=max_nfev)
+        trials = load_lift_csv(data)
+        result = fit_model(cfg, trials, names, start=starts, bounds=ranges, max_nfev=max_nfev)
         if out is not None:
             atomic_write_text(out, model_config_toml(result))
         if plot is not None:
             save_figure(model_fit_figure(result), plot)
-        if json_out:
-            record = result.to_dict()
-            record["config_out"] = str(out) if out is not None else None
-            record["plot"] = str(plot) if plot is not None else None
-            echo_json(record)
-            return
-        _print_model(result, residuals)
-        for path in (out, plot):
-            if path is not None:
-                plain_console().print(f"wrote {path}")
+        output = _fit_output(result.to_dict(), lambda _d: _model_view(result, residuals), out, plot)
+        render(output, json_out, quiet)

@@ -1,9 +1,13 @@
-"""Option types and small helpers shared by :mod:`hfwr.cli` and :mod:`hfwr.cli.calibrate`.
+"""Option types and small helpers shared by every command module of :mod:`hfwr.cli`.
 
-``hfwr.cli`` mounts ``hfwr.cli.calibrate``, so the calibrate commands cannot import ``hfwr.cli``;
-what both need lives here: the ``--config`` and ``--json`` option types, the one-line error
-format (``error: ...`` on stderr; exit 2 for a :class:`hfwr.errors.ConfigError`, 1 for any other
-:class:`hfwr.errors.HfwrError`), JSON printing, the plain console and the output-path check.
+What every command needs lives here: the typer factory (plain help text, so that units in
+square brackets such as ``[W]`` are printed as written), the ``--config``, ``--json``,
+``--quiet`` and ``--motor-model`` option types, the one-line error format (``error: ...`` on
+stderr; exit 2 for a :class:`hfwr.errors.ConfigError`, 1 for any other
+:class:`hfwr.errors.HfwrError`) and the output-path check.
+
+This module is imported when the app is built, so it imports nothing heavy: the commands
+import the model inside their bodies.
 """
 
 from __future__ import annotations
@@ -12,12 +16,37 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.console import Console
 
 from hfwr.errors import ConfigError, HfwrError, InputError
-from hfwr.output.io import dumps_json
+
+__all__ = [
+    "FIGURE_FORMATS",
+    "BaseConfigOpt",
+    "ConfigOpt",
+    "JsonOpt",
+    "MotorModelOpt",
+    "QuietOpt",
+    "RatiosOpt",
+    "check_output",
+    "echo_error",
+    "error_exit_code",
+    "error_text",
+    "new_typer",
+    "with_motor_model",
+]
 
 FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def new_typer(**kwargs: Any) -> typer.Typer:
+    """A :class:`typer.Typer` whose help is plain text (``rich_markup_mode=None``).
+
+    Under typer's default rich markup, ``[W]``, ``[motor]`` or ``[grid]`` in a help text are
+    read as style tags and vanish; every app and sub-app of hfwr is made here, so no help text
+    needs escaping.
+    """
+    kwargs.setdefault("no_args_is_help", True)
+    return typer.Typer(rich_markup_mode=None, **kwargs)
 
 
 def _config_option(help_text: str) -> Any:
@@ -37,7 +66,31 @@ BaseConfigOpt = Annotated[
 ]
 """``--config`` of the calibrate commands: the configuration the fit starts from."""
 
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of text.")]
+JsonOpt = Annotated[
+    bool,
+    typer.Option("--json", help="Print JSON on stdout instead of text (undefined values: null)."),
+]
+
+QuietOpt = Annotated[
+    bool,
+    typer.Option(
+        "--quiet",
+        "-q",
+        help="No progress, hints or 'wrote' lines (results, warnings and --json unchanged).",
+    ),
+]
+"""``--quiet`` of every command."""
+
+RatiosOpt = Annotated[
+    str,
+    typer.Option(
+        "--ratios",
+        "--ratio",
+        "-r",
+        help="Hybrid ratios ϑ in [0, 1]: comma list or start:stop:step (stop included).",
+    ),
+]
+"""``--ratios`` (alias ``--ratio``) of the grid commands (sweep, efficiency)."""
 
 MotorModelOpt = Annotated[
     str | None,
@@ -68,16 +121,6 @@ def error_exit_code(err: HfwrError) -> int:
 def echo_error(line: str) -> None:
     """``error: line`` on stderr, whitespace (newlines included) collapsed to single spaces."""
     typer.echo(f"error: {' '.join(line.split())}", err=True)
-
-
-def echo_json(obj: Any) -> None:
-    """``obj`` as JSON on stdout (no NaN: undefined values are ``null``)."""
-    typer.echo(dumps_json(obj))
-
-
-def plain_console() -> Console:
-    """A stdout console without syntax highlighting or markup."""
-    return Console(highlight=False, markup=False)
 
 
 def check_output(path: Path | None, option: str, figure: bool = False) -> None:
