@@ -58,7 +58,7 @@ def reproduce(
     JSON: the claims document (claims.json).
     """
     from hfwr.config import load_config
-    from hfwr.output.report import reproduce as run_reproduce
+    from hfwr.output.reproduce import reproduce as run_reproduce
 
     cfg = load_config(config)
     result = run_reproduce(cfg, out, progress=progress_printer(quiet or json_out))
