@@ -454,3 +454,145 @@ def test_entry_point_bad_input_has_no_traceback() -> None:
     good = _python("power", "--power", "15", "--ratio", "0.5", "--json")
     assert good.returncode == 0, good.stderr
     assert set(_strict_json(good.stdout)) == POWER_KEYS
+
+
+# --------------------------------------------------------------------------- several values
+
+
+def test_point_lists_give_one_point_per_combination() -> None:
+    out = run_json("point", "--power", "10,15", "--ratio", "0.5,0.7")
+    assert set(out) == {"points"}
+    pairs = [(p["power_w"], p["ratio"]) for p in out["points"]]
+    assert pairs == [(10.0, 0.5), (10.0, 0.7), (15.0, 0.5), (15.0, 0.7)]
+    single = run_json("point", "--power", "15", "--ratio", "0.7")
+    assert list(single)[: len(POINT_KEYS)] == POINT_KEYS  # one point: the object, unchanged
+    assert out["points"][3] == single
+
+
+def test_point_range_and_mu_list() -> None:
+    out = run_json("point", "-p", "15", "-r", "0:1:0.5", "--mu", "0.4,0.6")
+    got = [(p["power_w"], p["ratio"], p["mu"]) for p in out["points"]]
+    assert got == [(15.0, r, m) for r in (0.0, 0.5, 1.0) for m in (0.4, 0.6)]
+    assert out["points"][3] == run_json("point", "-p", "15", "-r", "0.5", "--mu", "0.6")
+    one = run_json("point", "-p", "15,", "-r", "0.7")
+    assert set(one) == {"points"} and len(one["points"]) == 1
+
+
+def test_point_lists_text_has_a_row_per_point() -> None:
+    result = run("point", "--power", "10,30", "--ratio", "0")
+    assert result.exit_code == 0, result.stderr
+    assert "2 operating points" in result.stdout
+    assert "infeasible at P = 30 W" in result.stdout
+
+
+def test_point_plot_needs_one_point(tmp_path: Path) -> None:
+    line = assert_one_line_error(
+        run("point", "-p", "10,15", "-r", "0.5", "--plot", str(tmp_path / "p.png"))
+    )
+    assert "--plot" in line and "2 points" in line
+    assert not list(tmp_path.iterdir())
+
+
+def test_plural_and_singular_aliases_are_the_same_option() -> None:
+    assert run_json("power", "--powers", "10,15", "--ratios", "0.5") == run_json(
+        "power", "--power", "10,15", "--ratio", "0.5"
+    )
+    assert run_json("point", "--powers", "15", "--ratios", "0.7") == run_json(
+        "point", "--power", "15", "--ratio", "0.7"
+    )
+    a = run_json("sweep", "--powers", "10", "--ratio", "0,1")
+    b = run_json("sweep", "--power", "10", "--ratios", "0,1")
+    assert a == b and len(a["points"]) == 2
+    kin = run_json("kinematics", "--frequencies", "2,4", "-n", "5")
+    assert [k["frequency_hz"] for k in kin] == [2.0, 4.0]
+
+
+def test_motor_lists_pair_with_the_throttle() -> None:
+    one = run_json("motor", "--throttle", "60", "--load-torque", "0.05")
+    assert isinstance(one, dict) and one["throttle"] == 60.0
+    many = run_json("motor", "--throttle", "20:60:20", "--load-torque", "0.05")
+    assert [m["throttle"] for m in many] == [20.0, 40.0, 60.0]
+    assert many[2] == one
+    speeds = run_json("motor", "--throttle", "60", "--omega", "10,20")
+    assert [m["omega_rad_s"] for m in speeds] == pytest.approx([10.0, 20.0])
+
+
+def test_efficiency_table_shows_the_power_needed() -> None:
+    result = run("efficiency", "--lifts", "30", "--ratio", "0,0.5", "--quiet")
+    assert result.exit_code == 0, result.stderr
+    flat = " ".join(result.stdout.split())
+    assert "Electrical power needed P [W] per lift target" in flat and "P opt [W]" in flat
+    data = run_json("efficiency", "--lift", "30", "--ratios", "0,0.5")
+    p0 = data["targets"][0]["points"][0]["power_electrical_w"]
+    assert f"{p0:.4g}" in result.stdout
+
+
+# --------------------------------------------------------------------------- --quiet
+
+
+def test_quiet_drops_hints_and_wrote_lines_not_results(tmp_path: Path) -> None:
+    csv_path = tmp_path / "k.csv"
+    loud = run("kinematics", "-f", "4", "--csv", str(csv_path))
+    quiet = run("kinematics", "-f", "4", "--csv", str(csv_path), "--quiet")
+    assert loud.exit_code == quiet.exit_code == 0
+    assert f"wrote {csv_path}" in loud.stdout and "--json or --csv" in loud.stdout
+    assert "wrote" not in quiet.stdout and "--json or --csv" not in quiet.stdout
+    assert "flap β max" in quiet.stdout
+    assert quiet.stderr == ""
+
+
+def test_quiet_leaves_json_unchanged() -> None:
+    for args in (
+        ["power", "--power", "10,15", "--ratio", "0.5"],
+        ["point", "--power", "15", "--ratio", "0.7"],
+        ["config", "show"],
+        ["config", "check"],
+        ["motor", "--throttle", "60", "--omega", "20"],
+    ):
+        assert run_json(*args, "--quiet") == run_json(*args), args
+
+
+def test_config_check_quiet_still_reports_problems(configs: dict[str, Path]) -> None:
+    result = run("config", "check", str(configs["two_problems"]), "--quiet")
+    assert result.exit_code == 2 and len(result.stderr.splitlines()) == 2
+
+
+# --------------------------------------------------------------------------- renderer
+
+
+def test_render_prints_json_or_the_view_and_wrote_lines(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    files = [tmp_path / "a.csv", tmp_path / "b.json"]
+    out = render.Output(
+        {"x": float("nan"), "n": np.int64(3)},
+        view=lambda d: [render.table("T", ["k", "v"], [("n", d["n"])]), "a line"],
+        notes=["a hint"],
+        written=files,
+    )
+    render.render(out, json_out=True)
+    assert _strict_json(capsys.readouterr().out) == {"x": None, "n": 3}
+    render.render(out, json_out=False)
+    text = capsys.readouterr().out
+    assert "a line" in text and "a hint" in text and f"wrote {files[1]}" in text
+    render.render(out, json_out=False, quiet=True)
+    text = capsys.readouterr().out
+    assert "a line" in text and "a hint" not in text and "wrote" not in text
+    assert render.wrote_lines(files, tmp_path, " (open it)") == [
+        f"wrote 2 files to {tmp_path} (open it)"
+    ]
+
+
+def test_render_errors_go_to_stderr_and_exit() -> None:
+    import typer
+
+    with pytest.raises(typer.Exit) as exc:
+        render.render(render.Output({"ok": False}, errors=["bad"], exit_code=2), json_out=False)
+    assert exc.value.exit_code == 2
+
+
+def test_fmt_cells() -> None:
+    assert render.fmt(None) == "—" and render.fmt(float("nan")) == "—"
+    assert render.fmt(np.bool_(True)) == "yes" and render.fmt(False) == "no"
+    assert render.fmt(np.int64(7)) == "7" and render.fmt(1 / 3) == "0.3333"
+    assert render.fmt("text") == "text"
