@@ -23,8 +23,12 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import statistics
+import subprocess
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -73,6 +77,32 @@ def per_point_loop(cfg: Config, p: np.ndarray, r: np.ndarray, mu: np.ndarray) ->
     for i in range(p.size):
         evaluate_points(ref, p[i], r[i], mu[i])
     return (time.perf_counter() - t) / p.size
+
+
+def startup_line(runs: int = 7) -> str:
+    """Start-up of `hfwr power --json` as a process against `python -c "import numpy"`.
+
+    Both are run ``runs`` times, interleaved (so load on the machine hits both alike); the
+    line gives the medians and their ratio (issue 12: a command that evaluates one quadratic
+    should answer at once).
+    """
+    script = Path(sys.executable).with_name("hfwr")
+    hfwr = [str(script)] if script.exists() else [sys.executable, "-m", "hfwr.cli"]
+    commands = {
+        "hfwr": [*hfwr, "power", "--power", "15", "--ratio", "0.5", "--json"],
+        "numpy": [sys.executable, "-c", "import numpy"],
+    }
+    times: dict[str, list[float]] = {name: [] for name in commands}
+    for _ in range(runs):
+        for name, cmd in commands.items():
+            t = time.perf_counter()
+            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+            times[name].append(time.perf_counter() - t)
+    med = {name: statistics.median(ts) for name, ts in times.items()}
+    return (
+        f"start-up (median of {runs}): hfwr power --json {med['hfwr']:.3f} s, "
+        f'python -c "import numpy" {med["numpy"]:.3f} s, ratio {med["hfwr"] / med["numpy"]:.1f}x'
+    )
 
 
 def main() -> None:
@@ -192,6 +222,7 @@ def main() -> None:
             f" {floor:>8.3f} {dt / floor:>7.1f}x {work['point_evaluations'] / n:>8.1f}  {note}"
         )
     print("loop s: per-point loop scaled from a timed sample; one core (no --workers).")
+    print(startup_line(runs=5 if args.quick else 11))
 
 
 if __name__ == "__main__":
