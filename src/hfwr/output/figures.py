@@ -18,6 +18,19 @@ import xarray as xr
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
+__all__ = [
+    "PAPER_BAND",
+    "STYLE",
+    "fig14_kinematics",
+    "fig16_cz",
+    "fig17_15w",
+    "fig18_inflow",
+    "fig19_coefficients",
+    "fig21_efficiency",
+    "gain_decomposition",
+    "lift_vs_power",
+]
+
 PAPER_BAND = {"fig16": (0.7, 0.8), "fig21": (0.5, 0.7)}
 STYLE: Any = {"figure.dpi": 110, "axes.grid": True, "grid.alpha": 0.3, "font.size": 9}
 

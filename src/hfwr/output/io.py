@@ -24,6 +24,22 @@ if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
 
+__all__ = [
+    "PathLike",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "dataset_table",
+    "dumps_json",
+    "read_dataset",
+    "save_figure",
+    "to_jsonable",
+    "toml_lines",
+    "write_csv",
+    "write_dataset",
+    "write_json",
+    "write_netcdf",
+]
+
 PathLike = str | os.PathLike[str]
 
 # --------------------------------------------------------------------------- JSON values

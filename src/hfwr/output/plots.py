@@ -16,6 +16,13 @@ from matplotlib.figure import Figure
 from hfwr.output.io import PathLike, save_figure
 from hfwr.point import OperatingPoint
 
+__all__ = [
+    "kinematics_figure",
+    "plot_kinematics",
+    "plot_point",
+    "point_figure",
+]
+
 
 def kinematics_figure(series: Sequence[Mapping[str, Any]]) -> Figure:
     """beta, phi and beta_dot against time, one curve per series, the stroke reversal marked.
