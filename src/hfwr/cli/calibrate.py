@@ -211,7 +211,7 @@ def motor(
         typer.Option(
             "--dc",
             help="Also fit the first-order DC motor (Kv, R, and I0 with torque_nm) from the rpm "
-            "column (motor shaft speed) into [motor].",
+            "column (motor shaft speed [rpm]) into [motor].",
         ),
     ] = False,
     voltage_at: Annotated[

@@ -103,7 +103,11 @@ def kinematics(
     json_out: JsonOpt = False,
     csv_path: Annotated[
         Path | None,
-        typer.Option("--csv", help="Write t_s, beta_deg, beta_dot_deg_s, phi_deg to this CSV."),
+        typer.Option(
+            "--csv",
+            help="Write t_s [s], beta_deg [deg], beta_dot_deg_s [deg/s], phi_deg [deg] to this "
+            "CSV.",
+        ),
     ] = None,
     plot: Annotated[
         Path | None, typer.Option("--plot", help="Write a figure of β, φ, β̇ (e.g. PNG).")
