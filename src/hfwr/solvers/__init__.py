@@ -1,0 +1,34 @@
+"""Batched root finders that know no physics: they take callables over arrays of points and
+return the roots, per-point convergence, iteration counts and residuals.
+
+- :func:`newton_broyden`: Newton with a finite-difference start and Broyden updates, per-point
+  masks, step limits and bounds, for a small system per point;
+- :func:`first_crossing`, :func:`local_root`, :func:`bracket_and_refine`, :func:`refine`:
+  bracketing (a geometric scan for the first sign change, a local bracket around an estimate,
+  scipy's ``elementwise`` bracket expansion and Chandrupatla refinement);
+- :func:`solve_fixed_point`: x = G(x) by damped iteration and a Newton-type solve.
+"""
+
+from hfwr.solvers.bracket import (
+    Crossing,
+    Root,
+    bracket_and_refine,
+    first_crossing,
+    local_root,
+    refine,
+)
+from hfwr.solvers.fixed_point import FixedPoint, solve_fixed_point
+from hfwr.solvers.newton import NewtonResult, newton_broyden
+
+__all__ = [
+    "Crossing",
+    "FixedPoint",
+    "NewtonResult",
+    "Root",
+    "bracket_and_refine",
+    "first_crossing",
+    "local_root",
+    "newton_broyden",
+    "refine",
+    "solve_fixed_point",
+]

@@ -1,0 +1,219 @@
+"""The physics-free solvers (hfwr.solvers) on closed-form problems."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hfwr.solvers import (
+    bracket_and_refine,
+    first_crossing,
+    local_root,
+    newton_broyden,
+    refine,
+    solve_fixed_point,
+)
+
+# --------------------------------------------------------------------------- Newton-Broyden
+
+
+def _circle_line(x: np.ndarray, idx: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """r = (x0^2 + x1^2 - c^2, x0 - x1): root (c / sqrt 2, c / sqrt 2) for x > 0."""
+    cc = c[idx]
+    r = np.stack([x[0] ** 2 + x[1] ** 2 - cc**2, x[0] - x[1]])
+    return r, np.ones_like(r)
+
+
+def _newton(fun, x0, **kw):  # type: ignore[no-untyped-def]
+    k, n = np.shape(x0)
+    opts = dict(
+        live=np.ones((k, n), bool),
+        lower=np.full((k, n), -np.inf),
+        upper=np.full((k, n), np.inf),
+        xtol=np.full(k, 1e-12),
+        fd_rel=np.full(k, 1e-7),
+        fd_floor=np.ones(k),
+        step_frac=0.5,
+        step_floor=np.ones(k),
+        maxiter=60,
+    )
+    opts.update(kw)
+    return newton_broyden(fun, x0, **opts)
+
+
+def test_newton_solves_a_2x2_polynomial_system_per_point() -> None:
+    c = np.array([1.0, 2.0, 5.0, 0.3])
+    x0 = np.stack([c * 0.9 + 0.2, c * 0.6 + 0.1])
+    res = _newton(lambda x, i: _circle_line(x, i, c), x0)
+    assert np.all(res.converged)
+    np.testing.assert_allclose(res.x, np.stack([c, c]) / math.sqrt(2.0), rtol=1e-10)
+    # every point stopped on its own, after a handful of iterations
+    assert np.all((res.iterations > 1) & (res.iterations < 60))
+    assert np.max(np.abs(res.residual)) < 1e-9
+
+
+def test_newton_keeps_inert_unknowns_and_respects_bounds() -> None:
+    """x1 is not live: it stays at its start and its residual row is 0; x0 solves
+    x0^3 = 8 inside [0, 10] from a start that would overshoot without the step limit."""
+
+    def fun(x: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r = np.stack([x[0] ** 3 - 8.0, np.zeros(x.shape[1])])
+        return r, np.ones_like(r)
+
+    x0 = np.array([[0.5, 9.0], [3.0, -4.0]])
+    live = np.array([[True, True], [False, False]])
+    lower = np.array([[0.0, 0.0], [-np.inf, -np.inf]])
+    upper = np.array([[10.0, 10.0], [np.inf, np.inf]])
+    res = _newton(fun, x0, live=live, lower=lower, upper=upper, interior_rows=(0,))
+    assert np.all(res.converged)
+    np.testing.assert_allclose(res.x[0], 2.0, rtol=1e-12)
+    assert list(res.x[1]) == [3.0, -4.0]
+
+
+def test_newton_fails_a_point_pinned_on_its_lower_bound() -> None:
+    """r = x + 1 on [0, inf): the root -1 is outside; the iterate sits on the bound and the
+    point fails instead of converging there (interior_rows)."""
+
+    def fun(x: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r = x + 1.0
+        return r, np.ones_like(r)
+
+    res = _newton(
+        fun,
+        np.array([[0.5]]),
+        lower=np.zeros((1, 1)),
+        upper=np.full((1, 1), np.inf),
+        interior_rows=(0,),
+    )
+    assert not res.converged[0]
+    assert res.x[0, 0] == 0.0
+    assert res.iterations[0] < 60  # stopped early, not out of iterations
+
+
+def test_newton_reports_a_singular_problem_unconverged() -> None:
+    def fun(x: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r = np.stack([np.ones(x.shape[1]), np.ones(x.shape[1])])  # no dependence on x
+        return r, np.ones_like(r)
+
+    res = _newton(fun, np.ones((2, 3)))
+    assert not np.any(res.converged)
+
+
+# --------------------------------------------------------------------------- bracketing
+
+
+def _three_roots(x: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """-(x - a)(x - 2a)(x - 3a) / a^3: 6 at x = 0, roots at a, 2a and 3a, falling through
+    zero first at a."""
+    return np.asarray(-(x - a) * (x - 2 * a) * (x - 3 * a) / a**3)
+
+
+def test_first_crossing_picks_the_first_of_three_roots() -> None:
+    a = np.array([1.0, 3.7, 20.0])
+    grid = 100.0 * 1.5 ** -np.arange(27, -1, -1, dtype=float)
+    cr = first_crossing(_three_roots, grid, (a,), xatol=1e-12)
+    assert np.all(cr.converged)
+    np.testing.assert_allclose(cr.x, a, rtol=1e-10)
+    assert not np.any(cr.at_start) and not np.any(cr.no_crossing)
+    assert np.all(cr.iterations > grid.size)  # refinement plus the scan's points
+
+
+def test_first_crossing_at_start_and_without_crossing() -> None:
+    def fun(x: np.ndarray, c: np.ndarray) -> np.ndarray:
+        return np.asarray(c - 0.0 * x)  # constant: c <= 0 at start, c > 0 never crosses
+
+    grid = np.array([0.1, 1.0, 10.0])
+    cr = first_crossing(fun, grid, (np.array([-1.0, 2.0]),), xatol=1e-9)
+    assert list(cr.at_start) == [True, False]
+    assert list(cr.no_crossing) == [False, True]
+    assert list(cr.x) == [0.0, 10.0]  # the start, and the grid's end
+    assert list(cr.converged) == [True, False]
+
+
+def test_first_crossing_keeps_the_nonnegative_side_of_a_jump() -> None:
+    """A step from +1 to -1 at x = 2 has no root: the estimate stays at the last x with
+    fun >= 0, within the tolerance."""
+
+    def step(x: np.ndarray, c: np.ndarray) -> np.ndarray:
+        return np.where(x < c, 1.0, -1.0)
+
+    cr = first_crossing(step, np.array([1.0, 4.0]), (np.array([2.0]),), xatol=1e-10)
+    assert cr.converged[0]
+    assert step(cr.x, np.array([2.0]))[0] == 1.0
+    assert cr.x[0] == pytest.approx(2.0, abs=1e-9)
+
+
+def test_local_root_only_inside_its_bracket() -> None:
+    def fun(x: np.ndarray, c: np.ndarray) -> np.ndarray:
+        return np.asarray(np.tanh(3.0 * (c - x)))  # root at c, positive below
+
+    est = np.array([1.0, 1.0, 1.0])
+    c = np.array([1.01, 0.5, 0.99])
+    root, found, it = local_root(fun, est, (c,), lo_factor=0.98, hi_factor=1.02, xatol=1e-12)
+    assert list(found) == [True, False, True]
+    np.testing.assert_allclose(root[found], c[found], rtol=1e-11)
+    assert np.isnan(root[1]) and it[1] == 0 and np.all(it[found] > 0)
+
+
+def test_bracket_and_refine_expands_to_the_root() -> None:
+    def fun(x: np.ndarray, t: np.ndarray) -> np.ndarray:
+        return np.asarray(t - x * np.abs(x))  # root sign(t) sqrt|t|
+
+    t = np.array([4.0, -9.0, 0.25])
+    root = bracket_and_refine(fun, np.zeros(3), np.full(3, 0.1), (t,), xatol=1e-13)
+    assert np.all(root.converged)
+    np.testing.assert_allclose(root.x, np.sign(t) * np.sqrt(np.abs(t)), rtol=1e-12)
+
+
+def test_refine_reports_its_bracket() -> None:
+    root = refine(lambda x: x**3 - 2.0, np.array([0.0]), np.array([2.0]), xatol=1e-14)
+    assert root.converged[0]
+    assert root.x[0] == pytest.approx(2.0 ** (1 / 3), rel=1e-13)
+    lo, hi = root.bracket
+    assert lo[0] <= root.x[0] <= hi[0]
+    assert root.f_bracket[0][0] <= 0.0 <= root.f_bracket[1][0]
+
+
+# --------------------------------------------------------------------------- fixed point
+
+
+def test_fixed_point_of_a_contraction() -> None:
+    """G(x) = cos(x) componentwise (a contraction on [0, 1]): the Dottie number."""
+    dottie = 0.7390851332151607
+
+    def jac(x: np.ndarray) -> np.ndarray:
+        return np.diag(-np.sin(x)) - np.eye(x.size)
+
+    fp = solve_fixed_point(
+        np.cos,
+        np.full(3, 0.2),
+        jacobian=jac,
+        lower=0.0,
+        upper=1.0,
+        tol=1e-12,
+        maxiter=50,
+        damped_steps=4,
+    )
+    assert fp.converged
+    np.testing.assert_allclose(fp.x, dottie, rtol=1e-12)
+    assert fp.residual <= 1e-12
+    assert fp.iterations >= 4
+
+
+def test_fixed_point_without_solution_is_unconverged() -> None:
+    """G(x) = x + 1 has no fixed point; the clipped result says so with its residual."""
+    fp = solve_fixed_point(
+        lambda x: x + 1.0,
+        np.zeros(2),
+        jacobian=lambda x: np.zeros((2, 2)),
+        lower=-5.0,
+        upper=5.0,
+        tol=1e-9,
+        maxiter=20,
+        damped_steps=2,
+    )
+    assert not fp.converged
+    assert fp.residual == pytest.approx(1.0)
+    assert np.all((fp.x >= -5.0) & (fp.x <= 5.0))
