@@ -30,14 +30,16 @@ from typing import Any
 import numpy as np
 
 from hfwr import __version__
-from hfwr.analysis.sweeps import solve_sweep
+from hfwr.analysis import solve_sweep
 from hfwr.config import Config, default_config
-from hfwr.equilibrium import WORK
 from hfwr.point import evaluate_points
-from hfwr.readings import build_model
+from hfwr.readings import EvaluationCounter, build_model
 
-# Floating-point operations of one (element, time) sample of rotor._evaluate, counting each
-# arithmetic operation, comparison and transcendental call as one: kinematics (beta, beta_dot,
+# the work the batch engine does, counted by the models the cases build (see timed)
+COUNTER = EvaluationCounter()
+
+# Floating-point operations of one (element, time) sample of hfwr.loads.evaluate_cycle, counting
+# each arithmetic operation, comparison and transcendental call as one: kinematics (beta, beta_dot,
 # phi with its five-way select) ~30, inflow (Eq 13-14) ~14, beta* and alpha* ~3, Dickinson
 # polar with the odd extension ~22, Eq 15 ~8, Eq 16 ~7, projections and three reductions ~9.
 FLOPS_PER_SAMPLE = 93
@@ -59,11 +61,11 @@ def machine_rate() -> float:
 
 
 def timed(fn: Callable[[], Any]) -> tuple[float, Any, dict[str, int]]:
-    for k in WORK:
-        WORK[k] = 0
+    """Wall time of ``fn()``, its result, and the work COUNTER saw meanwhile."""
+    COUNTER.reset()
     t = time.perf_counter()
     out = fn()
-    return time.perf_counter() - t, out, dict(WORK)
+    return time.perf_counter() - t, out, COUNTER.as_dict()
 
 
 def per_point_loop(cfg: Config, p: np.ndarray, r: np.ndarray, mu: np.ndarray) -> float:
@@ -87,7 +89,7 @@ def main() -> None:
 
     # (a) paper sweep with the mu fixed point
     cfg_a = cfg.with_updates({"readings.mu_coupling": "kinematic", "readings.kinematics": "paper"})
-    model_a = build_model(cfg_a)
+    model_a = build_model(cfg_a, counter=COUNTER)
     powers = np.array([10.0, 15.0, 20.0, 25.0, 30.0])
     ratios = np.round(np.linspace(0, 1, 11), 10)
     dt, sol, work = timed(lambda: solve_sweep(model_a, powers, ratios))
@@ -109,7 +111,7 @@ def main() -> None:
     )
 
     # (b) 10^4-point grid
-    model = build_model(cfg)
+    model = build_model(cfg, counter=COUNTER)
     gp, gr, gm = np.meshgrid(
         np.linspace(3, 28, 20), np.linspace(0, 1, 21), np.linspace(0.1, 0.9, 24), indexing="ij"
     )
@@ -154,7 +156,7 @@ def main() -> None:
     cfg_d = cfg.with_updates({"readings.motor_model": "dc"})
     n_d = 400 if args.quick else 2000
     p_d, r_d = rng.uniform(3, 28, n_d), rng.uniform(0, 1, n_d)
-    model_d = build_model(cfg_d)
+    model_d = build_model(cfg_d, counter=COUNTER)
     dt, bd, work = timed(lambda: evaluate_points(model_d, p_d, r_d, 0.5))
     idx = rng.choice(n_d, 4 * n_base, replace=False)
     model_ref = build_model(cfg_d.with_updates({"numerics.cold_start": "bracket"}))

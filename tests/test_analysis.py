@@ -1,4 +1,4 @@
-"""Tests of hfwr.analysis.sweeps: sweeps (Eqs 17-25), the optimum and the Eq 26 efficiency.
+"""Tests of hfwr.analysis: sweeps (Eqs 17-25), the optimum and the Eq 26 efficiency.
 
 Expected values are independent of the code under test: Eq 17/22 by hand from the configured
 motor fits, Eq 23-25 re-evaluated here on the returned stroke means, a fine ratio grid for the
@@ -17,7 +17,7 @@ import pytest
 import xarray as xr
 
 import hfwr
-from hfwr.analysis import sweeps as analysis
+import hfwr.analysis as analysis
 from hfwr.config import Config, default_config
 from hfwr.errors import InputError
 from hfwr.physics.cycle import upstroke_fraction

@@ -270,3 +270,47 @@ def test_loose_tolerance_judged_on_full_map() -> None:
     sol = _solve(model, tol=1e-2)
     assert not sol.converged
     assert sol.residual > 1e-2
+
+
+# --------------------------------------------------------------------------- Eq 25 variants
+
+
+def test_upstroke_fraction_floor_and_lenient_flat_rows() -> None:
+    cf = np.array([[1.0, 2.0, 3.0], [2.0, 2.0, 2.0]])
+    with pytest.raises(InputError):
+        upstroke_fraction(cf, FACTOR)
+    mu = upstroke_fraction(cf, FACTOR, floor=FLOOR, strict=False)
+    np.testing.assert_allclose(mu[0], [FLOOR, 0.5 * FACTOR, FACTOR], rtol=1e-15)
+    np.testing.assert_array_equal(mu[1], FLOOR)  # no spread: 0, then the floor
+
+
+def test_upstroke_fraction_of_candidates_extends_the_range() -> None:
+    """A candidate inside the sweep's range is normalised by it; one outside extends it and
+    maps to 0 (below) or the factor (above)."""
+    cf = np.array([[1.0, 3.0], [2.0, 4.0]])
+    got = upstroke_fraction(cf, FACTOR, candidates=np.array([2.0, 5.0]))
+    np.testing.assert_allclose(got, [0.5 * FACTOR, FACTOR], rtol=1e-15)
+    low = upstroke_fraction(cf, FACTOR, floor=FLOOR, candidates=np.array([0.5, 3.0]))
+    np.testing.assert_allclose(low, [FLOOR, 0.5 * FACTOR], rtol=1e-15)
+    # equal to Eq 25 over the grid plus the candidate, computed directly
+    for i, c in enumerate([2.0, 5.0]):
+        row = np.append(cf[i], c)
+        assert got[i] == pytest.approx(upstroke_fraction(row, FACTOR)[-1], rel=1e-15)
+
+
+def test_upstroke_fraction_jacobian_matches_finite_differences() -> None:
+    from hfwr.physics.cycle import upstroke_fraction_jacobian
+
+    a = np.array([[0.5, 0.8, 0.6, 0.7], [1.0, 1.3, 1.2, 1.25]])
+    b = np.array([[0.05, -0.1, 0.2, 0.3], [0.1, 0.02, -0.2, 0.05]])
+
+    def g(mu: np.ndarray) -> np.ndarray:
+        return upstroke_fraction(a + b * mu.reshape(a.shape), FACTOR, floor=FLOOR).ravel()
+
+    mu = np.full(a.size, 0.4)
+    jac = upstroke_fraction_jacobian(a + b * mu.reshape(a.shape), b, FACTOR, FLOOR)
+    h = 1e-7
+    fd = np.column_stack([(g(mu + h * e) - g(mu - h * e)) / (2 * h) for e in np.eye(a.size)])
+    np.testing.assert_allclose(jac, fd, rtol=1e-6, atol=1e-7)
+    # block-diagonal: one block per sweep
+    assert np.all(jac[:4, 4:] == 0.0) and np.all(jac[4:, :4] == 0.0)

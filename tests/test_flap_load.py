@@ -45,10 +45,12 @@ def test_flap_acceleration_is_derivative_of_flap_rate(
 ) -> None:
     s = mu + u * (1.0 - mu) if down else u * mu
     h = 1e-6
+    per = reading == "periodic"
     fd = (
-        float(flap_rate(s + h, f, mu, BA, reading)) - float(flap_rate(s - h, f, mu, BA, reading))
+        float(flap_rate(s + h, f, mu, BA, periodic=per))
+        - float(flap_rate(s - h, f, mu, BA, periodic=per))
     ) / (2 * h / f)
-    acc = float(flap_acceleration(s, f, mu, BA, reading))
+    acc = float(flap_acceleration(s, f, mu, BA, periodic=per))
     assert acc == pytest.approx(fd, rel=1e-5, abs=1e-6 * f * f)
 
 
@@ -82,7 +84,7 @@ def _vacuum(inertia: str, n: int = 400) -> object:
 
 @pytest.mark.parametrize("mu", [0.3, 0.5, 0.7])
 def test_dissipated_inertial_power_in_vacuum_is_the_kinetic_energy_per_stroke(mu: float) -> None:
-    from hfwr.equilibrium import cycle_loads
+    from hfwr.loads import cycle_loads
 
     model = _vacuum("dissipated")
     f = 15.0
@@ -103,7 +105,7 @@ def test_dissipated_inertial_power_in_vacuum_is_the_kinetic_energy_per_stroke(mu
 def test_centrifugal_moment_by_hand() -> None:
     """A wing held still at beta (f -> 0 is static, so probe through the inertial power at
     low f): compare the drive power's centrifugal part with the point-mass hand formula."""
-    from hfwr.equilibrium import cycle_loads
+    from hfwr.loads import cycle_loads
 
     # no wing acceleration term at this f is negligible against Omega^2: f = 0.01 Hz,
     # Omega = 200 rad/s; the upstroke's positive work is the potential-energy rise
@@ -205,7 +207,7 @@ def test_energy_flows_electrical_to_losses_to_shaft_to_air_at_every_point() -> N
     """Under "dc" the sweep reports each motor's shaft power and losses; they add up to its
     electrical draw, the rotation shaft power is the rotor's Omega (Q + friction) (0 when the
     drive freewheels), and the flap shaft power is the flap drive's load."""
-    from hfwr.analysis.sweeps import sweep
+    from hfwr.analysis import sweep
 
     ds = sweep(DC, [6.0, 15.0, 24.0], np.linspace(0.0, 1.0, 6))
     parts = ("power_shaft_w", "loss_copper_w", "loss_brush_w", "loss_no_load_w", "loss_gear_w")

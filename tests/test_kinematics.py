@@ -20,8 +20,8 @@ from hfwr.physics.kinematics import (
     flap_rate,
     pitch_angle,
     stroke_phases,
-    wing_motion,
 )
+from hfwr.readings import wing_motion
 
 D = math.radians
 B0 = D(27.5)  # printed beta_INIT
@@ -134,43 +134,43 @@ def test_flap_paper_reading_is_printed_eq4(mu: float, s: float) -> None:
         arg = math.pi * (t - mu * T) / ((1 - mu) * T)
         beta = B0 + BA * f * (1 - mu) * T * math.cos(arg)
         rate = -math.pi * BA * f * math.sin(arg)
-    assert val(flap_angle(s, mu, B0, BA, "paper")) == pytest.approx(beta, abs=1e-14)
-    assert val(flap_rate(s, f, mu, BA, "paper")) == pytest.approx(rate, rel=1e-12)
+    assert val(flap_angle(s, mu, B0, BA, periodic=False)) == pytest.approx(beta, abs=1e-14)
+    assert val(flap_rate(s, f, mu, BA, periodic=False)) == pytest.approx(rate, rel=1e-12)
 
 
 def test_flap_paper_reading_hand_point() -> None:
     # mu = 0.3, s = 0.1: beta = beta_INIT - beta_AMP * 0.3 * cos(pi/3) = 27.5 - 17.5*0.15 deg
-    got = val(flap_angle(0.1, 0.3, B0, BA, "paper"))
+    got = val(flap_angle(0.1, 0.3, B0, BA, periodic=False))
     assert got == pytest.approx(D(27.5 - 17.5 * 0.15), abs=1e-14)
     assert math.degrees(got) == pytest.approx(24.875, abs=1e-12)
 
 
 @pytest.mark.parametrize("mu", [0.2, 0.3, 0.45, 0.7])
 def test_flap_paper_reading_is_not_periodic(mu: float) -> None:
-    before = val(flap_angle(left(mu), mu, B0, BA, "paper"))
-    after = val(flap_angle(mu, mu, B0, BA, "paper"))
+    before = val(flap_angle(left(mu), mu, B0, BA, periodic=False))
+    after = val(flap_angle(mu, mu, B0, BA, periodic=False))
     # up ends at beta_INIT + beta_AMP mu, down starts at beta_INIT + beta_AMP (1 - mu)
     assert before == pytest.approx(B0 + BA * mu, abs=1e-12)
     assert after == pytest.approx(B0 + BA * (1 - mu), abs=1e-14)
     assert after - before == pytest.approx(BA * (1.0 - 2.0 * mu), abs=1e-12)
     # and at the cycle end: beta_INIT - beta_AMP (1 - mu) vs beta(0) = beta_INIT - beta_AMP mu
-    end = val(flap_angle(left(1.0), mu, B0, BA, "paper"))
-    start = val(flap_angle(0.0, mu, B0, BA, "paper"))
+    end = val(flap_angle(left(1.0), mu, B0, BA, periodic=False))
+    start = val(flap_angle(0.0, mu, B0, BA, periodic=False))
     assert start - end == pytest.approx(BA * (1.0 - 2.0 * mu), abs=1e-12)
 
 
 def test_flap_paper_reading_periodic_at_half() -> None:
-    before = val(flap_angle(left(0.5), 0.5, B0, BA, "paper"))
-    after = val(flap_angle(0.5, 0.5, B0, BA, "paper"))
+    before = val(flap_angle(left(0.5), 0.5, B0, BA, periodic=False))
+    after = val(flap_angle(0.5, 0.5, B0, BA, periodic=False))
     assert abs(after - before) < 1e-12
 
 
 # =========================================================================== pitch, periodic
 
 
-def max_jump(mu: float, k: float, n: int, reading: str = "periodic") -> float:
+def max_jump(mu: float, k: float, n: int, periodic: bool = True) -> float:
     s = np.arange(n) / n
-    phi = pitch_angle(s, mu, k, PHI_MIN, PHI_MAX, reading)  # type: ignore[arg-type]
+    phi = pitch_angle(s, mu, k, PHI_MIN, PHI_MAX, periodic=periodic)
     wrap = np.append(phi, phi[0])  # phi(1) = phi(0)
     return float(np.max(np.abs(np.diff(wrap))))
 
@@ -230,8 +230,8 @@ def test_pitch_periodic_hand_values(mu: float, k: float) -> None:
 def test_pitch_paper_reading_jumps_before_cycle_end(mu: float, k: float) -> None:
     dd = (1 - k) * (1 - mu)
     s_j = 1.0 - 0.5 * dd
-    before = val(pitch_angle(left(s_j), mu, k, PHI_MIN, PHI_MAX, "paper"))
-    at = val(pitch_angle(s_j, mu, k, PHI_MIN, PHI_MAX, "paper"))
+    before = val(pitch_angle(left(s_j), mu, k, PHI_MIN, PHI_MAX, periodic=False))
+    at = val(pitch_angle(s_j, mu, k, PHI_MIN, PHI_MAX, periodic=False))
     assert before == PHI_MIN
     # Eq 10 as printed: sin(pi (T_p - t) / T_down) = sin(pi (1 - k) / 2) at t = T_p - dT_down/2
     expected_at = MID - HALF * math.sin(math.pi * (1 - k) / 2)
@@ -244,13 +244,13 @@ def test_pitch_paper_reading_jumps_before_cycle_end(mu: float, k: float) -> None
     # elsewhere (Eqs 5-9) the paper reading equals the periodic one
     s = np.linspace(0.0, s_j, 5000, endpoint=False)
     np.testing.assert_allclose(
-        pitch_angle(s, mu, k, PHI_MIN, PHI_MAX, "paper"),
-        pitch_angle(s, mu, k, PHI_MIN, PHI_MAX, "periodic"),
+        pitch_angle(s, mu, k, PHI_MIN, PHI_MAX, periodic=False),
+        pitch_angle(s, mu, k, PHI_MIN, PHI_MAX, periodic=True),
         rtol=0,
         atol=1e-15,
     )
     # the jump is the only one: dense sampling stays small except there
-    assert max_jump(mu, k, 100000, "paper") == pytest.approx(jump, abs=1e-3)
+    assert max_jump(mu, k, 100000, periodic=False) == pytest.approx(jump, abs=1e-3)
 
 
 # =========================================================================== Figure 14
@@ -388,7 +388,7 @@ def test_instant_flips_k1(reading: str) -> None:
     s = np.linspace(0.0, 1.0, 1001)[:-1]
     with warnings.catch_warnings(), np.errstate(all="raise"):
         warnings.simplefilter("error")
-        phi = pitch_angle(s, mu, 1.0, PHI_MIN, PHI_MAX, reading)  # type: ignore[arg-type]
+        phi = pitch_angle(s, mu, 1.0, PHI_MIN, PHI_MAX, periodic=reading == "periodic")
     assert not np.any(np.isnan(phi))
     inner_up = (s > 0) & (s < mu)
     inner_dn = s > mu
@@ -424,9 +424,9 @@ def test_paper_flap_rate_is_derivative_of_paper_flap_angle(
     # the printed Eq 3 is the exact time derivative of the printed Eq 4 inside each stroke
     s = mu + u * (1.0 - mu) if down else u * mu
     h = 1e-6
-    lo = val(flap_angle(s - h, mu, B0, BA, "paper"))
-    hi = val(flap_angle(s + h, mu, B0, BA, "paper"))
-    rate = val(flap_rate(s, f, mu, BA, "paper"))
+    lo = val(flap_angle(s - h, mu, B0, BA, periodic=False))
+    hi = val(flap_angle(s + h, mu, B0, BA, periodic=False))
+    rate = val(flap_rate(s, f, mu, BA, periodic=False))
     assert rate == pytest.approx((hi - lo) / (2 * h / f), rel=1e-5)
 
 

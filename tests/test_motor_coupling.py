@@ -22,7 +22,7 @@ import pytest
 from scipy.optimize import brentq
 from typer.testing import CliRunner
 
-from hfwr.analysis.sweeps import decompose_gain, efficiency, shared_rotor
+from hfwr.analysis import decompose_gain, efficiency, shared_rotor
 from hfwr.cli import app
 from hfwr.config import Config, default_config
 from hfwr.equilibrium import Drive, solve_equilibrium

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from hfwr.analysis import sweep
 from hfwr.analysis.parallel import STORE, load_grid, run_sweep
-from hfwr.analysis.sweeps import sweep
 from hfwr.config import default_config
 from hfwr.errors import ConfigError, InputError
 

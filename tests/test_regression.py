@@ -18,13 +18,17 @@ import generate  # noqa: E402
 
 REL = 1e-12
 ABS = 1e-13
+# keys added after the fixtures were stored (issue 12: the integer ``status`` of each point
+# beside its ``reason``); every stored key must still be there with its stored value
+ADDED_KEYS = {"status"}
 
 
 def assert_same(got: Any, want: Any, where: str = "") -> None:
     """Recursive equality: floats within REL (ABS near zero), everything else exactly."""
     if isinstance(want, dict):
         assert isinstance(got, dict), where
-        assert sorted(got) == sorted(want), f"{where}: keys {sorted(set(got) ^ set(want))}"
+        missing, extra = set(want) - set(got), set(got) - set(want) - ADDED_KEYS
+        assert not missing and not extra, f"{where}: keys {sorted(missing | extra)}"
         for k in want:
             assert_same(got[k], want[k], f"{where}.{k}")
     elif isinstance(want, list):
@@ -79,7 +83,7 @@ def test_efficiency_and_decomposition_are_unchanged(
     reading: str, stored_full: dict[str, Any]
 ) -> None:
     import hfwr
-    from hfwr.analysis.sweeps import decompose_gain
+    from hfwr.analysis import decompose_gain
 
     cfg = hfwr.load_config().with_updates(generate.READINGS[reading])
     eff = hfwr.efficiency(cfg)
@@ -95,3 +99,9 @@ def test_the_comparison_can_fail() -> None:
         assert_same({"a": [1.0, "x"]}, {"a": [1.0 + 1e-9, "x"]})
     with pytest.raises(AssertionError):
         assert_same({"a": True}, {"a": False})
+    # a stored key that disappears, or a new key that is not a known addition, fails
+    with pytest.raises(AssertionError):
+        assert_same({"a": 1}, {"a": 1, "b": 2})
+    with pytest.raises(AssertionError):
+        assert_same({"a": 1, "b": 2}, {"a": 1})
+    assert_same({"a": 1, "status": 0}, {"a": 1})

@@ -17,14 +17,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hfwr.config import Config, default_config
-from hfwr.equilibrium import (
-    Drive,
-    Equilibrium,
-    cycle_detail,
-    cycle_loads,
-    solve_equilibrium,
-    solve_inflow,
-)
+from hfwr.equilibrium import Drive, Equilibrium, solve_equilibrium, solve_inflow
+from hfwr.loads import cycle_detail, cycle_loads
 from hfwr.physics.power import split_power
 from hfwr.readings import Model, build_model
 
@@ -381,12 +375,12 @@ def test_newton_that_cannot_settle_is_bracketed_locally_and_matches_the_scan(
     Newton runs out of iterations near it; the point is then bracketed within +-2 % of
     Newton's last Omega (after the spin-up screen) instead of the full scan. It must land
     where the reference path (cold_start = "bracket": scan from rest) does."""
-    import hfwr.equilibrium as rotor_mod
+    import hfwr.solvers.bracket as bracket_mod
     from hfwr.config import default_config
     from hfwr.point import evaluate_points
 
     widths: list[np.ndarray] = []
-    find_root = rotor_mod.elementwise.find_root
+    find_root = bracket_mod.elementwise.find_root
 
     def spy(f, init, **kw):  # type: ignore[no-untyped-def]
         lo, hi = (np.asarray(x, float) for x in init)
@@ -395,7 +389,7 @@ def test_newton_that_cannot_settle_is_bracketed_locally_and_matches_the_scan(
 
     cfg = default_config()
     p, r = np.array([12.621, 19.28]), np.array([0.03408, 0.8474])
-    monkeypatch.setattr(rotor_mod.elementwise, "find_root", spy)
+    monkeypatch.setattr(bracket_mod.elementwise, "find_root", spy)
     fast = evaluate_points(build_model(cfg), p, r, 0.5)
     monkeypatch.undo()
     # the local bracket (0.98, 1.02) x Omega_Newton was used, for both points

@@ -1,13 +1,17 @@
-"""Rotor equilibrium: cycle-mean loads, induced velocity and rotation speed, for many points.
+"""Rotor equilibrium: induced velocity, rotation speed and (load-driven) flapping frequency,
+for many points.
 
 Every function works on 1-D batches of operating points (one entry per point) and advances
-all points together; no Python loop runs over points, elements or time samples. The root
-finders are scipy's vectorised bracketing solvers (Chandrupatla), with per-point convergence.
+all points together; no Python loop runs over points, elements or time samples. This module
+composes the balances of :mod:`hfwr.physics.balance` (torque, momentum, crank) with the
+physics-free solvers of :mod:`hfwr.solvers` (Newton-Broyden, bracketing scans), over the cycle
+evaluation :func:`hfwr.loads.evaluate_cycle`.
 
 Closures (docs/model.md, "Rotation speed" and "Induced velocity"):
 
-- induced velocity: uniform momentum theory, T = 2 rho A v_i |v_i| with T the cycle-mean
-  vertical force of all wings, solved together with the thrust it produces; or none.
+- induced velocity (``model.inflow``): uniform momentum theory, T = 2 rho A v_i |v_i| with T
+  the cycle-mean vertical force of all wings, solved together with the thrust it produces; or
+  none.
 - rotation speed: the rotation motor delivers the Eq 18 torque M unless M Omega would exceed
   eta P_rot (Eq 17); then it delivers eta P_rot / Omega ("power" closure). Omega is where this
   equals the cycle-mean aerodynamic torque plus friction. At Thr_rot = 0 the motor is off and
@@ -22,267 +26,36 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import elementwise
 
-from hfwr.physics.aero.kernel import HISTORY_FIELDS, span_sums
-from hfwr.physics.kinematics import WingMotion, cycle_motion, stroke_phases
+from hfwr.loads import CycleLoads, evaluate_cycle
+from hfwr.physics.balance import available_torque, crank_residual, torque_residual
 from hfwr.readings import Model
+from hfwr.solvers import bracket_and_refine, first_crossing, local_root, newton_broyden, refine
+from hfwr.status import STATUS_DTYPE, Status, first_failure, reasons, where_failed
+
+__all__ = [
+    "Drive",
+    "Equilibrium",
+    "Guess",
+    "InflowSolution",
+    "initial_guess",
+    "solve_equilibrium",
+    "solve_inflow",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int_]
+StatusArray = NDArray[np.int8]
 
-
-# Work counter for benchmarks: cycle evaluations of one point, and of one (element, time)
-# sample. Read and reset by benchmarks/run.py; never used by the model itself.
-WORK: dict[str, int] = {"point_evaluations": 0, "sample_evaluations": 0}
-
-
-@dataclass(frozen=True)
-class CycleLoads:
-    """Cycle-mean loads of all wings for a batch of points (shape ``(P,)`` each).
-
-    thrust_n: mean vertical force on the hub [N]; torque_nm: mean aerodynamic torque about the
-    rotation axis [N m] (positive resists the rotation); flap_power_w: mean power the flapping
-    motion puts into the air [W]. The rotor's aerodynamic power is torque * Omega [W].
-    flap_drive_w: mean power the flap drive must deliver [W]: under readings.flap_inertia
-    "dissipated" the mean of the positive part of the aerodynamic plus inertial power (wing
-    acceleration and centrifugal moment about the flap hinge), under "recovered" the signed
-    aerodynamic mean (the inertial part averages to zero over a cycle).
-    """
-
-    thrust_n: FloatArray
-    torque_nm: FloatArray
-    flap_power_w: FloatArray
-    flap_drive_w: FloatArray
-
-
-@dataclass(frozen=True)
-class CycleDetail:
-    """Time histories and stroke means for a batch of points.
-
-    Histories have shape ``(P, 2n)`` (n samples per stroke, phases ``s``). ``beta_star`` and
-    ``alpha`` are taken at the reference element nearest 75 % span; the wing coefficients
-    ``c_z``, ``c_x``, ``c_l``, ``c_d`` average the elements (readings.span_weighting);
-    ``thrust_t`` and ``torque_t`` sum all elements and wings. Stroke means (``*_up``,
-    ``*_down``) are plain means over each stroke's samples, as Eq 23 writes them.
-    """
-
-    s: FloatArray
-    weight: FloatArray
-    beta: FloatArray
-    beta_dot: FloatArray
-    phi: FloatArray
-    beta_star: FloatArray
-    alpha: FloatArray
-    c_z: FloatArray
-    c_x: FloatArray
-    c_l: FloatArray
-    c_d: FloatArray
-    thrust_t: FloatArray
-    torque_t: FloatArray
-    loads: CycleLoads
-    means: dict[str, FloatArray]
-
-
-def _evaluate(
-    model: Model,
-    f: FloatArray,
-    mu: FloatArray,
-    omega: FloatArray,
-    v_i: FloatArray,
-    detail: bool = False,
-) -> tuple[CycleLoads, dict[str, Any]]:
-    """Blade-element loads over one cycle for each point (Eqs 1-16); the single code path.
-
-    Kinematics (Eqs 3-12) and Eqs 1-2, 13-16 with the polar and the span sums are compiled
-    (:func:`hfwr.physics.kinematics.cycle_motion`, :func:`hfwr.physics.aero.kernel.span_sums`);
-    the time means
-    and the flap drive's inertial load are numpy over (P, 2n).
-    """
-    cfg, blade = model.cfg, model.blade
-    n = model.n_samples
-    WORK["point_evaluations"] += f.size
-    WORK["sample_evaluations"] += f.size * blade.r.size * 2 * n
-    s, w = stroke_phases(mu, n)  # (P, 2n)
-    motion = cycle_motion(cfg, f, mu, s)
-    thrust_t, torque_t, flap_power_t, hist = _span_sums(model, omega, v_i, motion, detail)
-    nw = blade.n_wings
-    flap_power_w = np.sum(w * flap_power_t, axis=-1)
-    if cfg.readings.flap_inertia == "dissipated":
-        # hinge moment the drive supplies to move the wing's mass: I_b beta'' plus the
-        # centrifugal moment Omega^2 sin(beta) (e S_b + I_b cos(beta)) (docs/model.md)
-        i_b, s_b = blade.flap_inertia_kg_m2, blade.flap_first_moment_kg_m
-        b = motion.beta
-        m_in = i_b * motion.beta_ddot + np.square(omega)[:, None] * np.sin(b) * (
-            blade.hinge_offset * s_b + i_b * np.cos(b)
-        )
-        drive_t = flap_power_t + nw * m_in * motion.beta_dot
-        flap_drive_w = np.sum(w * np.maximum(drive_t, 0.0), axis=-1)
-    else:
-        flap_drive_w = flap_power_w
-    loads = CycleLoads(
-        thrust_n=np.sum(w * thrust_t, axis=-1),
-        torque_nm=np.sum(w * torque_t, axis=-1),
-        flap_power_w=flap_power_w,
-        flap_drive_w=flap_drive_w,
-    )
-    if not detail:
-        return loads, {}
-    extra: dict[str, Any] = dict(zip(HISTORY_FIELDS, hist, strict=True))
-    extra.update(
-        s=s,
-        w=w,
-        motion=motion,
-        thrust_t=thrust_t,
-        torque_t=torque_t,
-        chord=blade.chord[None, :, None],
-        dr=blade.dr[None, :, None],
-    )
-    return loads, extra
-
-
-def _span_sums(
-    model: Model, omega: FloatArray, v_i: FloatArray, motion: WingMotion, detail: bool
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Thrust [N], torque [N m] and flap power [W] of all wings per time sample, (P, 2n) each,
-    from the fused kernel; with ``detail`` also its per-element histories
-    (HISTORY_FIELDS x P x n_elements x 2n), else a placeholder."""
-    blade, env = model.blade, model.cfg.environment
-    shape = (len(HISTORY_FIELDS), *motion.beta.shape[:1], blade.r.size, motion.beta.shape[1])
-    hist = np.empty(shape if detail else (1, 1, 1, 1))
-    sums = span_sums(
-        blade.r,
-        blade.chord,
-        blade.dr,
-        float(blade.hinge_offset),
-        float(blade.n_wings),
-        float(env.air_density_kg_m3),
-        np.asarray(env.hub_inflow_m_s, dtype=np.float64),
-        float(np.radians(env.azimuth_deg)),
-        np.ascontiguousarray(omega, dtype=np.float64),
-        np.ascontiguousarray(v_i, dtype=np.float64),
-        np.ascontiguousarray(motion.beta, dtype=np.float64),
-        np.ascontiguousarray(motion.beta_dot, dtype=np.float64),
-        np.ascontiguousarray(motion.phi, dtype=np.float64),
-        *model.polar.kernel_args(),
-        detail,
-        hist,
-    )
-    return sums[0], sums[1], sums[2], hist
-
-
-def cycle_loads(
-    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray, v_i: FloatArray
-) -> CycleLoads:
-    """Cycle-mean loads for each point at given f [Hz], mu, Omega [rad/s], v_i [m/s]."""
-    return _evaluate(model, _f64(f), _f64(mu), _f64(omega), _f64(v_i))[0]
-
-
-def cycle_detail(
-    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray, v_i: FloatArray
-) -> CycleDetail:
-    """Loads plus histories and stroke-mean coefficients for each point (Eqs 13-16, 23)."""
-    f, mu, omega, v_i = map(_f64, (f, mu, omega, v_i))
-    loads, x = _evaluate(model, f, mu, omega, v_i, detail=True)
-    n = model.n_samples
-    q = np.square(x["w_x"]) + np.square(x["w_z"])
-    if model.cfg.readings.span_weighting == "dynamic_pressure":
-        wt = q * x["chord"] * x["dr"]
-    else:
-        wt = np.broadcast_to(x["chord"] * x["dr"], q.shape)
-    tot = np.sum(wt, axis=1, keepdims=True)
-    flat = np.broadcast_to(x["dr"] / np.sum(x["dr"]), q.shape)
-    wt = np.where(tot > 0, wt / np.where(tot > 0, tot, 1.0), flat)
-
-    def span(a: FloatArray) -> FloatArray:
-        return np.asarray(np.sum(wt * a, axis=1))
-
-    c = {name: span(x[name]) for name in ("c_z", "c_x", "c_l", "c_d")}
-    ref = int(np.argmin(np.abs(model.blade.r - 0.75 * model.blade.span)))
-    means: dict[str, FloatArray] = {}
-    for name, arr in c.items():
-        means[f"{name}_up"] = np.mean(arr[:, :n], axis=-1)
-        means[f"{name}_down"] = np.mean(arr[:, n:], axis=-1)
-    alpha_ref = x["alpha"][:, ref, :]
-    # time-integral of the reference element's alpha* over the upstroke, in cycle-phase units
-    means["alpha_up_integral"] = np.sum(x["w"][:, :n] * alpha_ref[:, :n], axis=-1)
-    means["alpha_up_mean"] = np.mean(alpha_ref[:, :n], axis=-1)
-    means["alpha_down_mean"] = np.mean(alpha_ref[:, n:], axis=-1)
-    motion = x["motion"]
-    return CycleDetail(
-        s=x["s"],
-        weight=x["w"],
-        beta=motion.beta,
-        beta_dot=motion.beta_dot,
-        phi=motion.phi,
-        beta_star=x["b_star"][:, ref, :],
-        alpha=alpha_ref,
-        thrust_t=x["thrust_t"],
-        torque_t=x["torque_t"],
-        loads=loads,
-        means=means,
-        **c,
-    )
+Guess = tuple[FloatArray, ...]  # (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])
 
 
 def _f64(a: Any) -> FloatArray:
     return np.atleast_1d(np.asarray(a, dtype=float))
 
 
-# --------------------------------------------------------------------------- induced velocity
-
-
-@dataclass(frozen=True)
-class InflowSolution:
-    """Induced velocity per point and the solver's diagnostics."""
-
-    v_i: FloatArray
-    converged: BoolArray
-    iterations: NDArray[np.int_]
-
-
-def solve_inflow(model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray) -> InflowSolution:
-    """Uniform momentum inflow: v_i with 2 rho A v_i |v_i| = T(v_i) for each point.
-
-    T is the cycle-mean vertical force the wings produce at that inflow; negative thrust gives
-    an upward (negative) v_i. With readings.inflow = "none", v_i = 0.
-    """
-    f, mu, omega = map(_f64, (f, mu, omega))
-    zero = np.zeros_like(omega)
-    if model.cfg.readings.inflow == "none":
-        return InflowSolution(zero, np.ones(omega.shape, bool), np.zeros(omega.shape, int))
-    k_mom = 2.0 * model.cfg.environment.air_density_kg_m3 * model.blade.disc_area
-
-    def residual(v: FloatArray, f_: FloatArray, mu_: FloatArray, om: FloatArray) -> FloatArray:
-        t = _evaluate(model, f_, mu_, om, v)[0].thrust_n
-        return np.asarray(t - k_mom * v * np.abs(v))
-
-    t0 = _evaluate(model, f, mu, omega, zero)[0].thrust_n
-    v_est = np.sign(t0) * np.sqrt(np.abs(t0) / k_mom)
-    v = zero.copy()
-    conv = np.ones(omega.shape, bool)
-    nit = np.zeros(omega.shape, int)
-    act = np.abs(t0) > 0.0
-    if np.any(act):
-        lo = np.where(v_est[act] > 0, 0.0, 1.2 * v_est[act])
-        hi = np.where(v_est[act] > 0, 1.2 * v_est[act], 0.0)
-        args = (f[act], mu[act], omega[act])
-        br = elementwise.bracket_root(residual, lo, hi, args=args, maxiter=60)
-        xtol = model.cfg.numerics.inflow_xtol_m_s
-        res = elementwise.find_root(
-            residual,
-            br.bracket,
-            args=args,
-            tolerances=dict(xatol=xtol, xrtol=4 * np.finfo(float).eps),
-            maxiter=100,
-        )
-        v[act] = res.x
-        conv[act] = br.success & res.success
-        nit[act] = res.nit
-    return InflowSolution(v, conv, nit)
-
-
-# --------------------------------------------------------------------------- rotation speed
+# --------------------------------------------------------------------------- the drive
 
 
 @dataclass(frozen=True)
@@ -328,10 +101,50 @@ class Drive:
             )
         )
 
+    def sub(self, m: NDArray[Any]) -> Drive:
+        """The points ``m`` (a mask or indices)."""
+        return Drive(*(getattr(self, k)[m] for k in self.__dataclass_fields__))
+
+    def repeat(self, k: int) -> Drive:
+        """Every point ``k`` times in a row."""
+        return Drive(*(np.repeat(getattr(self, n), k) for n in self.__dataclass_fields__))
+
+    def given_f(self, f: FloatArray) -> Drive:
+        """The same motors with f [Hz] given (the flap motor's load no longer sets it)."""
+        zero = np.zeros(f.shape)
+        return dataclasses.replace(self, f=f, flap_torque_nm=zero, flap_slope_nm_s=zero)
+
+    def available(self, omega: FloatArray, friction: float) -> FloatArray:
+        """Net driving torque at Omega [N m] (:func:`hfwr.physics.balance.available_torque`)."""
+        return available_torque(
+            self.torque_fit_nm, self.torque_slope_nm_s, self.power_limit_w, omega, friction
+        )
+
+    def balance(self, omega: FloatArray, friction: float, aero_torque_nm: FloatArray) -> FloatArray:
+        """Rotor torque balance M_avail - Q [N m] (:func:`hfwr.physics.balance.torque_residual`)."""
+        return torque_residual(
+            self.torque_fit_nm,
+            self.torque_slope_nm_s,
+            self.power_limit_w,
+            omega,
+            friction,
+            aero_torque_nm,
+        )
+
+    def crank(self, f: FloatArray, drive_power_w: FloatArray) -> FloatArray:
+        """Crank balance [N m] where f follows from the load, 0 elsewhere
+        (:func:`hfwr.physics.balance.crank_residual`)."""
+        load = self.flap_from_load
+        r = crank_residual(
+            self.flap_torque_nm, self.flap_slope_nm_s, np.where(load, f, 1.0), drive_power_w
+        )
+        return np.asarray(np.where(load, r, 0.0))
+
 
 @dataclass(frozen=True)
 class Equilibrium:
-    """Omega [rad/s], v_i [m/s], loads, the closure that governed, and solver diagnostics."""
+    """Omega [rad/s], v_i [m/s], loads, the closure that governed, and solver diagnostics;
+    ``status`` a :class:`hfwr.status.Status` per point (``reason`` its text)."""
 
     omega: FloatArray
     v_i: FloatArray
@@ -339,37 +152,67 @@ class Equilibrium:
     motor_torque_nm: FloatArray
     closure: NDArray[np.str_]
     converged: BoolArray
-    iterations: NDArray[np.int_]
+    iterations: IntArray
     residual_nm: FloatArray
-    reason: NDArray[np.str_]
+    status: StatusArray
     f: FloatArray = None  # type: ignore[assignment]  # flapping frequency solved with it [Hz]
 
+    @property
+    def reason(self) -> NDArray[np.str_]:
+        """Why a point failed (``""`` where it did not)."""
+        return reasons(self.status, omega=self.omega)
 
-def available_torque(drive: Drive, omega: FloatArray, friction: float) -> FloatArray:
-    """Net driving torque [N m]: min(M - slope Omega, P_limit / Omega) less bearing friction.
 
-    Eq 18 fit: slope 0, P_limit = eta P_rot (the energy cap). DC model: the linear torque-speed
-    line of the motor through its gear, P_limit = inf (the model conserves energy itself); the
-    torque never goes negative (no regeneration) and is 0 with the motor off.
+# --------------------------------------------------------------------------- induced velocity
+
+
+@dataclass(frozen=True)
+class InflowSolution:
+    """Induced velocity per point and the solver's diagnostics."""
+
+    v_i: FloatArray
+    converged: BoolArray
+    iterations: IntArray
+
+
+def solve_inflow(model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray) -> InflowSolution:
+    """Uniform momentum inflow: v_i with 2 rho A v_i |v_i| = T(v_i) for each point.
+
+    T is the cycle-mean vertical force the wings produce at that inflow; negative thrust gives
+    an upward (negative) v_i. Where the inflow is not solved (readings.inflow = "none"),
+    v_i = 0.
     """
-    om = np.asarray(omega, float)
-    cap = np.divide(drive.power_limit_w, om, out=np.full_like(om, np.inf), where=om > 0)
-    line = np.where(
-        drive.torque_fit_nm > 0,
-        np.maximum(drive.torque_fit_nm - drive.torque_slope_nm_s * om, 0.0),
-        0.0,
-    )
-    return np.minimum(line, cap) - friction
+    f, mu, omega = map(_f64, (f, mu, omega))
+    zero = np.zeros_like(omega)
+    if not model.inflow.solved:
+        return InflowSolution(zero, np.ones(omega.shape, bool), np.zeros(omega.shape, int))
+
+    def residual(v: FloatArray, f_: FloatArray, mu_: FloatArray, om: FloatArray) -> FloatArray:
+        return model.inflow.residual(evaluate_cycle(model, f_, mu_, om, v)[0].thrust_n, v)
+
+    t0 = evaluate_cycle(model, f, mu, omega, zero)[0].thrust_n
+    v_est = model.inflow.velocity(t0)
+    v = zero.copy()
+    conv = np.ones(omega.shape, bool)
+    nit = np.zeros(omega.shape, int)
+    act = np.abs(t0) > 0.0
+    if np.any(act):
+        lo = np.where(v_est[act] > 0, 0.0, 1.2 * v_est[act])
+        hi = np.where(v_est[act] > 0, 1.2 * v_est[act], 0.0)
+        root = bracket_and_refine(
+            residual,
+            lo,
+            hi,
+            (f[act], mu[act], omega[act]),
+            xatol=model.cfg.numerics.inflow_xtol_m_s,
+        )
+        v[act] = root.x
+        conv[act] = root.converged
+        nit[act] = root.iterations
+    return InflowSolution(v, conv, nit)
 
 
-def _flap_residual(d: Drive, f: FloatArray, flap_drive_w: FloatArray) -> FloatArray:
-    """Flap motor torque at the crank minus the mean load torque [N m], where f follows from
-    the load (0 elsewhere): T0 - slope 2 pi f - P_drive / (2 pi f)."""
-    load = d.flap_from_load
-    w = 2.0 * np.pi * np.where(load, f, 1.0)
-    return np.asarray(
-        np.where(load, d.flap_torque_nm - d.flap_slope_nm_s * w - flap_drive_w / w, 0.0)
-    )
+# --------------------------------------------------------------------------- rotation speed
 
 
 def _newton_equilibrium(
@@ -379,148 +222,62 @@ def _newton_equilibrium(
     v0: FloatArray,
     f0: FloatArray | None = None,
     maxiter: int = 30,
-) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray, NDArray[np.int_]]:
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray, IntArray]:
     """Warm-started Newton on (Omega, v_i, f): torque balance, momentum inflow and, where the
     flapping frequency follows from the flap motor's load (drive.flap_torque_nm > 0), the
-    crank's torque balance, all together. Elsewhere f stays drive.f (its row is inert).
+    crank's torque balance, all together (:func:`hfwr.solvers.newton_broyden`). Elsewhere f
+    stays drive.f, and v_i stays 0 where the inflow is not solved (inert unknowns).
 
-    The Jacobian is taken by forward differences at the first iterate (one batch of
-    evaluations) and then carried by Broyden's rank-one update (one evaluation per
-    iteration); it is refreshed by differences where a step stopped reducing the residual.
-    Steps are limited to 30 %, Omega kept in [0, omega_max] and f inside the crank's speed
-    range. Returns (omega, v_i, f, converged, iterations); points that fail go back to the
-    bracketing solvers.
+    Steps are limited to 30 %, Omega kept in [0, omega_max] (a root at Omega = 0 is not
+    accepted) and f inside the crank's speed range. Returns (omega, v_i, f, converged,
+    iterations); points that fail go back to the bracketing solvers.
     """
     cfg = model.cfg
+    nm = cfg.numerics
     friction = cfg.motors.friction_torque_nm
-    k_mom = 2.0 * cfg.environment.air_density_kg_m3 * model.blade.disc_area
-    use_inflow = cfg.readings.inflow == "momentum"
-    om_max = cfg.numerics.omega_max_rad_s
-    xtol = np.array(
-        [cfg.numerics.omega_xtol_rad_s, cfg.numerics.inflow_xtol_m_s, cfg.numerics.flap_xtol_hz]
-    )[:, None]
+    solved_v = model.inflow.solved
     n = omega0.size
     load = drive.flap_from_load
     f_hi = np.where(load, drive.flap_max_hz * (1.0 - 1e-9), np.inf)
     f_lo = np.where(load, drive.flap_max_hz * 1e-4, 0.0)
-    x = np.stack(
+    x0 = np.stack(
         [
             omega0.astype(float),
-            (v0 if use_inflow else np.zeros_like(v0)).astype(float),
+            (v0 if solved_v else np.zeros_like(v0)).astype(float),
             np.clip(drive.f if f0 is None else np.where(load, f0, drive.f), f_lo, f_hi),
         ]
     )
-    conv = np.zeros(n, bool)
-    nit = np.zeros(n, int)
-    act = np.ones(n, bool)
-    jac = np.zeros((3, 3, n))  # per-point Jacobian d r_i / d x_j (Broyden state)
-    fresh = np.ones(n, bool)  # take a finite-difference Jacobian at this iterate
-    last_dx = np.zeros((3, n))
-    last_r = np.zeros((3, n))
-    eye = np.eye(3)[:, :, None]
-    for _ in range(maxiter):
-        if not np.any(act):
-            break
-        a = np.flatnonzero(act)
-        d = _sub(drive, a)
-        xa = x[:, a]
-        o, vv, ff = xa
-        ld = load[a]
-        fd = fresh[a]
-        h = np.stack(
+
+    def fun(x: FloatArray, idx: IntArray) -> tuple[FloatArray, FloatArray]:
+        d = drive.sub(idx)
+        loads = evaluate_cycle(model, x[2], d.mu, x[0], x[1])[0]
+        q, t = loads.torque_nm, loads.thrust_n
+        r_torque = d.balance(x[0], friction, q)
+        r = np.stack([r_torque, model.inflow.residual(t, x[1]), d.crank(x[2], loads.flap_drive_w)])
+        scale = np.stack(
             [
-                1e-6 * np.maximum(o, 1.0),
-                1e-6 * np.maximum(np.abs(vv), 0.1),
-                1e-7 * np.maximum(ff, 1.0),
+                np.maximum(np.abs(r_torque + q) + np.abs(q), 1e-12),
+                np.maximum(np.abs(t), 1e-12),
+                np.abs(d.flap_torque_nm) + 1e-12,
             ]
         )
-        # one evaluation per point, more where a fresh Jacobian is needed: one batch.
-        # Perturbed columns: Omega always, v_i with momentum inflow, f where it is unknown.
-        cols = [
-            np.flatnonzero(fd),
-            np.flatnonzero(fd) if use_inflow else np.zeros(0, int),
-            np.flatnonzero(fd & ld),
-        ]
-        pts = [np.arange(a.size), *cols]
-        xs = [xa]
-        for j, idx in enumerate(cols):
-            xp = xa[:, idx].copy()
-            xp[j] += h[j, idx]
-            xs.append(xp)
-        xx = np.concatenate(xs, axis=1)
-        sel = np.concatenate(pts)
-        loads = _evaluate(model, xx[2], d.mu[sel], xx[0], xx[1])[0]
-        dd = _sub(d, sel)
-        r_all = np.stack(
-            [
-                available_torque(dd, xx[0], friction) - loads.torque_nm,
-                loads.thrust_n - k_mom * xx[1] * np.abs(xx[1])
-                if use_inflow
-                else np.zeros(sel.size),
-                _flap_residual(dd, xx[2], loads.flap_drive_w),
-            ]
-        )
-        na = a.size
-        r = r_all[:, :na]
-        j_a = jac[:, :, a]
-        # Broyden's rank-one update where the Jacobian is carried over
-        b_idx = np.flatnonzero(~fd)
-        if b_idx.size:
-            dx = last_dx[:, a[b_idx]]
-            dr = r[:, b_idx] - last_r[:, a[b_idx]]
-            jb = j_a[:, :, b_idx]
-            pred = np.einsum("ijn,jn->in", jb, dx)
-            denom = np.maximum(np.sum(dx * dx, axis=0), 1e-300)
-            j_a[:, :, b_idx] = jb + np.einsum("in,jn->ijn", dr - pred, dx) / denom
-        if cols[0].size:
-            fi = cols[0]
-            j_a[:, :, fi] = eye  # inert unknowns keep an identity row and column
-            off = na
-            for j, idx in enumerate(cols):
-                if idx.size:
-                    j_a[:, j, idx] = (r_all[:, off : off + idx.size] - r[:, idx]) / h[j, idx]
-                off += idx.size
-        jm = np.moveaxis(j_a, -1, 0)
-        det = np.linalg.det(jm)
-        ok = np.isfinite(det) & (det != 0.0)
-        step = np.zeros((3, na))
-        if np.any(ok):
-            step[:, ok] = -np.linalg.solve(jm[ok], r[:, ok].T[:, :, None])[:, :, 0].T
-        # inert unknowns (identity rows, zero residuals) stay exactly where they are
-        step[1] = step[1] if use_inflow else 0.0
-        step[2] = np.where(ld, step[2], 0.0)
-        lim = np.stack([0.3 * o + 1.0, 0.3 * np.abs(vv) + 0.1, 0.3 * ff + 0.5])
-        scale = np.min(np.minimum(1.0, lim / np.maximum(np.abs(step), 1e-300)), axis=0)
-        x_new = xa + scale * step
-        x_new[0] = np.clip(x_new[0], 0.0, om_max)
-        x_new[2] = np.clip(x_new[2], f_lo[a], f_hi[a])
-        nit[a] += 1
-        done = ok & (scale == 1.0) & np.all(np.abs(step) <= xtol, axis=0) & (x_new[0] > 0.0)
-        # a carried Jacobian that stopped reducing the residual, or a singular one, is
-        # refreshed by finite differences at the next iterate; a fresh singular one fails
-        t_motor = np.abs(d.flap_torque_nm) + 1e-12
-        norm = np.stack(
-            [
-                np.maximum(
-                    np.abs(r_all[0, :na] + loads.torque_nm[:na]) + np.abs(loads.torque_nm[:na]),
-                    1e-12,
-                ),
-                np.maximum(np.abs(loads.thrust_n[:na]), 1e-12),
-                t_motor,
-            ]
-        )
-        r_norm = np.sqrt(np.sum(np.square(r / norm), axis=0))
-        prev_norm = np.sqrt(np.sum(np.square(last_r[:, a] / norm), axis=0))
-        worse = ~fd & (r_norm > prev_norm)
-        failed = (~ok & fd) | ((x_new[0] == 0.0) & (o == 0.0))
-        jac[:, :, a] = j_a
-        fresh[a] = worse | ~ok
-        last_dx[:, a] = x_new - xa
-        last_r[:, a] = r
-        x[:, a] = x_new
-        conv[a[done]] = True
-        act[a[done | failed]] = False
-    return x[0], x[1], x[2], conv, nit
+        return r, scale
+
+    res = newton_broyden(
+        fun,
+        x0,
+        live=np.stack([np.ones(n, bool), np.full(n, solved_v), load]),
+        lower=np.stack([np.zeros(n), np.full(n, -np.inf), f_lo]),
+        upper=np.stack([np.full(n, nm.omega_max_rad_s), np.full(n, np.inf), f_hi]),
+        xtol=[nm.omega_xtol_rad_s, nm.inflow_xtol_m_s, nm.flap_xtol_hz],
+        fd_rel=[1e-6, 1e-6, 1e-7],
+        fd_floor=[1.0, 0.1, 1.0],
+        step_frac=0.3,
+        step_floor=[1.0, 0.1, 0.5],
+        interior_rows=(0,),
+        maxiter=maxiter,
+    )
+    return res.x[0], res.x[1], res.x[2], res.converged, res.iterations
 
 
 def _no_earlier_crossing(
@@ -535,9 +292,9 @@ def _no_earlier_crossing(
     n = omega.size
     om = (omega[:, None] * fr[None, :]).ravel()
     v = (v_i[:, None] * fr[None, :]).ravel()
-    rep = Drive(*(np.repeat(getattr(drive, k), fr.size) for k in drive.__dataclass_fields__))
-    q = _evaluate(model, rep.f, rep.mu, om, v)[0].torque_nm
-    h = (available_torque(rep, om, friction) - q).reshape(n, fr.size)
+    rep = drive.repeat(fr.size)
+    q = evaluate_cycle(model, rep.f, rep.mu, om, v)[0].torque_nm
+    h = rep.balance(om, friction, q).reshape(n, fr.size)
     return np.asarray(np.all(h > 0.0, axis=1))
 
 
@@ -553,7 +310,7 @@ def initial_guess(model: Model, drive: Drive) -> tuple[FloatArray, FloatArray]:
     cfg = model.cfg
     om_ref = min(100.0, 0.5 * cfg.numerics.omega_max_rad_s)
     n = drive.f.size
-    loads = _evaluate(model, drive.f, drive.mu, np.full(n, om_ref), np.zeros(n))[0]
+    loads = evaluate_cycle(model, drive.f, drive.mu, np.full(n, om_ref), np.zeros(n))[0]
     q = np.maximum(loads.torque_nm, 1e-12)
     m = np.maximum(drive.torque_fit_nm - cfg.motors.friction_torque_nm, 0.0)
     om_t = om_ref * np.sqrt(m / q)
@@ -563,26 +320,196 @@ def initial_guess(model: Model, drive: Drive) -> tuple[FloatArray, FloatArray]:
     if passive.size:
         # a passive rotor turns where Q(Omega) = -friction; with Q = Q_0 + (Q_ref - Q_0)
         # (Omega / Omega_ref)^2 from one more evaluation at rest
-        q_0 = _evaluate(
-            model,
-            drive.f[passive],
-            drive.mu[passive],
-            np.zeros(passive.size),
-            np.zeros(passive.size),
-        )[0].torque_nm
+        zero = np.zeros(passive.size)
+        q_0 = evaluate_cycle(model, drive.f[passive], drive.mu[passive], zero, zero)[0].torque_nm
         gap = loads.torque_nm[passive] - q_0
         frac = (-cfg.motors.friction_torque_nm - q_0) / np.where(gap > 0, gap, 1.0)
         om[passive] = np.where(
             (gap > 0) & (frac > 0), om_ref * np.sqrt(np.maximum(frac, 0.0)), 0.1 * om_ref
         )
     om = np.clip(om, 1e-3 * om_ref, cfg.numerics.omega_max_rad_s)
-    k_mom = 2.0 * cfg.environment.air_density_kg_m3 * model.blade.disc_area
-    t = loads.thrust_n * (om / om_ref) ** 2
-    v = np.sign(t) * np.sqrt(np.abs(t) / k_mom)
+    v = model.inflow.velocity(loads.thrust_n * (om / om_ref) ** 2)
     return om, v
 
 
-Guess = tuple[FloatArray, ...]  # (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])
+@dataclass
+class _Solve:
+    """The state of a given-f solve, per point (filled by its paths)."""
+
+    omega: FloatArray
+    conv: BoolArray
+    nit: IntArray
+    status: StatusArray
+    free: BoolArray  # Omega still to be solved
+    v_newton: FloatArray | None = None  # v_i where Newton converged (NaN elsewhere)
+
+
+def _torque_balance(model: Model, friction: float) -> Any:
+    """h(Omega, f, mu, M, P_limit, slope) = M_avail - Q at the momentum v_i of that Omega."""
+
+    def h(
+        om: FloatArray,
+        f_: FloatArray,
+        mu_: FloatArray,
+        m_: FloatArray,
+        p_: FloatArray,
+        s_: FloatArray,
+    ) -> FloatArray:
+        inflow = solve_inflow(model, f_, mu_, om)
+        q = evaluate_cycle(model, f_, mu_, om, inflow.v_i)[0].torque_nm
+        return torque_residual(m_, s_, p_, om, friction, q)
+
+    return h
+
+
+def _balance_args(d: Drive) -> tuple[FloatArray, ...]:
+    return (d.f, d.mu, d.torque_fit_nm, d.power_limit_w, d.torque_slope_nm_s)
+
+
+def _newton_path(model: Model, drive: Drive, guess: Guess, st: _Solve) -> None:
+    """Newton from the warm start; a root it settles is kept if no earlier crossing shows.
+
+    Where Newton stopped near a balance it cannot settle (a polar whose C_L jumps leaves no
+    exact root), bracket locally around its last Omega where no earlier crossing shows and h
+    changes sign within +-2 %, instead of the full scan.
+    """
+    friction = model.cfg.motors.friction_torque_nm
+    fi = np.flatnonzero(st.free)
+    d_n = drive.sub(st.free)
+    o_n, v_n, _, c_n, it_n = _newton_equilibrium(model, d_n, guess[0][fi], guess[1][fi])
+    screened = _no_earlier_crossing(model, d_n, o_n, v_n, friction)
+    c_n &= screened
+    st.omega[fi[c_n]] = o_n[c_n]
+    st.nit[fi] = it_n
+    st.v_newton = np.full(st.omega.size, np.nan)
+    st.v_newton[fi[c_n]] = v_n[c_n]
+    st.free = st.free.copy()
+    st.free[fi[c_n]] = False
+    near = np.flatnonzero(~c_n & screened & (o_n > 0.0) & np.isfinite(o_n))
+    if near.size:
+        root, found, it = local_root(
+            _torque_balance(model, friction),
+            o_n[near],
+            _balance_args(d_n.sub(near)),
+            lo_factor=0.98,
+            hi_factor=1.02,
+            xatol=model.cfg.numerics.omega_xtol_rad_s,
+        )
+        took = fi[near[found]]
+        st.omega[took] = root[found]
+        st.nit[took] += it[found]
+        st.free[took] = False
+
+
+def _scan_path(model: Model, drive: Drive, st: _Solve) -> None:
+    """Spin-up rule: the rotor starts from rest and settles at the FIRST crossing of
+    h = M_avail - Q (the lowest stable equilibrium; flapping-driven rotors can have several),
+    by a geometric scan from near zero (:func:`hfwr.solvers.first_crossing`)."""
+    nm = model.cfg.numerics
+    free = st.free
+    om_max = nm.omega_max_rad_s
+    grid = om_max * nm.omega_scan_ratio ** -np.arange(nm.omega_scan_points - 1, -1, -1, dtype=float)
+    cr = first_crossing(
+        _torque_balance(model, model.cfg.motors.friction_torque_nm),
+        grid,
+        _balance_args(drive.sub(free)),
+        xatol=nm.omega_xtol_rad_s,
+    )
+    # stalled (h <= 0 at rest): Omega = 0; no crossing: reported at omega_max, failed
+    st.omega[free] = cr.x
+    st.conv[free] = cr.converged
+    st.nit[free] = cr.iterations
+    st.status[free] = first_failure(
+        where_failed(cr.no_crossing, Status.NO_TORQUE_BALANCE),
+        where_failed(~cr.converged & ~cr.no_crossing, Status.TORQUE_BALANCE_DIVERGED),
+    )
+
+
+def _final_inflow(model: Model, drive: Drive, st: _Solve) -> InflowSolution:
+    """v_i at the solved Omega: Newton's where it converged (already consistent), solved
+    elsewhere."""
+    f, mu, omega = drive.f, drive.mu, st.omega
+    if st.v_newton is None:
+        return solve_inflow(model, f, mu, omega)
+    need = ~np.isfinite(st.v_newton)
+    v_all = np.where(need, 0.0, st.v_newton)
+    conv_in = np.ones(omega.size, bool)
+    if np.any(need):
+        part = solve_inflow(model, f[need], mu[need], omega[need])
+        v_all[need] = part.v_i
+        conv_in[need] = part.converged
+    return InflowSolution(v_all, conv_in, np.zeros(omega.size, int))
+
+
+def _settle(model: Model, drive: Drive, st: _Solve, prescribed: BoolArray) -> Equilibrium:
+    """Loads, motor torque, closure and the balance residual at the solved (Omega, v_i)."""
+    friction = model.cfg.motors.friction_torque_nm
+    omega, conv = st.omega, st.conv
+    inflow = _final_inflow(model, drive, st)
+    loads = evaluate_cycle(model, drive.f, drive.mu, omega, inflow.v_i)[0]
+    passive = drive.torque_fit_nm <= 0.0
+    m_fit = drive.torque_fit_nm
+    m_motor = np.where(passive, 0.0, np.minimum(m_fit, drive.available(omega, 0.0)))
+    line = m_fit - drive.torque_slope_nm_s * omega
+    power_bound = (line * omega > drive.power_limit_w) & ~passive
+    closure = np.full(omega.size, "", dtype=object)
+    closure[:] = np.where(passive, "passive", np.where(power_bound, "power", "torque"))
+    closure[(drive.torque_slope_nm_s > 0) & ~passive & ~power_bound] = "dc"
+    closure[(omega == 0.0) & ~prescribed & conv] = "stalled"
+    closure[prescribed] = "prescribed"
+    balance = np.where(prescribed, 0.0, drive.balance(omega, friction, loads.torque_nm))
+    balance = np.where(closure == "stalled", 0.0, balance)
+    conv &= inflow.converged
+    status = first_failure(st.status, where_failed(~inflow.converged, Status.INFLOW_DIVERGED))
+    return Equilibrium(
+        omega=omega,
+        v_i=inflow.v_i,
+        loads=loads,
+        motor_torque_nm=m_motor,
+        closure=closure.astype(str),
+        converged=conv,
+        iterations=st.nit,
+        residual_nm=np.abs(balance),
+        status=status,
+        f=drive.f,
+    )
+
+
+def _solve_given_f(model: Model, drive: Drive, guess: Guess | None = None) -> Equilibrium:
+    """Rotation speed and inflow for each point at its given f (torque balance with the
+    energy cap).
+
+    Omega solves M_avail(Omega) = Q_aero(Omega, v_i(Omega)) on [0, omega_max]. Where flapping
+    drives the rotor the balance can have several roots; the rotor spins up from rest, so
+    Omega is the first crossing (lowest stable equilibrium), found by a geometric scan and a
+    bracketed refinement. If the motor cannot overcome the aerodynamic and friction torque at
+    rest, Omega = 0 ("stalled"); if no balance exists below omega_max, the point is reported
+    as failed with its status. ``guess`` (or ``numerics.cold_start = "newton"``) tries a
+    warm-started Newton first and keeps its root only if no earlier crossing shows.
+    """
+    npts = drive.f.shape[0]
+    prescribed = np.isfinite(drive.omega_prescribed)
+    st = _Solve(
+        omega=np.zeros(npts),
+        conv=np.ones(npts, bool),
+        nit=np.zeros(npts, int),
+        status=np.zeros(npts, STATUS_DTYPE),
+        free=~prescribed,
+    )
+    st.omega[prescribed] = drive.omega_prescribed[prescribed]
+    if guess is None and np.any(st.free) and model.cfg.numerics.cold_start == "newton":
+        cold = (np.zeros(npts), np.zeros(npts))
+        fi0 = np.flatnonzero(st.free)
+        cold[0][fi0], cold[1][fi0] = initial_guess(model, drive.sub(st.free))
+        guess = cold
+    if guess is not None and np.any(st.free):
+        _newton_path(model, drive, guess, st)
+    if np.any(st.free):
+        _scan_path(model, drive, st)
+    return _settle(model, drive, st, prescribed)
+
+
+# --------------------------------------------------------------------------- flapping frequency
 
 
 def _flap_reference(d: Drive) -> FloatArray:
@@ -600,7 +527,7 @@ def _flap_guess(model: Model, d: Drive, om: FloatArray, v: FloatArray) -> FloatA
     """
     f_ref = _flap_reference(d)
     w_ref = 2.0 * np.pi * f_ref
-    p_ref = _evaluate(model, f_ref, d.mu, om, v)[0].flap_drive_w
+    p_ref = evaluate_cycle(model, f_ref, d.mu, om, v)[0].flap_drive_w
     c = np.maximum(p_ref, 1e-12) / w_ref**3
     s_ = d.flap_slope_nm_s
     w = (-s_ + np.sqrt(s_ * s_ + 4.0 * c * d.flap_torque_nm)) / (2.0 * c)
@@ -608,62 +535,74 @@ def _flap_guess(model: Model, d: Drive, om: FloatArray, v: FloatArray) -> FloatA
     return np.asarray(np.clip(w / (2.0 * np.pi), 0.05 * f_max, 0.95 * f_max))
 
 
-def _sub(d: Drive, m: NDArray[Any]) -> Drive:
-    return Drive(*(getattr(d, k)[m] for k in d.__dataclass_fields__))
-
-
 def _bracket_flap(
     model: Model, drive: Drive, warm: tuple[FloatArray, FloatArray] | None
-) -> tuple[FloatArray, NDArray[Any], FloatArray, FloatArray]:
+) -> tuple[FloatArray, StatusArray, FloatArray, FloatArray]:
     """f where the flap motor meets its load, by bracketing (the reference path).
 
     f solves T0 - slope 2 pi f = P_drive(f) / (2 pi f) with the rotor equilibrium (Omega, v_i)
     solved at every trial f, by scipy's bracketing root finder on (0, f_max), f_max the
-    crank's no-load frequency. Returns (f [Hz], reason, Omega, v_i) per point.
+    crank's no-load frequency. Returns (f [Hz], status, Omega, v_i) per point.
     """
     n = drive.f.size
     t0, slope, f_max = drive.flap_torque_nm, drive.flap_slope_nm_s, drive.flap_max_hz
     om_w = np.zeros(n) if warm is None else warm[0].copy()
     v_w = np.zeros(n) if warm is None else warm[1].copy()
     have = {"warm": warm is not None}
-    zero = np.zeros(n)
-
-    def given(idx: NDArray[np.int_], f: FloatArray) -> Drive:
-        d = _sub(drive, idx)
-        return dataclasses.replace(d, f=f, flap_torque_nm=zero[idx], flap_slope_nm_s=zero[idx])
 
     def g(f: FloatArray, idx_f: FloatArray) -> FloatArray:
         idx = idx_f.astype(int)
         w0 = (om_w[idx], v_w[idx]) if have["warm"] else None
-        eq = _solve_given_f(model, given(idx, f), guess=w0)
+        eq = _solve_given_f(model, drive.sub(idx).given_f(f), guess=w0)
         om_w[idx], v_w[idx] = eq.omega, eq.v_i
-        w = 2.0 * np.pi * f
-        return np.asarray(t0[idx] - slope[idx] * w - eq.loads.flap_drive_w / w)
+        return crank_residual(t0[idx], slope[idx], f, eq.loads.flap_drive_w)
 
     act = np.arange(n)
     g(f_max * 0.5, act.astype(float))  # warm the equilibrium near the answer
     have["warm"] = True
-    res = elementwise.find_root(
+    root = refine(
         g,
-        (1e-4 * f_max, f_max * (1.0 - 1e-9)),
-        args=(act.astype(float),),
-        tolerances=dict(xatol=model.cfg.numerics.flap_xtol_hz, xrtol=1e-12),
+        1e-4 * f_max,
+        f_max * (1.0 - 1e-9),
+        (act.astype(float),),
+        xatol=model.cfg.numerics.flap_xtol_hz,
+        xrtol=1e-12,
     )
-    bad = ~res.success
-    lo_neg = res.f_bracket[0] < 0
+    bad = ~root.converged
+    lo_neg = root.f_bracket[0] < 0
     # flagged points keep definite values: a stalled crank stands (f = 0); a crank the
     # air drives past the motor is reported at the motor's no-load speed
     fallback = np.where(lo_neg, 0.0, f_max)
-    f = np.where(res.success & np.isfinite(res.x), res.x, fallback)
-    why = np.full(n, "", dtype=object)
-    why[bad & lo_neg] = (
-        "flap motor stalls: the flapping load exceeds its torque even at crawl speed"
+    f = np.where(root.converged & np.isfinite(root.x), root.x, fallback)
+    status = first_failure(
+        where_failed(bad & lo_neg, Status.FLAP_MOTOR_STALLS),
+        where_failed(bad & ~lo_neg, Status.FLAP_DRIVEN_BY_AIR),
     )
-    why[bad & ~lo_neg] = (
-        "flapping load never balances the flap motor below its no-load speed (the air drives "
-        "the wing)"
-    )
-    return f, why, om_w, v_w
+    return f, status, om_w, v_w
+
+
+def _newton_with_f(model: Model, drive: Drive, guess: Guess | None) -> tuple[Any, ...]:
+    """Newton on (Omega, v_i, f) for the load-driven points ``drive`` (warm- or
+    cold-started), once more from the given-f equilibrium at Newton's last f where it fails
+    (the rotor's balance can be non-monotone, e.g. where flapping drives a passive rotor).
+    Returns (Omega, v_i, f, converged)."""
+    if guess is not None:
+        o0, v0 = guess[0], guess[1]
+        f0 = guess[2] if len(guess) > 2 else _flap_guess(model, drive, o0, v0)
+        f0 = np.where(np.isfinite(f0) & (f0 > 0), f0, _flap_guess(model, drive, o0, v0))
+    else:
+        o0, v0 = initial_guess(model, dataclasses.replace(drive, f=_flap_reference(drive)))
+        f0 = _flap_guess(model, drive, o0, v0)
+        o0, v0 = initial_guess(model, dataclasses.replace(drive, f=f0))
+    o_n, v_n, f_n, c_n, _ = _newton_equilibrium(model, drive, o0, v0, f0)
+    if not np.all(c_n):
+        b = np.flatnonzero(~c_n)
+        d_b = drive.sub(b)
+        f_b = np.where(np.isfinite(f_n[b]), f_n[b], f0[b])
+        eq_b = _solve_given_f(model, d_b.given_f(f_b))
+        o_b, v_b, f_b2, c_b, _ = _newton_equilibrium(model, d_b, eq_b.omega, eq_b.v_i, f_b)
+        o_n[b], v_n[b], f_n[b], c_n[b] = o_b, v_b, f_b2, c_b
+    return o_n, v_n, f_n, c_n
 
 
 def solve_equilibrium(model: Model, drive: Drive, guess: Guess | None = None) -> Equilibrium:
@@ -677,51 +616,29 @@ def solve_equilibrium(model: Model, drive: Drive, guess: Guess | None = None) ->
     ``guess`` is (Omega, v_i) or (Omega, v_i, f).
     """
     load = drive.flap_from_load
-    zero = np.zeros_like(drive.f)
     if not np.any(load):
         return _solve_given_f(model, drive, None if guess is None else (guess[0], guess[1]))
-    cfg = model.cfg
     n = drive.f.size
     f = drive.f.astype(float).copy()
-    why = np.full(n, "", dtype=object)
+    why = np.zeros(n, STATUS_DTYPE)
     om_w, v_w = np.zeros(n), np.zeros(n)
     solved = np.zeros(n, bool)
-    newton = guess is not None or cfg.numerics.cold_start == "newton"
+    newton = guess is not None or model.cfg.numerics.cold_start == "newton"
     cand = load & ~np.isfinite(drive.omega_prescribed)
     if newton and np.any(cand):
         idx = np.flatnonzero(cand)
-        d = _sub(drive, idx)
-        if guess is not None:
-            o0, v0 = guess[0][idx], guess[1][idx]
-            f0 = guess[2][idx] if len(guess) > 2 else _flap_guess(model, d, o0, v0)
-            f0 = np.where(np.isfinite(f0) & (f0 > 0), f0, _flap_guess(model, d, o0, v0))
-        else:
-            o0, v0 = initial_guess(model, dataclasses.replace(d, f=_flap_reference(d)))
-            f0 = _flap_guess(model, d, o0, v0)
-            o0, v0 = initial_guess(model, dataclasses.replace(d, f=f0))
-        o_n, v_n, f_n, c_n, _ = _newton_equilibrium(model, d, o0, v0, f0)
-        if not np.all(c_n):
-            # once more from the robust given-f equilibrium at Newton's last f (the rotor's
-            # balance can be non-monotone, e.g. where flapping drives a passive rotor)
-            b = np.flatnonzero(~c_n)
-            d_b = _sub(d, b)
-            f_b = np.where(np.isfinite(f_n[b]), f_n[b], f0[b])
-            z = np.zeros(b.size)
-            eq_b = _solve_given_f(
-                model, dataclasses.replace(d_b, f=f_b, flap_torque_nm=z, flap_slope_nm_s=z)
-            )
-            o_b, v_b, f_b2, c_b, _ = _newton_equilibrium(model, d_b, eq_b.omega, eq_b.v_i, f_b)
-            o_n[b], v_n[b], f_n[b], c_n[b] = o_b, v_b, f_b2, c_b
+        g_idx = None if guess is None else tuple(g[idx] for g in guess)
+        o_n, v_n, f_n, c_n = _newton_with_f(model, drive.sub(idx), g_idx)
         om_w[idx], v_w[idx] = o_n, v_n
         f[idx[c_n]] = f_n[c_n]
         solved[idx[c_n]] = True
     rest = load & ~solved
     if np.any(rest):
         warm = (om_w[rest], v_w[rest]) if newton else None
-        f_r, why_r, o_r, v_r = _bracket_flap(model, _sub(drive, rest), warm)
+        f_r, why_r, o_r, v_r = _bracket_flap(model, drive.sub(rest), warm)
         f[rest], why[rest] = f_r, why_r
         om_w[rest], v_w[rest] = o_r, v_r
-    given = dataclasses.replace(drive, f=f, flap_torque_nm=zero, flap_slope_nm_s=zero)
+    given = drive.given_f(f)
     final: Guess | None = None
     if newton:
         if guess is not None:
@@ -730,184 +647,8 @@ def solve_equilibrium(model: Model, drive: Drive, guess: Guess | None = None) ->
             g_o, g_v = np.zeros(n), np.zeros(n)
             other = ~load
             if np.any(other):
-                g_o[other], g_v[other] = initial_guess(model, _sub(given, other))
+                g_o[other], g_v[other] = initial_guess(model, given.sub(other))
         g_o[load], g_v[load] = om_w[load], v_w[load]
         final = (g_o, g_v)
     eq = _solve_given_f(model, given, final)
-    reason = np.where((eq.reason == "") & (why != ""), why, eq.reason)
-    return dataclasses.replace(eq, reason=reason.astype(str))
-
-
-def _solve_given_f(model: Model, drive: Drive, guess: Guess | None = None) -> Equilibrium:
-    """Rotation speed and inflow for each point at its given f (torque balance with the
-    energy cap).
-
-    Omega solves M_avail(Omega) = Q_aero(Omega, v_i(Omega)) on [0, omega_max]. Where flapping
-    drives the rotor the balance can have several roots; the rotor spins up from rest, so
-    Omega is the first crossing (lowest stable equilibrium), found by a geometric scan and a
-    bracketed refinement. If the motor cannot overcome the aerodynamic and friction torque at
-    rest, Omega = 0 ("stalled"); if no balance exists below omega_max, the point is reported
-    as failed with its reason. ``guess`` (or ``numerics.cold_start = "newton"``) tries a
-    warm-started Newton first and keeps its root only if no earlier crossing shows.
-    """
-    cfg = model.cfg
-    friction = cfg.motors.friction_torque_nm
-    f, mu = drive.f, drive.mu
-    npts = f.shape[0]
-    omega = np.zeros(npts)
-    conv = np.ones(npts, bool)
-    nit = np.zeros(npts, int)
-    reason = np.full(npts, "", dtype=object)
-    closure = np.full(npts, "", dtype=object)
-    passive = drive.torque_fit_nm <= 0.0
-    prescribed = np.isfinite(drive.omega_prescribed)
-    omega[prescribed] = drive.omega_prescribed[prescribed]
-
-    def h(
-        om: FloatArray,
-        f_: FloatArray,
-        mu_: FloatArray,
-        m_: FloatArray,
-        p_: FloatArray,
-        s_: FloatArray,
-    ) -> FloatArray:
-        d = Drive(f_, mu_, m_, p_, np.full_like(om, np.nan), s_)
-        inflow = solve_inflow(model, f_, mu_, om)
-        q = _evaluate(model, f_, mu_, om, inflow.v_i)[0].torque_nm
-        return np.asarray(available_torque(d, om, friction) - q)
-
-    free = ~prescribed
-    v_newton: FloatArray | None = None
-    if guess is None and np.any(free) and cfg.numerics.cold_start == "newton":
-        guess = tuple(np.zeros(npts) for _ in range(2))
-        assert guess is not None
-        fi0 = np.flatnonzero(free)
-        g_o, g_v = initial_guess(model, _sub(drive, free))
-        guess[0][fi0], guess[1][fi0] = g_o, g_v
-    if guess is not None and np.any(free):
-        # fast path: Newton from the warm start; points it cannot settle fall back below
-        fi = np.flatnonzero(free)
-        d_n = _sub(drive, free)
-        o_n, v_n, _, c_n, it_n = _newton_equilibrium(model, d_n, guess[0][fi], guess[1][fi])
-        screened = _no_earlier_crossing(model, d_n, o_n, v_n, friction)
-        c_n &= screened
-        omega[fi[c_n]] = o_n[c_n]
-        nit[fi] = it_n
-        v_newton = np.full(npts, np.nan)
-        v_newton[fi[c_n]] = v_n[c_n]
-        free = free.copy()
-        free[fi[c_n]] = False
-        # Newton stopped near a balance it cannot settle (a polar whose C_L jumps leaves no
-        # exact root): bracket locally around its last Omega where no earlier crossing shows
-        # and h changes sign within +-2 %, instead of the full scan below
-        near = np.flatnonzero(~c_n & screened & (o_n > 0.0) & np.isfinite(o_n))
-        if near.size:
-            d_l = _sub(d_n, near)
-            args_l = (d_l.f, d_l.mu, d_l.torque_fit_nm, d_l.power_limit_w, d_l.torque_slope_nm_s)
-            lo_l, hi_l = 0.98 * o_n[near], 1.02 * o_n[near]
-            both = h(np.concatenate([lo_l, hi_l]), *(np.concatenate([a, a]) for a in args_l))
-            ok_l = (both[: near.size] > 0.0) & (both[near.size :] <= 0.0)
-            if np.any(ok_l):
-                res = elementwise.find_root(
-                    h,
-                    (lo_l[ok_l], hi_l[ok_l]),
-                    args=tuple(a[ok_l] for a in args_l),
-                    tolerances=dict(
-                        xatol=cfg.numerics.omega_xtol_rad_s, xrtol=4 * np.finfo(float).eps
-                    ),
-                    maxiter=200,
-                )
-                safe = np.where(res.f_bracket[0] >= 0.0, res.bracket[0], res.bracket[1])
-                took = fi[near[ok_l]][res.success]
-                omega[took] = safe[res.success]
-                nit[took] += res.nit[res.success]
-                free[took] = False
-    if np.any(free):
-        d = _sub(drive, free)
-        args = (d.f, d.mu, d.torque_fit_nm, d.power_limit_w, d.torque_slope_nm_s)
-        om_max = cfg.numerics.omega_max_rad_s
-        # spin-up rule: the rotor starts from rest and settles at the FIRST crossing of
-        # h = M_avail - Q (the lowest stable equilibrium); flapping-driven rotors can have
-        # several. A geometric scan from near zero finds the first sign change.
-        grid = om_max * cfg.numerics.omega_scan_ratio ** -np.arange(
-            cfg.numerics.omega_scan_points - 1, -1, -1, dtype=float
-        )
-        m_pts = d.f.size
-        h0 = h(np.zeros(m_pts), *args)
-        rep = tuple(np.repeat(a, grid.size) for a in args)
-        hs = h(np.tile(grid, m_pts), *rep).reshape(m_pts, grid.size)
-        o = np.zeros(m_pts)
-        c = np.ones(m_pts, bool)
-        it = np.zeros(m_pts, int)
-        why = np.full(m_pts, "", dtype=object)
-        stalled = h0 <= 0.0
-        neg = hs <= 0.0
-        first = np.argmax(neg, axis=1)
-        runaway = ~neg.any(axis=1)
-        why[runaway & ~stalled] = f"no torque balance below omega_max = {om_max:g} rad/s"
-        c[runaway & ~stalled] = False
-        o[runaway & ~stalled] = om_max
-        go = ~stalled & ~runaway
-        if np.any(go):
-            lo_b = np.where(first[go] > 0, grid[np.maximum(first[go] - 1, 0)], 0.0)
-            hi_b = grid[first[go]]
-            res = elementwise.find_root(
-                h,
-                (lo_b, hi_b),
-                args=tuple(a[go] for a in args),
-                tolerances=dict(xatol=cfg.numerics.omega_xtol_rad_s, xrtol=4 * np.finfo(float).eps),
-                maxiter=200,
-            )
-            # keep the bracket end on the motor's side (h >= 0): with a polar that jumps
-            # (dickinson "odd" at alpha* = 0) the best estimate may sit past the power cap
-            safe = np.where(res.f_bracket[0] >= 0.0, res.bracket[0], res.bracket[1])
-            o[go] = np.where(res.success, safe, res.x)
-            c[go] = res.success
-            it[go] = res.nit + grid.size
-            ok = np.zeros(go.shape, bool)
-            ok[go] = res.success
-            why[go & ~ok] = "torque balance did not converge"
-        omega[free] = o
-        conv[free] = c
-        nit[free] = it
-        reason[free] = why
-
-    if v_newton is None:
-        inflow = solve_inflow(model, f, mu, omega)
-    else:
-        # Newton's v_i is already consistent where it converged; solve the rest
-        need = ~np.isfinite(v_newton)
-        v_all = np.where(need, 0.0, v_newton)
-        conv_in = np.ones(npts, bool)
-        if np.any(need):
-            part = solve_inflow(model, f[need], mu[need], omega[need])
-            v_all[need] = part.v_i
-            conv_in[need] = part.converged
-        inflow = InflowSolution(v_all, conv_in, np.zeros(npts, int))
-    loads = _evaluate(model, f, mu, omega, inflow.v_i)[0]
-    m_fit = drive.torque_fit_nm
-    m_motor = np.where(passive, 0.0, np.minimum(m_fit, available_torque(drive, omega, 0.0)))
-    line = m_fit - drive.torque_slope_nm_s * omega
-    power_bound = (line * omega > drive.power_limit_w) & ~passive
-    closure[:] = np.where(passive, "passive", np.where(power_bound, "power", "torque"))
-    closure[(drive.torque_slope_nm_s > 0) & ~passive & ~power_bound] = "dc"
-    closure[(omega == 0.0) & ~prescribed & conv] = "stalled"
-    closure[prescribed] = "prescribed"
-    balance = np.where(prescribed, 0.0, available_torque(drive, omega, friction) - loads.torque_nm)
-    balance = np.where(closure == "stalled", 0.0, balance)
-    conv &= inflow.converged
-    reason = np.where(
-        ~inflow.converged & (reason == ""), "induced velocity did not converge", reason
-    )
-    return Equilibrium(
-        omega=omega,
-        v_i=inflow.v_i,
-        loads=loads,
-        motor_torque_nm=m_motor,
-        closure=closure.astype(str),
-        converged=conv,
-        iterations=nit,
-        residual_nm=np.abs(balance),
-        reason=reason.astype(str),
-        f=f,
-    )
+    return dataclasses.replace(eq, status=first_failure(eq.status, why))

@@ -3,7 +3,8 @@
 :func:`evaluate_points` is the batch engine every analysis uses; :func:`operating_point` wraps
 it for one point and returns a frozen result with time histories. Energy is checked at every
 point: the rotation motor's shaft power (Omega times aerodynamic plus friction torque) and the
-flapping power put into the air may not exceed eta times each motor's Eq 17 electrical power.
+flap drive's power may not exceed what each motor gives under its reading (eta times Eq 17's
+electrical power, or the DC model's draw).
 """
 
 from __future__ import annotations
@@ -16,25 +17,24 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Config
-from hfwr.equilibrium import (
-    CycleDetail,
-    Drive,
-    Equilibrium,
-    cycle_detail,
-    solve_equilibrium,
-)
+from hfwr.equilibrium import Drive, Equilibrium, solve_equilibrium
 from hfwr.errors import InputError
+from hfwr.loads import CycleDetail, cycle_detail
 from hfwr.physics.cycle import cycle_lift_coefficient, upstroke_force_coefficient
 from hfwr.physics.kinematics import check_mu
-from hfwr.physics.power import (
-    PowerSplit,
-    check_power,
-    check_ratio,
-    motor_power,
-    rotor_torque,
-    split_power,
-)
-from hfwr.readings import Model, build_model
+from hfwr.physics.power import PowerSplit, check_power, check_ratio, split_power
+from hfwr.readings import Model, build_model, resolve_readings
+from hfwr.status import Status, first_failure, reasons, where_failed
+
+__all__ = [
+    "G0",
+    "OperatingPoint",
+    "PointBatch",
+    "evaluate_points",
+    "flap_from_load",
+    "operating_point",
+    "rotation_drive",
+]
 
 FloatArray = NDArray[np.float64]
 G0 = 9.80665  # standard gravity [m/s^2], for lift in grams-force
@@ -42,7 +42,12 @@ G0 = 9.80665  # standard gravity [m/s^2], for lift in grams-force
 
 @dataclass(frozen=True)
 class PointBatch:
-    """Every quantity of a batch of operating points, 1-D arrays of one length."""
+    """Every quantity of a batch of operating points, 1-D arrays of one length.
+
+    ``status`` is a :class:`hfwr.status.Status` per point (``feasible`` where OK, ``reason``
+    its text). ``power_rot_cap_w`` / ``power_flap_cap_w`` are what each motor can give under
+    its reading [W] (the energy checks' caps), named ``rot_cap_name`` / ``flap_cap_name``.
+    """
 
     split: PowerSplit
     mu: FloatArray
@@ -50,13 +55,43 @@ class PointBatch:
     detail: CycleDetail
     power_rot_aero_w: FloatArray
     power_flap_aero_w: FloatArray
-    feasible: NDArray[np.bool_]
-    reason: NDArray[np.str_]
+    status: NDArray[np.int8]
     power_rot_electrical_w: FloatArray
     power_flap_electrical_w: FloatArray
+    power_rot_cap_w: FloatArray
+    power_flap_cap_w: FloatArray
+    rot_cap_name: str
+    flap_cap_name: str
     rotation_motor: Any = None  # hfwr.physics.motor.MotorState under readings.motor_model = "dc"
-    # per-point energy flow of the DC motors (keys in MOTOR_LOSS_KEYS), None without them
+    # per-point energy flow of the DC motors (keys in LOSS_PARTS), None without them
     motor_losses: dict[str, FloatArray] | None = None
+
+    @property
+    def feasible(self) -> NDArray[np.bool_]:
+        """Throttles in range, equilibrium found, energy within supply."""
+        return np.asarray(self.status == Status.OK)
+
+    def reason_values(self) -> dict[str, Any]:
+        """The numbers the messages of :data:`hfwr.status.MESSAGES` are formatted from."""
+        sp, eq = self.split, self.equilibrium
+        return {
+            "throttle_flap": sp.throttle_flap,
+            "throttle_rot": sp.throttle_rot,
+            "throttle_min": sp.throttle_min_pct,
+            "throttle_max": sp.throttle_max_pct,
+            "omega": eq.omega,
+            "rot_need": self.power_rot_aero_w,
+            "rot_cap": self.power_rot_cap_w,
+            "rot_cap_name": self.rot_cap_name,
+            "flap_need": eq.loads.flap_drive_w,
+            "flap_cap": self.power_flap_cap_w,
+            "flap_cap_name": self.flap_cap_name,
+        }
+
+    @property
+    def reason(self) -> NDArray[np.str_]:
+        """Why each point is infeasible (``""`` if feasible), from its status and numbers."""
+        return reasons(self.status, **self.reason_values())
 
     @property
     def lift_n(self) -> FloatArray:
@@ -80,36 +115,19 @@ class PointBatch:
         return upstroke_force_coefficient(m["c_z_up"], m["c_x_up"])
 
 
-LOSS_PARTS = ("power_shaft_w", "loss_copper_w", "loss_brush_w", "loss_no_load_w", "loss_gear_w")
-
-
-def _energy_flow(state: Any, use: NDArray[np.bool_]) -> dict[str, FloatArray]:
-    """Shaft power and the losses of a MotorState where ``use`` (0 elsewhere: motor off)."""
-    return {
-        k: np.where(use, np.nan_to_num(np.asarray(getattr(state, k), float)), 0.0)
-        for k in LOSS_PARTS
-    }
-
-
-def _over_cap(
-    reason: NDArray[Any], need_w: FloatArray, cap_w: FloatArray, head: str, tail: str
-) -> NDArray[Any]:
-    """Where no reason is set yet and ``need_w`` exceeds ``cap_w`` (beyond 1e-9 relative plus
-    1e-9 W), the reason ``head <need> tail= <cap> W``: an energy check of one motor."""
+def _over_cap(need_w: FloatArray, cap_w: FloatArray, code: Status) -> NDArray[np.int8]:
+    """``code`` where ``need_w`` exceeds ``cap_w`` beyond 1e-9 relative plus 1e-9 W: an energy
+    check of one motor."""
     tol = 1e-9
-    over = need_w > cap_w * (1 + tol) + tol
-    text = np.char.add(
-        np.char.add(head, np.char.mod("%.3g", need_w)),
-        np.char.add(tail + "= ", np.char.mod("%.3g W", cap_w)),
-    )
-    return np.asarray(np.where((reason == "") & over, text, reason))
+    return where_failed(need_w > cap_w * (1 + tol) + tol, code)
 
 
 def _concat(parts: list[Any]) -> Any:
-    """Concatenate dataclasses of 1-D (or (P, ...)) arrays, dicts of arrays, recursively."""
+    """Concatenate dataclasses of 1-D (or (P, ...)) arrays, dicts of arrays, recursively;
+    scalars and strings (shared by every part) are kept from the first."""
     first = parts[0]
-    if first is None:
-        return None
+    if first is None or isinstance(first, (str, int, float)):
+        return first
     if dataclasses.is_dataclass(first) and not isinstance(first, type):
         return type(first)(
             **{
@@ -125,47 +143,37 @@ def _concat(parts: list[Any]) -> Any:
 def rotation_drive(
     cfg: Config, throttle_rot: ArrayLike, n_motors: int = 1
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """(torque at rest [N m], shaft-power limit [W], torque slope [N m s/rad]) of the rotor drive.
+    """(torque at rest [N m], shaft-power limit [W], torque slope [N m s/rad]) of the rotor drive
+    under the configured ``readings.motor_model`` (``resolve_readings(cfg).rotation_drive``).
 
     ``n_motors`` identical motors at the same throttle on one rotor gear add their torques.
-    readings.motor_model "fit": Eq 18's torque, capped at eta times Eq 17's power, no slope.
-    "dc": the [motor] DC model through its gear, a torque line falling with speed,
-    T(Omega) = n (N eta (((D V_s - V_b) / R_t - I0) / Kv) - friction) - n N^2 eta / (Kv^2 R_t) Omega
-    (D = hfwr.physics.motor.duty of the throttle, V_b the brush drop),
-    with no separate cap (the DC model conserves energy). Motor off (throttle 0): no torque.
     """
-    thr = np.atleast_1d(np.asarray(throttle_rot, float))
-    if cfg.readings.motor_model == "fit":
-        m = cfg.motors
-        torque = n_motors * rotor_torque(thr, m)
-        return torque, n_motors * m.efficiency * motor_power(thr, m), np.zeros_like(thr)
-    from hfwr.physics.motor import motors_from_config, torque_speed_line
-
-    rot = motors_from_config(cfg.motor)["rotation"]
-    stall, slope = torque_speed_line(rot, throttle_pct=thr)
-    stall = np.where(thr > 0, np.maximum(stall, 0.0), 0.0)
-    return n_motors * stall, np.full(thr.shape, np.inf), n_motors * slope
+    return resolve_readings(cfg).rotation_drive.drive(throttle_rot, n_motors)
 
 
 def flap_from_load(cfg: Config) -> bool:
-    """Whether the flapping frequency follows from the flap motor's load (readings)."""
-    mode = cfg.readings.flap_frequency
-    return mode == "load" or (mode == "auto" and cfg.readings.motor_model == "dc")
+    """Whether the flapping frequency follows from the flap motor's load under the configured
+    readings (``resolve_readings(cfg).flap_frequency.from_load``, ``auto`` resolved)."""
+    return resolve_readings(cfg).flap_frequency.from_load
 
 
-def flap_drive(cfg: Config, throttle_flap: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """(torque at rest [N m], torque slope [N m s/rad]) of the DC flap motor at its crank.
-
-    The crank turns once per flapping cycle (omega_c = 2 pi f); its torque line is
-    T(omega_c) = N eta (((D V_s - V_b) / R_t - I0) / Kv) - friction - N^2 eta omega_c / (Kv^2 R_t)
-    (hfwr.physics.motor.torque_speed_line). Zero outside the throttle range (0, 100] %.
-    """
-    from hfwr.physics.motor import motors_from_config, torque_speed_line
-
-    fm = motors_from_config(cfg.motor)["flap"]
-    in_range = (throttle_flap > 0.0) & (throttle_flap <= 100.0)
-    t0, slope = torque_speed_line(fm, throttle_pct=np.where(in_range, throttle_flap, 0.0))
-    return np.where(in_range, t0, 0.0), np.where(in_range, slope, 0.0)
+def _inputs(
+    model: Model, power_w: ArrayLike, ratio: ArrayLike, mu: ArrayLike, omega: ArrayLike | None
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """The points as flat float arrays, checked (InputError outside the model's range)."""
+    p, r, m = (
+        np.atleast_1d(np.asarray(a, float)).ravel() for a in np.broadcast_arrays(power_w, ratio, mu)
+    )
+    check_power(p, model.cfg.motors)
+    check_ratio(r)
+    check_mu(m)
+    if omega is None:
+        return p, r, m, np.full(p.shape, np.nan)
+    om = np.broadcast_to(np.asarray(omega, float), p.shape).astype(float).ravel()
+    bad = np.isfinite(om) & (om < 0)
+    if np.any(bad):
+        raise InputError(f"omega = {om[bad][0]:g} rad/s: a prescribed rotation speed must be >= 0")
+    return p, r, m, om
 
 
 def evaluate_points(
@@ -181,146 +189,83 @@ def evaluate_points(
 
     Raises InputError for a power at or below the idle draw, a ratio outside [0, 1] or mu
     outside (0, 1). Infeasible points (throttle past its range, no equilibrium, energy above
-    the motor's supply) are returned with ``feasible`` False and a reason, never dropped.
+    the motor's supply) are returned with a status (``feasible`` False, a ``reason``), never
+    dropped.
     """
+    p, r, m, om = _inputs(model, power_w, ratio, mu, omega)
+    chunk = model.cfg.numerics.chunk_points
+    if p.size <= chunk:
+        return _evaluate_chunk(model, p, r, m, om, guess)
+    # cache-sized batches are faster than one large batch (numpy temporaries stay in L2)
+    parts = [
+        _evaluate_chunk(
+            model,
+            p[s : s + chunk],
+            r[s : s + chunk],
+            m[s : s + chunk],
+            om[s : s + chunk],
+            None if guess is None else tuple(g[s : s + chunk] for g in guess),
+        )
+        for s in range(0, p.size, chunk)
+    ]
+    return _concat(parts)
+
+
+def _evaluate_chunk(
+    model: Model,
+    p: FloatArray,
+    r: FloatArray,
+    m: FloatArray,
+    om: FloatArray,
+    guess: tuple[FloatArray, ...] | None,
+) -> PointBatch:
+    """:func:`evaluate_points` on one batch of checked points."""
     cfg = model.cfg
-    p, r, m = (
-        np.atleast_1d(np.asarray(a, float)).ravel() for a in np.broadcast_arrays(power_w, ratio, mu)
-    )
-    check_power(p, cfg.motors)
-    check_ratio(r)
-    check_mu(m)
-    if omega is None:
-        om = np.full(p.shape, np.nan)
-    else:
-        om = np.broadcast_to(np.asarray(omega, float), p.shape).astype(float).ravel()
-        bad = np.isfinite(om) & (om < 0)
-        if np.any(bad):
-            raise InputError(
-                f"omega = {om[bad][0]:g} rad/s: a prescribed rotation speed must be >= 0"
-            )
-    chunk = cfg.numerics.chunk_points
-    if p.size > chunk:
-        # cache-sized batches are faster than one large batch (numpy temporaries stay in L2)
-        parts = [
-            evaluate_points(
-                model,
-                p[s : s + chunk],
-                r[s : s + chunk],
-                m[s : s + chunk],
-                om[s : s + chunk],
-                None if guess is None else tuple(g[s : s + chunk] for g in guess),
-            )
-            for s in range(0, p.size, chunk)
-        ]
-        return _concat(parts)
+    rot, flap = model.rotation_drive, model.flap_frequency
     split = split_power(p, r, cfg.motors)
-    eta = cfg.motors.efficiency
-    dc = cfg.readings.motor_model == "dc"
-    torque, limit, slope = rotation_drive(cfg, split.throttle_rot)
+    torque, limit, slope = rot.drive(split.throttle_rot)
+    crank = flap.crank(split)
     drive = Drive(
-        f=split.frequency_hz,
+        f=crank.f_hz,
         mu=m,
         torque_fit_nm=torque,
         power_limit_w=limit,
         omega_prescribed=om,
         torque_slope_nm_s=slope,
+        flap_torque_nm=crank.torque_nm,  # type: ignore[arg-type]  # None: f is given
+        flap_slope_nm_s=crank.slope_nm_s,  # type: ignore[arg-type]
     )
-    p_flap_el = split.power_flap_w
-    flap_why = np.full(p.shape, "", dtype=object)
-    load_f = flap_from_load(cfg)
-    if load_f:
-        t0, t_slope = flap_drive(cfg, split.throttle_flap)
-        crawl = (split.throttle_flap > 0.0) & (split.throttle_flap <= 100.0) & ~(t0 > 0.0)
-        flap_why[crawl] = "flap motor cannot overcome its crank friction at this throttle"
-        # Eq 18's f is only the starting value where the load sets f; a stalled crank stands
-        f_start = np.where(crawl, 0.0, split.frequency_hz)
-        drive = dataclasses.replace(
-            drive, f=f_start, flap_torque_nm=np.maximum(t0, 0.0), flap_slope_nm_s=t_slope
-        )
     eq = solve_equilibrium(model, drive, guess=guess)
-    losses: dict[str, FloatArray] = {}
-    if load_f:
-        from hfwr.physics.motor import motors_from_config, operate
-
-        split = dataclasses.replace(split, frequency_hz=eq.f)
-        fm = motors_from_config(cfg.motor)["flap"]
-        in_range = (split.throttle_flap > 0.0) & (split.throttle_flap <= 100.0)
-        thr_f = np.where(in_range, split.throttle_flap, 0.0)
-        state = operate(fm, thr_f, omega_rad_s=2.0 * np.pi * eq.f)
-        p_el = np.where(in_range, np.nan_to_num(np.asarray(state.power_electrical_w, float)), 0.0)
-        p_flap_el = np.where(split.throttle_flap > 100.0, split.power_flap_w, p_el)
-        on_f = in_range & (eq.f > 0)
-        losses.update({f"flap_motor_{k}": v for k, v in _energy_flow(state, on_f).items()})
-    rot_state = None
-    p_rot_el = split.power_rot_w
-    if dc:
-        from hfwr.physics.motor import motors_from_config, operate
-
-        rot = motors_from_config(cfg.motor)["rotation"]
-        # the DC state only inside the throttle range: a point past it is already infeasible
-        # (split.reason) and keeps its Eq 17 power
-        in_range = (split.throttle_rot >= 0.0) & (split.throttle_rot <= 100.0)
-        on = in_range & (split.throttle_rot > 0)
-        # overrun: flapping drives the rotor faster than the motor's torque line reaches zero
-        # (or the motor cannot beat its own drag). No regeneration: the drive freewheels
-        # (assumption: a one-way clutch), the motor free-runs behind it at its own no-load
-        # point and draws that power; it gives the rotor no torque.
-        overrun = on & (torque - slope * eq.omega <= 0.0)
-        thr_dc = np.where(in_range, split.throttle_rot, 0.0)
-        om_dc = np.where(in_range & ~overrun, eq.omega, 0.0)
-        rot_state = operate(rot, thr_dc, omega_rad_s=om_dc)
-        p_on = np.nan_to_num(np.asarray(rot_state.power_electrical_w, float))
-        flow = _energy_flow(rot_state, on)
-        if np.any(overrun):
-            # the free-running state (zero load torque), needed at the overrun points only
-            thr_free = thr_dc[overrun]
-            free = operate(rot, thr_free, load_torque_nm=np.zeros_like(thr_free))
-            p_on[overrun] = np.nan_to_num(np.asarray(free.power_electrical_w, float))
-            for k in LOSS_PARTS:
-                flow[k][overrun] = np.nan_to_num(np.asarray(getattr(free, k), float))
-        losses.update({f"rot_motor_{k}": v for k, v in flow.items()})
-        p_rot_el = np.where(in_range, np.where(on, p_on, 0.0), split.power_rot_w)
-        closure = np.where(overrun & (eq.closure != "prescribed"), "overrun", eq.closure)
-        eq = dataclasses.replace(eq, closure=closure.astype(str))
+    flap_supply = flap.supply(split, eq.f)
+    rot_supply = rot.supply(split, eq.omega, eq.closure, torque, slope)
+    split = flap_supply.split
+    eq = dataclasses.replace(eq, closure=rot_supply.closure)
     detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
     p_rot_aero = eq.omega * (eq.loads.torque_nm + cfg.motors.friction_torque_nm)
-    p_flap_aero = eq.loads.flap_power_w
-    rot_cap = p_rot_el if dc else eta * split.power_rot_w
-    flap_cap = p_flap_el if load_f else eta * split.power_flap_w
     # the flap drive must deliver the aerodynamic and (readings.flap_inertia) inertial load
-    p_flap_drive = eq.loads.flap_drive_w
-    reason = split.reason.astype(object)
-    reason = np.where(reason == "", eq.reason, reason)
-    reason = np.where(reason == "", flap_why, reason)
-    reason = _over_cap(
-        reason,
-        p_rot_aero,
-        rot_cap,
-        "rotor needs ",
-        " W of shaft power, more than the rotation motor gives, "
-        + ("its DC draw " if dc else "eta*P_rot "),
+    status = first_failure(
+        split.status,
+        eq.status,
+        crank.status,
+        _over_cap(p_rot_aero, rot_supply.cap_w, Status.ROTOR_OVER_SUPPLY),
+        _over_cap(eq.loads.flap_drive_w, flap_supply.cap_w, Status.FLAP_OVER_SUPPLY),
     )
-    reason = _over_cap(
-        reason,
-        p_flap_drive,
-        flap_cap,
-        "flapping needs ",
-        " W, more than the flap motor gives, " + ("its DC draw " if load_f else "eta*P_flap "),
-    )
-    reason = reason.astype(str)
+    losses = {**flap_supply.losses, **rot_supply.losses}
     return PointBatch(
         split=split,
         mu=m,
         equilibrium=eq,
         detail=detail,
         power_rot_aero_w=p_rot_aero,
-        power_flap_aero_w=p_flap_aero,
-        feasible=reason == "",
-        reason=reason,
-        power_rot_electrical_w=np.asarray(p_rot_el, float),
-        power_flap_electrical_w=np.asarray(p_flap_el, float),
-        rotation_motor=rot_state,
+        power_flap_aero_w=eq.loads.flap_power_w,
+        status=status,
+        power_rot_electrical_w=np.asarray(rot_supply.power_electrical_w, float),
+        power_flap_electrical_w=np.asarray(flap_supply.power_electrical_w, float),
+        power_rot_cap_w=np.asarray(rot_supply.cap_w, float),
+        power_flap_cap_w=np.asarray(flap_supply.cap_w, float),
+        rot_cap_name=rot.cap_name,
+        flap_cap_name=flap.cap_name,
+        rotation_motor=rot_supply.state,
         motor_losses=losses or None,
     )
 
@@ -368,6 +313,7 @@ class OperatingPoint:
     converged: bool
     iterations: int
     residual_nm: float
+    status: int
     s: FloatArray
     beta: FloatArray
     beta_dot: FloatArray
@@ -378,7 +324,8 @@ class OperatingPoint:
     c_x: FloatArray
 
     def summary(self) -> dict[str, object]:
-        """The scalar results as a JSON-ready dict (issue contract keys first)."""
+        """The scalar results as a JSON-ready dict (issue contract keys first; ``status`` is the
+        :class:`hfwr.status.Status` code, ``reason`` its text)."""
         keys = [
             "power_w",
             "ratio",
@@ -415,6 +362,7 @@ class OperatingPoint:
             "power_flap_electrical_w",
             "iterations",
             "residual_nm",
+            "status",
         ]
         return {k: getattr(self, k) for k in keys}
 
@@ -430,7 +378,7 @@ def operating_point(
     """Solve one operating point (Eqs 1-24). ``mu`` defaults to ``cycle.mu_fixed``.
 
     The cycle coefficients use the point's own kinematic mu as Eq 23's weight; Eq 25's mu needs
-    a whole ratio sweep (:func:`hfwr.analysis.sweeps.sweep`).
+    a whole ratio sweep (:func:`hfwr.analysis.sweep`).
     """
     model = model or build_model(cfg)
     m = cfg.cycle.mu_fixed if mu is None else mu
@@ -475,6 +423,7 @@ def operating_point(
         converged=bool(eq.converged[0]),
         iterations=int(eq.iterations[0]),
         residual_nm=float(eq.residual_nm[0]),
+        status=int(b.status[0]),
         s=d.s[0],
         beta=d.beta[0],
         beta_dot=d.beta_dot[0],

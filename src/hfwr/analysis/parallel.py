@@ -36,7 +36,10 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from hfwr.analysis.sweeps import _dataset, _grid, parse_range, solve_sweep
+from hfwr.analysis.grid import check_grid as _grid
+from hfwr.analysis.grid import parse_range
+from hfwr.analysis.sweeps import solve_sweep
+from hfwr.analysis.sweeps import sweep_dataset as _dataset
 from hfwr.config import Config, validate_config
 from hfwr.errors import ConfigError, HfwrError, InputError
 from hfwr.output.io import read_dataset, write_json, write_netcdf

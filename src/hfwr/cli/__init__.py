@@ -26,7 +26,7 @@ from rich.console import Console
 from rich.table import Table
 from typer.core import TyperGroup
 
-from hfwr.analysis.sweeps import (
+from hfwr.analysis import (
     DEFAULT_LIFTS,
     DEFAULT_POWERS,
     VARIABLES,
@@ -34,7 +34,7 @@ from hfwr.analysis.sweeps import (
     parse_range,
     sweep_with_optimum,
 )
-from hfwr.analysis.sweeps import efficiency as analysis_efficiency
+from hfwr.analysis import efficiency as analysis_efficiency
 from hfwr.cli.calibrate import calibrate_app
 from hfwr.cli.options import (
     ConfigOpt,
@@ -51,9 +51,10 @@ from hfwr.cli.options import (
 from hfwr.config import Config, load_config
 from hfwr.errors import ConfigError, HfwrError, InputError
 from hfwr.output.io import toml_lines, write_csv, write_dataset, write_json
-from hfwr.physics.kinematics import check_mu, wing_motion
+from hfwr.physics.kinematics import check_mu
 from hfwr.physics.power import split_power
 from hfwr.point import OperatingPoint, operating_point
+from hfwr.readings import wing_motion
 
 FloatArray = NDArray[np.float64]
 

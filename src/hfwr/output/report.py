@@ -31,11 +31,10 @@ import numpy as np
 import xarray as xr
 
 from hfwr import __version__
-from hfwr.analysis.sweeps import decompose_gain, efficiency, sweep_with_optimum
+from hfwr.analysis import decompose_gain, efficiency, sweep_with_optimum
 from hfwr.config import Config
-from hfwr.physics.kinematics import wing_motion
 from hfwr.point import evaluate_points, flap_from_load
-from hfwr.readings import build_model
+from hfwr.readings import build_model, wing_motion
 
 READINGS: dict[str, dict[str, Any]] = {
     "one-pass": {"readings.mu_coupling": "weight", "readings.kinematics": "periodic"},

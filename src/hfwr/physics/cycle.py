@@ -18,9 +18,18 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import optimize
 
 from hfwr.errors import InputError
+from hfwr.solvers.fixed_point import solve_fixed_point
+
+__all__ = [
+    "MuSolution",
+    "cycle_lift_coefficient",
+    "solve_mu_fixed_point",
+    "upstroke_force_coefficient",
+    "upstroke_fraction",
+    "upstroke_fraction_jacobian",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -36,22 +45,68 @@ def upstroke_force_coefficient(cz_up: ArrayLike, cx_up: ArrayLike) -> FloatArray
     return np.asarray(np.abs(np.asarray(cz_up, float)) + np.abs(np.asarray(cx_up, float)))
 
 
-def upstroke_fraction(cf_up: ArrayLike, factor: float = 0.65, axis: int = -1) -> FloatArray:
-    """mu from Eq 25, normalising C_f,up over the ratio sweep along ``axis``.
+def upstroke_fraction(
+    cf_up: ArrayLike,
+    factor: float = 0.65,
+    axis: int = -1,
+    *,
+    floor: float = 0.0,
+    strict: bool = True,
+    candidates: ArrayLike | None = None,
+) -> FloatArray:
+    """mu from Eq 25, normalising C_f,up over the ratio sweep along ``axis``, at least ``floor``:
+    mu = max(floor, factor (C_f,up - min C_f,up) / (max C_f,up - min C_f,up)).
 
-    Raises InputError when the sweep has no spread (fewer than two distinct C_f,up values):
-    Eq 25 is then undefined.
+    ``candidates`` (one C_f,up per sweep, the shape of ``cf_up`` without ``axis``): the mu of
+    each candidate instead, with the sweep's range extended by the candidate itself (Eq 25 over
+    the sweep plus that point; docs/model.md, "Optimum").
+
+    Raises InputError, if ``strict``, when a sweep has no spread (all C_f,up equal): Eq 25 is
+    then undefined. Not strict, such a sweep maps to 0 (then the floor).
     """
     c = np.asarray(cf_up, float)
     lo = np.min(c, axis=axis, keepdims=True)
     hi = np.max(c, axis=axis, keepdims=True)
-    span = hi - lo
-    if np.any(span <= 0.0):
-        raise InputError(
-            "ratios: Eq 25 needs at least two hybrid ratios with different upstroke force "
-            "coefficients at each power (it normalises C_f,up over the sweep)"
-        )
-    return np.asarray(factor * ((c - lo) / span))  # the maximum maps to factor exactly
+    x = c
+    if candidates is not None:
+        x = np.expand_dims(np.asarray(candidates, float), axis)
+        lo, hi = np.minimum(lo, x), np.maximum(hi, x)
+    if strict:
+        span = hi - lo
+        if np.any(span <= 0.0):
+            raise InputError(
+                "ratios: Eq 25 needs at least two hybrid ratios with different upstroke force "
+                "coefficients at each power (it normalises C_f,up over the sweep)"
+            )
+    else:
+        span = np.where(hi > lo, hi - lo, 1.0)
+    # the maximum maps to factor exactly
+    mu = np.maximum(floor, factor * ((x - lo) / span))
+    return np.asarray(mu if candidates is None else np.squeeze(mu, axis=axis))
+
+
+def upstroke_fraction_jacobian(
+    cf_up: FloatArray, dcf_up: FloatArray, factor: float, floor: float = 0.0
+) -> FloatArray:
+    """Jacobian d mu_i / d x_j of Eq 25 row by row (:func:`upstroke_fraction` along the last
+    axis of ``cf_up``, shape (rows, n)) where each C_f,up_i depends on its own x_i only, with
+    derivative ``dcf_up`` (same shape). Block-diagonal (rows * n, rows * n); zero rows where
+    the floor holds.
+    """
+    rows, n = cf_up.shape
+    lo_i, hi_i = np.argmin(cf_up, axis=1), np.argmax(cf_up, axis=1)
+    full = np.zeros((rows * n, rows * n))
+    for b in range(rows):  # one n x n block per sweep
+        lo, hi = cf_up[b, lo_i[b]], cf_up[b, hi_i[b]]
+        span = hi - lo if hi > lo else 1.0
+        u = (cf_up[b] - lo) / span
+        blk = np.diag(dcf_up[b] / span)
+        blk[:, lo_i[b]] -= dcf_up[b, lo_i[b]] / span * (1.0 - u)
+        blk[:, hi_i[b]] -= dcf_up[b, hi_i[b]] / span * u
+        blk *= factor
+        blk[factor * u <= floor] = 0.0
+        full[b * n : (b + 1) * n, b * n : (b + 1) * n] = blk
+    return full
 
 
 @dataclass(frozen=True)
@@ -67,13 +122,6 @@ class MuSolution:
     evaluations: int
     residual: float
     method: str
-
-
-def _normalised_map(c: FloatArray, factor: float, floor: float) -> FloatArray:
-    lo = np.min(c, axis=-1, keepdims=True)
-    hi = np.max(c, axis=-1, keepdims=True)
-    span = np.where(hi > lo, hi - lo, 1.0)
-    return np.asarray(np.maximum(floor, factor * ((c - lo) / span)))
 
 
 def solve_mu_fixed_point(
@@ -92,11 +140,12 @@ def solve_mu_fixed_point(
 
     ``cf_at(mu, idx)`` returns C_f,up (Eq 24) of the flat points ``idx`` run with stroke
     splits ``mu``; a point's C_f,up depends on its own mu only, so the Jacobian of C_f,up is
-    diagonal (one extra evaluation) and the normalisation's derivative is analytic. Plain
-    iteration cycles, so ``damped_steps`` damped steps mu <- (mu + G(mu)) / 2 start a
-    Newton-type solve, scipy.optimize.root (MINPACK hybrd) on the flattened system.
-    Convergence is judged on the full map: max |G(mu) - mu| <= tol; no fixed point need
-    exist (docs/model.md, "Eq 25"), and an unconverged result says so.
+    diagonal (one extra evaluation) and the normalisation's derivative is analytic
+    (:func:`upstroke_fraction_jacobian`). Plain iteration cycles, so ``damped_steps`` damped
+    steps mu <- (mu + G(mu)) / 2 start a Newton-type solve
+    (:func:`hfwr.solvers.fixed_point.solve_fixed_point`). Convergence is judged on the full
+    map: max |G(mu) - mu| <= tol; no fixed point need exist (docs/model.md, "Eq 25"), and an
+    unconverged result says so.
     """
     n_pts = int(np.prod(shape))
     idx_all = np.arange(n_pts)
@@ -107,46 +156,30 @@ def solve_mu_fixed_point(
         count["n"] += 1
         return np.asarray(cf_at(np.clip(np.asarray(mu, float), floor, hi_mu), idx_all), float)
 
-    def gmap(mu: FloatArray) -> tuple[FloatArray, FloatArray]:
-        c = cf(mu)
-        return _normalised_map(c.reshape(shape), factor, floor).ravel(), c
-
-    mu = np.full(n_pts, float(np.clip(mu0, floor, factor)))
-    for _ in range(damped_steps):
-        mu = 0.5 * (mu + gmap(mu)[0])
-
-    def fun(x: FloatArray) -> FloatArray:
-        return gmap(x)[0] - x
+    def gmap(mu: FloatArray) -> FloatArray:
+        g = upstroke_fraction(cf(mu).reshape(shape), factor, floor=floor, strict=False)
+        return g.ravel()
 
     def jac(x: FloatArray) -> FloatArray:
         c = cf(x).reshape(shape)
         dc = (cf(x + step).reshape(shape) - c) / step
-        rows, n = shape
-        lo_i, hi_i = np.argmin(c, axis=1), np.argmax(c, axis=1)
-        full = np.zeros((n_pts, n_pts))
-        for b in range(rows):  # one n x n block per power (n = number of ratios)
-            lo, hi = c[b, lo_i[b]], c[b, hi_i[b]]
-            span = hi - lo if hi > lo else 1.0
-            u = (c[b] - lo) / span
-            blk = np.diag(dc[b] / span)
-            blk[:, lo_i[b]] -= dc[b, lo_i[b]] / span * (1.0 - u)
-            blk[:, hi_i[b]] -= dc[b, hi_i[b]] / span * u
-            blk *= factor
-            blk[factor * u <= floor] = 0.0
-            full[b * n : (b + 1) * n, b * n : (b + 1) * n] = blk - np.eye(n)
-        return full
+        return upstroke_fraction_jacobian(c, dc, factor, floor) - np.eye(n_pts)
 
-    sol = optimize.root(
-        fun, mu, jac=jac, method="hybr", options={"xtol": 0.01 * tol, "maxfev": maxiter}
+    fp = solve_fixed_point(
+        gmap,
+        np.full(n_pts, float(np.clip(mu0, floor, factor))),
+        jacobian=jac,
+        lower=floor,
+        upper=hi_mu,
+        tol=tol,
+        maxiter=maxiter,
+        damped_steps=damped_steps,
     )
-    x = np.clip(sol.x, floor, hi_mu)
-    g, _ = gmap(x)
-    residual = float(np.max(np.abs(g - x)))
     return MuSolution(
-        mu=x.reshape(shape),
-        converged=residual <= tol,
-        iterations=int(sol.nfev) + damped_steps,
+        mu=fp.x.reshape(shape),
+        converged=fp.converged,
+        iterations=fp.iterations,
         evaluations=count["n"],
-        residual=residual,
+        residual=fp.residual,
         method="damped start + scipy.optimize.root (hybr, analytic normalisation Jacobian)",
     )

@@ -8,31 +8,42 @@ a scalar function compiled by numba (``*_scalar``); the array functions apply it
 (:func:`hfwr.physics.elementwise.apply`) and the cycle evaluation on its (points x time) grid
 (:func:`cycle_motion`), without numpy temporaries.
 
-Readings (``readings.kinematics``):
+Readings (``readings.kinematics``, resolved by :mod:`hfwr.readings` into the ``periodic``
+flag every function here takes):
 
-- ``"periodic"`` (default): the upstroke rises by the full stroke 2 beta_AMP in mu T and the
-  downstroke falls back in (1 - mu) T, so beta is periodic and continuous for every mu; Eq 10
-  uses Delta T_down (Eq 12) so phi is continuous.
-- ``"paper"``: Eqs 3, 4 and 10 exactly as printed. Eq 3/4 then rise by 2 mu beta_AMP and fall
-  by 2 (1 - mu) beta_AMP (periodic only for mu = 0.5; beta jumps at s = mu and s = 1), and
-  Eq 10's T_down makes phi jump at s = 1 - Delta_down / 2.
+- ``"periodic"`` (``periodic=True``, default): the upstroke rises by the full stroke
+  2 beta_AMP in mu T and the downstroke falls back in (1 - mu) T, so beta is periodic and
+  continuous for every mu; Eq 10 uses Delta T_down (Eq 12) so phi is continuous.
+- ``"paper"`` (``periodic=False``): Eqs 3, 4 and 10 exactly as printed. Eq 3/4 then rise by
+  2 mu beta_AMP and fall by 2 (1 - mu) beta_AMP (periodic only for mu = 0.5; beta jumps at
+  s = mu and s = 1), and Eq 10's T_down makes phi jump at s = 1 - Delta_down / 2.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from hfwr.config import Config
+from hfwr.config import Flap, Pitch
 from hfwr.physics.elementwise import apply
 
+__all__ = [
+    "WingMotion",
+    "check_mu",
+    "cycle_motion",
+    "flap_acceleration",
+    "flap_angle",
+    "flap_rate",
+    "pitch_angle",
+    "stroke_phases",
+    "wing_motion",
+]
+
 FloatArray = NDArray[np.float64]
-KinematicsReading = Literal["periodic", "paper"]
 
 
 @njit(cache=True)
@@ -239,16 +250,13 @@ def _motion_loop(s, f, mu, k, b0, ba, b_rest, lo, hi, phi_rest, periodic):
     return out[0], out[1], out[2], out[3]
 
 
-def _periodic(reading: KinematicsReading) -> bool:
-    return reading == "periodic"
-
-
 def flap_angle(
     s: ArrayLike,
     mu: ArrayLike,
     beta_init: ArrayLike,
     beta_amp: ArrayLike,
-    reading: KinematicsReading = "periodic",
+    *,
+    periodic: bool = True,
 ) -> FloatArray:
     """Flap angle beta [rad] at phase ``s`` (Eq 4).
 
@@ -257,7 +265,7 @@ def flap_angle(
     paper: the printed Eq 4, whose amplitudes are beta_AMP f mu T = beta_AMP mu and
     beta_AMP (1 - mu).
     """
-    return apply(_flap_angle_loop, (s, mu, beta_init, beta_amp), (_periodic(reading),))[0]
+    return apply(_flap_angle_loop, (s, mu, beta_init, beta_amp), (periodic,))[0]
 
 
 def flap_rate(
@@ -265,7 +273,8 @@ def flap_rate(
     f: ArrayLike,
     mu: ArrayLike,
     beta_amp: ArrayLike,
-    reading: KinematicsReading = "periodic",
+    *,
+    periodic: bool = True,
 ) -> FloatArray:
     """Flap rate dbeta/dt [rad/s] at phase ``s`` for frequency ``f`` [Hz] (Eq 3).
 
@@ -273,7 +282,7 @@ def flap_rate(
     the exact derivative of :func:`flap_angle`. paper: the printed +-pi beta_AMP f sin(...).
     Zero for f = 0.
     """
-    return apply(_flap_rate_loop, (s, f, mu, beta_amp), (_periodic(reading),))[0]
+    return apply(_flap_rate_loop, (s, f, mu, beta_amp), (periodic,))[0]
 
 
 def flap_acceleration(
@@ -281,7 +290,8 @@ def flap_acceleration(
     f: ArrayLike,
     mu: ArrayLike,
     beta_amp: ArrayLike,
-    reading: KinematicsReading = "periodic",
+    *,
+    periodic: bool = True,
 ) -> FloatArray:
     """Flap acceleration d^2beta/dt^2 [rad/s^2] at phase ``s``: the time derivative of
     :func:`flap_rate` (ds/dt = f), used only for the wing's inertial load.
@@ -290,7 +300,7 @@ def flap_acceleration(
     cos(...) down; paper: the derivative of the printed rate, pi^2 beta_AMP f^2 / mu cos(...)
     up and -pi^2 beta_AMP f^2 / (1 - mu) cos(...) down. Zero for f = 0.
     """
-    return apply(_flap_acceleration_loop, (s, f, mu, beta_amp), (_periodic(reading),))[0]
+    return apply(_flap_acceleration_loop, (s, f, mu, beta_amp), (periodic,))[0]
 
 
 def pitch_angle(
@@ -299,7 +309,8 @@ def pitch_angle(
     k: ArrayLike,
     phi_min: ArrayLike,
     phi_max: ArrayLike,
-    reading: KinematicsReading = "periodic",
+    *,
+    periodic: bool = True,
 ) -> FloatArray:
     """Passive pitch angle phi [rad] at phase ``s`` (Eqs 5-12), in phase units.
 
@@ -309,7 +320,7 @@ def pitch_angle(
     to mid at s = 1 (Eq 10; the paper's reading divides by T_down there instead of Delta T_down).
     """
     inputs = (s, mu, k, phi_min, phi_max)
-    return apply(_pitch_angle_loop, inputs, (_periodic(reading),))[0]
+    return apply(_pitch_angle_loop, inputs, (periodic,))[0]
 
 
 @dataclass(frozen=True)
@@ -325,14 +336,17 @@ class WingMotion:
 
 
 def wing_motion(
-    cfg: Config,
+    flap: Flap,
+    pitch: Pitch,
     f: ArrayLike,
     mu: ArrayLike,
     s: ArrayLike,
     *,
+    periodic: bool = True,
     k: ArrayLike | None = None,
 ) -> WingMotion:
-    """Flap and pitch motion for frequency ``f`` [Hz] and upstroke fraction ``mu`` (Eqs 3-12).
+    """Flap and pitch motion for frequency ``f`` [Hz] and upstroke fraction ``mu`` (Eqs 3-12)
+    of the wing ``flap`` / ``pitch`` (config sections; ``k`` overrides ``pitch.k``).
 
     ``f``, ``mu`` broadcast against ``s`` (give them a trailing axis of length 1 for a time
     axis). Where f = 0 the wing is static: beta = flap.rest (default beta_INIT - beta_AMP, the
@@ -340,8 +354,8 @@ def wing_motion(
     beta_dot = beta_ddot = 0 and phi on the configured rest stop.
     """
     ss = np.asarray(s, float)
-    kk = cfg.pitch.k if k is None else k
-    fl, pt = cfg.flap, cfg.pitch
+    kk = pitch.k if k is None else k
+    fl, pt = flap, pitch
     extra = (
         fl.beta_init,
         fl.beta_amp,
@@ -349,7 +363,7 @@ def wing_motion(
         pt.phi_min,
         pt.phi_max,
         pt.phi_rest,
-        _periodic(cfg.readings.kinematics),
+        periodic,
     )
     beta, beta_dot, phi, beta_ddot = apply(_motion_loop, (ss, f, mu, kk), extra)
     return WingMotion(
@@ -361,14 +375,22 @@ def wing_motion(
     )
 
 
-def cycle_motion(cfg: Config, f: FloatArray, mu: FloatArray, s: FloatArray) -> WingMotion:
+def cycle_motion(
+    flap: Flap,
+    pitch: Pitch,
+    f: FloatArray,
+    mu: FloatArray,
+    s: FloatArray,
+    *,
+    periodic: bool = True,
+) -> WingMotion:
     """The motion of a 1-D batch of points (f [Hz], mu) at phases ``s`` of shape (P, T), e.g.
     from :func:`stroke_phases`: what :func:`wing_motion` gives for ``f[:, None], mu[:, None],
     s`` (the configured k), in one compiled pass."""
     f = np.ascontiguousarray(f, dtype=np.float64)
     mu = np.ascontiguousarray(mu, dtype=np.float64)
     s = np.ascontiguousarray(s, dtype=np.float64)
-    fl, pt = cfg.flap, cfg.pitch
+    fl, pt = flap, pitch
     beta, beta_dot, phi, beta_ddot = motion_grid(
         f,
         s,
@@ -380,7 +402,7 @@ def cycle_motion(cfg: Config, f: FloatArray, mu: FloatArray, s: FloatArray) -> W
         pt.phi_min,
         pt.phi_max,
         pt.phi_rest,
-        _periodic(cfg.readings.kinematics),
+        periodic,
     )
     return WingMotion(s=s, beta=beta, beta_dot=beta_dot, phi=phi, beta_ddot=beta_ddot)
 

@@ -22,6 +22,25 @@ from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Motors
 from hfwr.errors import InputError
+from hfwr.status import Status, first_failure, reasons, where_failed
+
+__all__ = [
+    "PowerSplit",
+    "check_power",
+    "check_ratio",
+    "flapping_frequency",
+    "idle_power",
+    "motor_current",
+    "motor_power",
+    "motor_throttle_for_power",
+    "motor_voltage",
+    "power_coefficients",
+    "rotor_torque",
+    "split_power",
+    "split_throttle",
+    "throttle_for_power",
+    "total_power",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -149,7 +168,11 @@ def check_power(power_w: ArrayLike, motors: Motors) -> None:
 
 @dataclass(frozen=True)
 class PowerSplit:
-    """Throttles and motor outputs for (P_total, ratio), arrays of one shape (Eqs 17-22)."""
+    """Throttles and motor outputs for (P_total, ratio), arrays of one shape (Eqs 17-22).
+
+    ``status`` is a :class:`hfwr.status.Status` per point (a throttle outside
+    [throttle_min_pct, throttle_max_pct] %, the range the split was checked against).
+    """
 
     power_w: FloatArray
     ratio: FloatArray
@@ -160,35 +183,46 @@ class PowerSplit:
     torque_nm: FloatArray
     power_flap_w: FloatArray
     power_rot_w: FloatArray
-    feasible: NDArray[np.bool_]
-    reason: NDArray[np.str_]
+    status: NDArray[np.int8]
+    throttle_min_pct: float
+    throttle_max_pct: float
+
+    @property
+    def feasible(self) -> NDArray[np.bool_]:
+        """Both throttles inside their range."""
+        return np.asarray(self.status == Status.OK)
+
+    @property
+    def reason(self) -> NDArray[np.str_]:
+        """Why a point is infeasible (``""`` if feasible)."""
+        return reasons(
+            self.status,
+            throttle_flap=self.throttle_flap,
+            throttle_rot=self.throttle_rot,
+            throttle_min=self.throttle_min_pct,
+            throttle_max=self.throttle_max_pct,
+        )
 
 
 def split_power(power_w: ArrayLike, ratio: ArrayLike, motors: Motors) -> PowerSplit:
     """Solve Eqs 19-22 and evaluate Eqs 17-18 for each (P_total, ratio), broadcast together.
 
     A motor throttle outside [throttle_min_pct, throttle_max_pct] makes the point infeasible
-    (flag and reason); the values are reported as computed, never clamped.
+    (its status); the values are reported as computed, never clamped.
     """
     p, r = np.broadcast_arrays(np.asarray(power_w, float), np.asarray(ratio, float))
     thr = throttle_for_power(p, r, motors)
     thr_flap, thr_rot = split_throttle(thr, r)
     lo, hi = motors.throttle_min_pct, motors.throttle_max_pct
-    reason = np.full(p.shape, "", dtype=object)
-    for name, t in (("flap", thr_flap), ("rotation", thr_rot)):
-        over = t > hi * (1 + 1e-12)
-        under = (t < lo) & (t > 0.0)
-        reason = np.where(
-            over & (reason == ""),
-            np.char.add(np.char.add(f"{name} throttle ", np.char.mod("%.1f", t)), f" % > {hi:g} %"),
-            reason,
-        )
-        reason = np.where(
-            under & (reason == ""),
-            np.char.add(np.char.add(f"{name} throttle ", np.char.mod("%.1f", t)), f" % < {lo:g} %"),
-            reason,
-        )
-    reason = reason.astype(str)
+    checks = []
+    for t, high, low in (
+        (thr_flap, Status.FLAP_THROTTLE_HIGH, Status.FLAP_THROTTLE_LOW),
+        (thr_rot, Status.ROTATION_THROTTLE_HIGH, Status.ROTATION_THROTTLE_LOW),
+    ):
+        checks += [
+            where_failed(t > hi * (1 + 1e-12), high),
+            where_failed((t < lo) & (t > 0.0), low),
+        ]
     return PowerSplit(
         power_w=p.copy(),
         ratio=r.copy(),
@@ -199,6 +233,7 @@ def split_power(power_w: ArrayLike, ratio: ArrayLike, motors: Motors) -> PowerSp
         torque_nm=rotor_torque(thr_rot, motors),
         power_flap_w=motor_power(thr_flap, motors),
         power_rot_w=motor_power(thr_rot, motors),
-        feasible=reason == "",
-        reason=reason,
+        status=first_failure(*checks),
+        throttle_min_pct=float(lo),
+        throttle_max_pct=float(hi),
     )

@@ -1,0 +1,58 @@
+"""The grids analyses run over: defaults, the ``a,b,c`` / ``start:stop:step`` range syntax,
+and the checks of a (power, ratio) sweep grid."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hfwr.config import Config
+from hfwr.errors import InputError
+from hfwr.physics.power import check_power, check_ratio
+
+__all__ = ["DEFAULT_LIFTS", "DEFAULT_POWERS", "DEFAULT_RATIOS", "check_grid", "parse_range"]
+
+FloatArray = NDArray[np.float64]
+
+DEFAULT_POWERS = (10.0, 15.0, 20.0, 25.0, 30.0)  # [W]
+DEFAULT_RATIOS = tuple(np.round(np.linspace(0.0, 1.0, 11), 10))
+DEFAULT_LIFTS = (30.0, 35.0, 40.0)  # [g]
+
+
+def parse_range(text: str, name: str) -> list[float]:
+    """Parse ``"a,b,c"`` or ``"start:stop:step"`` (stop included) into floats."""
+    try:
+        if ":" in text:
+            parts = [float(x) for x in text.split(":")]
+            if len(parts) != 3 or parts[2] <= 0 or parts[1] < parts[0]:
+                raise ValueError
+            n = int(np.floor((parts[1] - parts[0]) / parts[2] + 1e-9)) + 1
+            vals = [round(parts[0] + i * parts[2], 12) for i in range(n)]
+        else:
+            vals = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise InputError(
+            f"{name} = {text!r}: give a comma list (10,15,20) or start:stop:step (0:1:0.1)"
+        ) from None
+    if not vals or not all(np.isfinite(vals)):
+        raise InputError(f"{name} = {text!r}: no finite values")
+    return vals
+
+
+def check_grid(powers: ArrayLike, ratios: ArrayLike, cfg: Config) -> tuple[FloatArray, FloatArray]:
+    """Powers [W] and ratios of a sweep as float arrays; InputError unless every power is
+    above the idle draw, every ratio in [0, 1], values distinct and at least two ratios (Eq 25
+    normalises over them)."""
+    p = np.atleast_1d(np.asarray(powers, float))
+    r = np.atleast_1d(np.asarray(ratios, float))
+    check_power(p, cfg.motors)
+    check_ratio(r)
+    if len(set(p.tolist())) != p.size:
+        raise InputError("power: values must be distinct")
+    if len(set(r.tolist())) != r.size:
+        raise InputError("ratios: values must be distinct")
+    if r.size < 2:
+        raise InputError(
+            "ratios: a sweep needs at least two hybrid ratios (Eq 25 normalises over them)"
+        )
+    return p, r

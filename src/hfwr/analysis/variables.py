@@ -1,0 +1,84 @@
+"""The one registry of sweep output variables: name -> (units, description).
+
+Every variable a power x ratio sweep Dataset holds is listed here once, with its units (SI,
+degrees only where the name says so); :func:`hfwr.analysis.sweeps.sweep_dataset` builds the
+Dataset in this order and the CLI prints units from it.
+"""
+
+from __future__ import annotations
+
+from hfwr.readings import LOSS_PARTS
+
+__all__ = ["VARIABLES"]
+
+_LOSS_TEXT = {
+    "power_shaft_w": "shaft power at the gear output",
+    "loss_copper_w": "copper loss I^2 (R + R_s)",
+    "loss_brush_w": "brush contact loss V_b I",
+    "loss_no_load_w": "no-load loss I0 E",
+    "loss_gear_w": "gear mesh and friction loss",
+}
+
+VARIABLES: dict[str, tuple[str, str]] = {
+    # name: (units, description)
+    "throttle_input": ("%", "input throttle Thr_input (Eq 22)"),
+    "throttle_flap": ("%", "flap-motor throttle (Eq 19)"),
+    "throttle_rot": ("%", "rotation-motor throttle (Eq 19)"),
+    "frequency_hz": ("Hz", "flapping frequency (Eq 18)"),
+    "omega_rad_s": ("rad/s", "rotation speed from the torque balance"),
+    "induced_velocity_m_s": ("m/s", "uniform momentum induced velocity"),
+    "mu": ("1", "upstroke fraction used as Eq 23's weight (Eq 25)"),
+    "mu_kinematic": ("1", "upstroke fraction of the kinematics (Eqs 3-12)"),
+    "cz_mean": ("1", "cycle-averaged lift coefficient C_Z (Eq 23)"),
+    "cx_mean": ("1", "cycle-averaged in-plane force coefficient C_X (Eq 23 form)"),
+    "cz_up": ("1", "upstroke mean C_z"),
+    "cz_down": ("1", "downstroke mean C_z"),
+    "cx_up": ("1", "upstroke mean C_x"),
+    "cx_down": ("1", "downstroke mean C_x"),
+    "cl_up": ("1", "upstroke mean C_L"),
+    "cl_down": ("1", "downstroke mean C_L"),
+    "cd_up": ("1", "upstroke mean C_D"),
+    "cd_down": ("1", "downstroke mean C_D"),
+    "cl_mean": ("1", "mu-weighted C_L (Eq 23 form)"),
+    "cd_mean": ("1", "mu-weighted C_D (Eq 23 form)"),
+    "cf_up": ("1", "upstroke force coefficient C_f,up (Eq 24)"),
+    "alpha_up_integral_deg": (
+        "deg",
+        "time integral of alpha* over the upstroke, in cycle units, 75 % span",
+    ),
+    "alpha_up_mean_deg": ("deg", "upstroke mean alpha* at 75 % span"),
+    "alpha_down_mean_deg": ("deg", "downstroke mean alpha* at 75 % span"),
+    "lift_n": ("N", "cycle-mean vertical force of all wings"),
+    "lift_g": ("g", "cycle-mean lift in grams-force"),
+    "efficiency_g_per_w": ("g/W", "power efficiency epsilon = L / P_total (Eq 26)"),
+    "torque_nm": ("N m", "cycle-mean aerodynamic torque about the rotation axis"),
+    "motor_torque_nm": ("N m", "torque the rotation motor delivers"),
+    "power_flap_w": ("W", "flap-motor electrical power (Eq 17)"),
+    "power_rot_w": ("W", "rotation-motor electrical power (Eq 17)"),
+    "power_rot_aero_w": ("W", "rotation shaft power Omega (Q + friction)"),
+    "power_rot_electrical_w": ("W", "rotation motor's electrical power under readings.motor_model"),
+    "power_flap_electrical_w": (
+        "W",
+        "flap motor's electrical power (Eq 17, or DC with flap_frequency load)",
+    ),
+    "power_flap_aero_w": ("W", "mean flapping power put into the air"),
+    "power_flap_drive_w": (
+        "W",
+        "mean power the flap drive delivers: air plus wing inertia (readings.flap_inertia)",
+    ),
+    **{
+        f"{m}_motor_{k}": ("W", f"{name} DC motor: {_LOSS_TEXT[k]} (readings.motor_model dc)")
+        for m, name in (("rot", "rotation"), ("flap", "flap"))
+        for k in LOSS_PARTS
+    },
+    "iterations": ("1", "torque-balance iterations"),
+    "residual_nm": ("N m", "torque-balance residual"),
+    "converged": ("1", "the point's equilibrium converged"),
+    "feasible": ("1", "throttles in range, equilibrium found, energy within supply"),
+    "closure": (
+        "",
+        "what set Omega: torque, power, dc, overrun, passive, stalled or prescribed",
+    ),
+    "reason": ("", "why the point is infeasible ('' if feasible)"),
+    "status": ("1", "why the point is infeasible as a code (hfwr.status.Status; 0 = feasible)"),
+}

@@ -1,0 +1,198 @@
+"""Cycle-mean loads of a batch of operating points: Eqs 1-16 over one flapping cycle.
+
+Every function works on 1-D batches of points (one entry per point) at given f [Hz], mu,
+Omega [rad/s] and v_i [m/s]; no Python loop runs over points, elements or time samples.
+:func:`evaluate_cycle` is the single code path the equilibrium solvers call; the kinematics
+(Eqs 3-12) and Eqs 1-2, 13-16 with the polar and the span sums are compiled
+(:func:`hfwr.physics.kinematics.cycle_motion`, :func:`hfwr.physics.aero.kernel.span_sums`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hfwr.physics.aero.kernel import HISTORY_FIELDS, span_sums
+from hfwr.physics.kinematics import WingMotion, stroke_phases
+from hfwr.readings import Model
+
+__all__ = ["CycleDetail", "CycleLoads", "cycle_detail", "cycle_loads", "evaluate_cycle"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class CycleLoads:
+    """Cycle-mean loads of all wings for a batch of points (shape ``(P,)`` each).
+
+    thrust_n: mean vertical force on the hub [N]; torque_nm: mean aerodynamic torque about the
+    rotation axis [N m] (positive resists the rotation); flap_power_w: mean power the flapping
+    motion puts into the air [W]. The rotor's aerodynamic power is torque * Omega [W].
+    flap_drive_w: mean power the flap drive must deliver [W] (``model.flap_inertia``): under
+    "dissipated" the mean of the positive part of the aerodynamic plus inertial power (wing
+    acceleration and centrifugal moment about the flap hinge), under "recovered" the signed
+    aerodynamic mean (the inertial part averages to zero over a cycle).
+    """
+
+    thrust_n: FloatArray
+    torque_nm: FloatArray
+    flap_power_w: FloatArray
+    flap_drive_w: FloatArray
+
+
+@dataclass(frozen=True)
+class CycleDetail:
+    """Time histories and stroke means for a batch of points.
+
+    Histories have shape ``(P, 2n)`` (n samples per stroke, phases ``s``). ``beta_star`` and
+    ``alpha`` are taken at the reference element nearest 75 % span; the wing coefficients
+    ``c_z``, ``c_x``, ``c_l``, ``c_d`` average the elements (``model.span_weighting``);
+    ``thrust_t`` and ``torque_t`` sum all elements and wings. Stroke means (``*_up``,
+    ``*_down``) are plain means over each stroke's samples, as Eq 23 writes them.
+    """
+
+    s: FloatArray
+    weight: FloatArray
+    beta: FloatArray
+    beta_dot: FloatArray
+    phi: FloatArray
+    beta_star: FloatArray
+    alpha: FloatArray
+    c_z: FloatArray
+    c_x: FloatArray
+    c_l: FloatArray
+    c_d: FloatArray
+    thrust_t: FloatArray
+    torque_t: FloatArray
+    loads: CycleLoads
+    means: dict[str, FloatArray]
+
+
+def evaluate_cycle(
+    model: Model,
+    f: FloatArray,
+    mu: FloatArray,
+    omega: FloatArray,
+    v_i: FloatArray,
+    detail: bool = False,
+) -> tuple[CycleLoads, dict[str, Any]]:
+    """Blade-element loads over one cycle for each point (Eqs 1-16); the single code path.
+
+    ``f`` [Hz], ``mu``, ``omega`` [rad/s], ``v_i`` [m/s] are 1-D float arrays of one length.
+    With ``detail`` the second result holds the histories :func:`cycle_detail` needs.
+    """
+    cfg, blade = model.cfg, model.blade
+    n = model.n_samples
+    if model.counter is not None:
+        model.counter.add(f.size, f.size * blade.r.size * 2 * n)
+    s, w = stroke_phases(mu, n)  # (P, 2n)
+    motion = model.kinematics.cycle_motion(cfg.flap, cfg.pitch, f, mu, s)
+    thrust_t, torque_t, flap_power_t, hist = _span_sums(model, omega, v_i, motion, detail)
+    flap_power_w = np.sum(w * flap_power_t, axis=-1)
+    loads = CycleLoads(
+        thrust_n=np.sum(w * thrust_t, axis=-1),
+        torque_nm=np.sum(w * torque_t, axis=-1),
+        flap_power_w=flap_power_w,
+        flap_drive_w=model.flap_inertia.drive_power(flap_power_t, flap_power_w, w, motion, omega),
+    )
+    if not detail:
+        return loads, {}
+    extra: dict[str, Any] = dict(zip(HISTORY_FIELDS, hist, strict=True))
+    extra.update(
+        s=s,
+        w=w,
+        motion=motion,
+        thrust_t=thrust_t,
+        torque_t=torque_t,
+        chord=blade.chord[None, :, None],
+        dr=blade.dr[None, :, None],
+    )
+    return loads, extra
+
+
+def _span_sums(
+    model: Model, omega: FloatArray, v_i: FloatArray, motion: WingMotion, detail: bool
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Thrust [N], torque [N m] and flap power [W] of all wings per time sample, (P, 2n) each,
+    from the fused kernel; with ``detail`` also its per-element histories
+    (HISTORY_FIELDS x P x n_elements x 2n), else a placeholder."""
+    blade, env = model.blade, model.cfg.environment
+    shape = (len(HISTORY_FIELDS), *motion.beta.shape[:1], blade.r.size, motion.beta.shape[1])
+    hist = np.empty(shape if detail else (1, 1, 1, 1))
+    sums = span_sums(
+        blade.r,
+        blade.chord,
+        blade.dr,
+        float(blade.hinge_offset),
+        float(blade.n_wings),
+        float(env.air_density_kg_m3),
+        np.asarray(env.hub_inflow_m_s, dtype=np.float64),
+        float(np.radians(env.azimuth_deg)),
+        np.ascontiguousarray(omega, dtype=np.float64),
+        np.ascontiguousarray(v_i, dtype=np.float64),
+        np.ascontiguousarray(motion.beta, dtype=np.float64),
+        np.ascontiguousarray(motion.beta_dot, dtype=np.float64),
+        np.ascontiguousarray(motion.phi, dtype=np.float64),
+        *model.polar.kernel_args(),
+        detail,
+        hist,
+    )
+    return sums[0], sums[1], sums[2], hist
+
+
+def _f64(a: Any) -> FloatArray:
+    return np.atleast_1d(np.asarray(a, dtype=float))
+
+
+def cycle_loads(
+    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray, v_i: FloatArray
+) -> CycleLoads:
+    """Cycle-mean loads for each point at given f [Hz], mu, Omega [rad/s], v_i [m/s]."""
+    return evaluate_cycle(model, _f64(f), _f64(mu), _f64(omega), _f64(v_i))[0]
+
+
+def cycle_detail(
+    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray, v_i: FloatArray
+) -> CycleDetail:
+    """Loads plus histories and stroke-mean coefficients for each point (Eqs 13-16, 23)."""
+    f, mu, omega, v_i = map(_f64, (f, mu, omega, v_i))
+    loads, x = evaluate_cycle(model, f, mu, omega, v_i, detail=True)
+    n = model.n_samples
+    q = np.square(x["w_x"]) + np.square(x["w_z"])
+    wt = model.span_weighting.weights(q, x["chord"], x["dr"])
+    tot = np.sum(wt, axis=1, keepdims=True)
+    flat = np.broadcast_to(x["dr"] / np.sum(x["dr"]), q.shape)
+    wt = np.where(tot > 0, wt / np.where(tot > 0, tot, 1.0), flat)
+
+    def span(a: FloatArray) -> FloatArray:
+        return np.asarray(np.sum(wt * a, axis=1))
+
+    c = {name: span(x[name]) for name in ("c_z", "c_x", "c_l", "c_d")}
+    ref = int(np.argmin(np.abs(model.blade.r - 0.75 * model.blade.span)))
+    means: dict[str, FloatArray] = {}
+    for name, arr in c.items():
+        means[f"{name}_up"] = np.mean(arr[:, :n], axis=-1)
+        means[f"{name}_down"] = np.mean(arr[:, n:], axis=-1)
+    alpha_ref = x["alpha"][:, ref, :]
+    # time-integral of the reference element's alpha* over the upstroke, in cycle-phase units
+    means["alpha_up_integral"] = np.sum(x["w"][:, :n] * alpha_ref[:, :n], axis=-1)
+    means["alpha_up_mean"] = np.mean(alpha_ref[:, :n], axis=-1)
+    means["alpha_down_mean"] = np.mean(alpha_ref[:, n:], axis=-1)
+    motion = x["motion"]
+    return CycleDetail(
+        s=x["s"],
+        weight=x["w"],
+        beta=motion.beta,
+        beta_dot=motion.beta_dot,
+        phi=motion.phi,
+        beta_star=x["b_star"][:, ref, :],
+        alpha=alpha_ref,
+        thrust_t=x["thrust_t"],
+        torque_t=x["torque_t"],
+        loads=loads,
+        means=means,
+        **c,
+    )
