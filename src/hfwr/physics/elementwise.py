@@ -15,6 +15,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+__all__ = [
+    "apply",
+]
+
 FloatArray = NDArray[np.float64]
 
 

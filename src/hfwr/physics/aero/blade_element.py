@@ -26,6 +26,22 @@ from numpy.typing import ArrayLike, NDArray
 from hfwr.config import Geometry
 from hfwr.physics.elementwise import apply
 
+__all__ = [
+    "Blade",
+    "discretise",
+    "effective_aoa",
+    "effective_aoa_scalar",
+    "element_forces",
+    "element_forces_scalar",
+    "force_coefficients",
+    "force_coefficients_scalar",
+    "inflow_angle",
+    "inflow_angle_scalar",
+    "inflow_direction_scalar",
+    "inflow_velocity",
+    "velocity_scalar",
+]
+
 FloatArray = NDArray[np.float64]
 
 

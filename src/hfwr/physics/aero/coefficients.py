@@ -404,6 +404,47 @@ def _fmt(value: float) -> str:
     return f"{value:.10g}"
 
 
+def _header_problems(p: Path, header: list[str]) -> list[str]:
+    """Missing, duplicated or unexpected columns of a polar table's header row."""
+    problems: list[str] = []
+    for col in TABLE_COLUMNS:
+        if col not in header:
+            problems.append(f"{p}: header: missing column {col!r}")
+        elif header.count(col) > 1:
+            problems.append(f"{p}: header: column {col!r} appears {header.count(col)} times")
+    for i, name in enumerate(header):
+        if name not in TABLE_COLUMNS:
+            problems.append(
+                f"{p}: header: unexpected column {name!r} (position {i + 1}); "
+                f"allowed columns are {', '.join(TABLE_COLUMNS)}"
+            )
+    return problems
+
+
+def _alpha_problems(p: Path, alpha_deg: list[float], row_numbers: list[int]) -> list[str]:
+    """alpha_deg [deg] not strictly increasing, or not covering -180..180 deg."""
+    problems: list[str] = []
+    for k in range(1, len(alpha_deg)):
+        if not alpha_deg[k] > alpha_deg[k - 1]:
+            problems.append(
+                f"{p}: row {row_numbers[k]}, column alpha_deg: {_fmt(alpha_deg[k])} is not "
+                f"greater than {_fmt(alpha_deg[k - 1])} (row {row_numbers[k - 1]}); "
+                "alpha_deg must be strictly increasing"
+            )
+    if alpha_deg:
+        if alpha_deg[0] > -180.0 + _TABLE_ALPHA_TOL_DEG:
+            problems.append(
+                f"{p}: row {row_numbers[0]}, column alpha_deg: first value "
+                f"{_fmt(alpha_deg[0])} must be <= -180 (the table must cover -180..180 deg)"
+            )
+        if alpha_deg[-1] < 180.0 - _TABLE_ALPHA_TOL_DEG:
+            problems.append(
+                f"{p}: row {row_numbers[-1]}, column alpha_deg: last value "
+                f"{_fmt(alpha_deg[-1])} must be >= 180 (the table must cover -180..180 deg)"
+            )
+    return problems
+
+
 def load_polar_table(path: str | Path) -> PolarTable:
     """Read a CSV polar table.
 
@@ -447,18 +488,7 @@ def load_polar_table(path: str | Path) -> PolarTable:
     if not rows or all(not "".join(r).strip() for r in rows):
         raise DataError(f"{p}: empty file (expected header {','.join(TABLE_COLUMNS)})")
     header = [h.strip() for h in rows[0]]
-    problems: list[str] = []
-    for col in TABLE_COLUMNS:
-        if col not in header:
-            problems.append(f"{p}: header: missing column {col!r}")
-        elif header.count(col) > 1:
-            problems.append(f"{p}: header: column {col!r} appears {header.count(col)} times")
-    for i, name in enumerate(header):
-        if name not in TABLE_COLUMNS:
-            problems.append(
-                f"{p}: header: unexpected column {name!r} (position {i + 1}); "
-                f"allowed columns are {', '.join(TABLE_COLUMNS)}"
-            )
+    problems = _header_problems(p, header)
     if problems:
         raise DataError(problems)
 
@@ -507,24 +537,7 @@ def load_polar_table(path: str | Path) -> PolarTable:
     alpha_deg = values["alpha_deg"]
     if not row_numbers and not problems:
         problems.append(f"{p}: no data rows after the header")
-    for k in range(1, len(alpha_deg)):
-        if not alpha_deg[k] > alpha_deg[k - 1]:
-            problems.append(
-                f"{p}: row {row_numbers[k]}, column alpha_deg: {_fmt(alpha_deg[k])} is not "
-                f"greater than {_fmt(alpha_deg[k - 1])} (row {row_numbers[k - 1]}); "
-                "alpha_deg must be strictly increasing"
-            )
-    if alpha_deg:
-        if alpha_deg[0] > -180.0 + _TABLE_ALPHA_TOL_DEG:
-            problems.append(
-                f"{p}: row {row_numbers[0]}, column alpha_deg: first value "
-                f"{_fmt(alpha_deg[0])} must be <= -180 (the table must cover -180..180 deg)"
-            )
-        if alpha_deg[-1] < 180.0 - _TABLE_ALPHA_TOL_DEG:
-            problems.append(
-                f"{p}: row {row_numbers[-1]}, column alpha_deg: last value "
-                f"{_fmt(alpha_deg[-1])} must be >= 180 (the table must cover -180..180 deg)"
-            )
+    problems += _alpha_problems(p, alpha_deg, row_numbers)
     if problems:
         extra = len(problems) - _MAX_REPORTED_PROBLEMS
         if extra > 0:

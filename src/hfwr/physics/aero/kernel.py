@@ -25,6 +25,8 @@ from hfwr.physics.aero.blade_element import (
 )
 from hfwr.physics.aero.coefficients import polar_scalar
 
+__all__ = ["HISTORY_FIELDS", "span_sums"]
+
 FloatArray = NDArray[np.float64]
 
 # Per-element histories the kernel writes when asked (first axis of ``hist``).
