@@ -201,7 +201,7 @@ def test_every_command_takes_quiet_and_json(path: list[str], cmd: Any) -> None:
 
 def test_defaults_written_as_text_match_the_analysis() -> None:
     """Option defaults kept as text so the app builds without the model."""
-    from hfwr.analysis.sweeps import DEFAULT_LIFTS, DEFAULT_POWERS
+    from hfwr.analysis.grid import DEFAULT_LIFTS, DEFAULT_POWERS
     from hfwr.calibrate import PARAMETERS
     from hfwr.cli.calibrate import FIT_PARAMETERS
     from hfwr.cli.efficiency_cmd import DEFAULT_LIFTS_TEXT
@@ -218,7 +218,7 @@ def test_defaults_written_as_text_match_the_analysis() -> None:
 )
 def test_parse_range_is_the_analysis_one(text: str) -> None:
     """hfwr.ranges.parse_range (light) and hfwr.analysis.sweeps.parse_range agree."""
-    from hfwr.analysis.sweeps import parse_range as analysis_parse_range
+    from hfwr.analysis.grid import parse_range as analysis_parse_range
     from hfwr.ranges import parse_range
 
     assert parse_range(text, "x") == analysis_parse_range(text, "x")

@@ -76,7 +76,7 @@ def model_fit_figure(fit: ModelFit, n_ratios: int = 41) -> Figure:
     from matplotlib.figure import Figure
 
     from hfwr.point import evaluate_points
-    from hfwr.readings import build_model
+    from hfwr.readings import build_model, resolve_readings
 
     d = fit.data
     fig = Figure(figsize=(12.0, 4.6), layout="constrained")
@@ -105,7 +105,7 @@ def model_fit_figure(fit: ModelFit, n_ratios: int = 41) -> Figure:
         xlabel="hybrid ratio ϑ", ylabel="predicted − measured lift [g]", title="residuals per trial"
     )
     # fitted model efficiency over ϑ, one curve per power
-    if fit.config.readings.mu_coupling == "weight":
+    if not resolve_readings(fit.config).mu_coupling.self_consistent:
         ratios = np.linspace(0.0, 1.0, n_ratios)
         pp, rr = np.meshgrid(powers, ratios, indexing="ij")
         b = evaluate_points(

@@ -72,7 +72,7 @@ def predict_lift(
     _check_powers(cfg, data)
     model = build_model(cfg)
     power, ratio = data["power_w"], data["ratio"]
-    if cfg.readings.mu_coupling == "weight":
+    if not model.mu_coupling.self_consistent:
         pairs = np.column_stack([power, ratio])
         uniq, inverse = np.unique(pairs, axis=0, return_inverse=True)
         inverse = inverse.ravel()
@@ -225,19 +225,13 @@ def _replicate_std(data: Table) -> float | None:
 
 
 def _check_identifiable(cfg: Config, names: Sequence[str]) -> None:
+    from hfwr.readings import resolve_readings
+
+    coupling = resolve_readings(cfg).mu_coupling
     why: list[str] = []
     for name in names:
-        if name == "mu_factor" and cfg.readings.mu_coupling == "weight":
-            why.append(
-                "mu_factor: under readings.mu_coupling = 'weight' Eq 25's mu only weights Eq 23's "
-                "coefficient C_Z, not the physical lift, so lift data cannot fit it; fit mu_fixed, "
-                "or use mu_coupling = 'kinematic' in --config"
-            )
-        if name == "mu_fixed" and cfg.readings.mu_coupling == "kinematic":
-            why.append(
-                "mu_fixed: under readings.mu_coupling = 'kinematic' mu comes from Eq 25's fixed "
-                "point, mu_fixed is only its start; fit mu_factor instead"
-            )
+        if name == coupling.unfittable_parameter:
+            why.append(f"{name}: {coupling.unfittable_reason}")
         if name in ("cl_max", "cd0", "cd90") and cfg.aero.polar != "sinusoidal":
             why.append(
                 f"{name}: only the sinusoidal polar uses it, the configuration has aero.polar = "

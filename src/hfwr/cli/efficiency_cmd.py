@@ -121,8 +121,8 @@ def efficiency(
     The experiment of Fig 21.
     The tables show the electrical power needed [W] and ε = L/P [g/W] per lift and ratio.
     """
-    from hfwr.analysis.sweeps import decompose_gain
-    from hfwr.analysis.sweeps import efficiency as analysis_efficiency
+    from hfwr.analysis.constant_lift import efficiency as analysis_efficiency
+    from hfwr.analysis.decomposition import decompose_gain
     from hfwr.config import load_config
     from hfwr.ranges import parse_range
 

@@ -37,7 +37,7 @@ def _record(cfg: Config, f: float, mu: float, k: float, n: int) -> dict[str, Any
     (where the phase wraps to 0); a static wing (f = 0) over a 1 s window."""
     import numpy as np
 
-    from hfwr.physics.kinematics import wing_motion
+    from hfwr.readings import wing_motion
 
     static = f == 0.0
     period = 1.0 if static else 1.0 / f

@@ -47,7 +47,7 @@ POINTS_COLUMNS = (
 
 
 def _one_view(summary: dict[str, Any]) -> list[Any]:
-    from hfwr.analysis.sweeps import VARIABLES
+    from hfwr.analysis.variables import VARIABLES
 
     units = {**VARIABLES, **_EXTRA_UNITS}
     rows = []

@@ -169,7 +169,7 @@ def sweep(
         )
         render(result, json_out, quiet)
         return
-    from hfwr.analysis.sweeps import sweep_with_optimum
+    from hfwr.analysis.optimal_ratio import sweep_with_optimum
 
     with delayed_status(f"solving {n} operating points…", enabled=not silent):
         ds, optimum = sweep_with_optimum(cfg, powers, ratio_values)

@@ -18,7 +18,7 @@ import numpy as np
 from hfwr import __version__
 from hfwr.config import Config
 from hfwr.output.runs import FIG_POWER, ReadingResult
-from hfwr.point import flap_from_load
+from hfwr.readings import resolve_readings
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -142,7 +142,7 @@ def _c2(c: _Case) -> Verdict:
             + (
                 "; under the one-pass reading the kinematics do not depend on μ, so μ only "
                 "reweights the strokes and C_Z peaks where μ is smallest"
-                if res.cfg.readings.mu_coupling == "weight" and crit == "cz"
+                if not resolve_readings(res.cfg).mu_coupling.self_consistent and crit == "cz"
                 else "; physical lift follows the rotor's dynamic pressure, not the stroke split"
                 if crit == "lift"
                 else ""
@@ -349,7 +349,7 @@ def _why_optimum(res: ReadingResult, crit: str, opts: list[Any]) -> str:
             f"(dynamic pressure ∝ Ω²) faster than flapping at ≤ {f_max:.0f} Hz adds lift, so the "
             "best lift is near the rotor end once the pitch flips onto φ_max for the upstroke"
         )
-    if res.cfg.readings.mu_coupling == "weight":
+    if not resolve_readings(res.cfg).mu_coupling.self_consistent:
         d15 = res.sweep.sel(power=FIG_POWER, method="nearest")
         r = d15["ratio"].values
         cf = d15["cf_up"].values
@@ -399,7 +399,7 @@ def _reading_record(res: ReadingResult, crit: str) -> dict[str, Any]:
         "span_weighting": res.cfg.readings.span_weighting,
         "rest_stop": res.cfg.pitch.rest_stop,
         "motor_model": res.cfg.readings.motor_model,
-        "flap_frequency": "load" if flap_from_load(res.cfg) else "fit",
+        "flap_frequency": resolve_readings(res.cfg).flap_frequency.name,
         "flap_inertia": res.cfg.readings.flap_inertia,
         "criterion": CRITERIA[crit],
         "mu_converged": res.converged,

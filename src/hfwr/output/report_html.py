@@ -11,6 +11,7 @@ from typing import Any
 
 from hfwr.output.claims import compact, fmt_value
 from hfwr.output.runs import ReadingResult
+from hfwr.readings import resolve_readings
 
 __all__ = ["ASSUMPTIONS", "FIGURES", "decomposition_sentences", "render_html"]
 
@@ -48,17 +49,11 @@ def decomposition_sentences(results: dict[str, ReadingResult]) -> list[str]:
         decs = [d for d in res.decomposition or [] if (d.get("gain_total") or 0) > 1 + 1e-9]
         if name not in ("one-pass", "one-pass-dc") or not decs:
             continue
-        motors = (
-            "the DC motor models (load-driven flapping)"
-            if res.cfg.readings.motor_model == "dc"
-            else "the Eq 17–18 bench fits"
+        rd = resolve_readings(res.cfg)
+        motors = rd.rotation_drive.motors_label + (
+            f" ({rd.flap_frequency.label})" if rd.flap_frequency.from_load else ""
         )
-        why_sharing = (
-            "lower copper loss I²R with the current split between two motors"
-            if res.cfg.readings.motor_model == "dc"
-            else "Eq 17's power grows faster than linearly with throttle, so two motors at "
-            "half load draw less"
-        )
+        why_sharing = rd.rotation_drive.load_sharing_reason
         saving = [1 - d["power_shared_rotor_w"] / d["power_rotor_w"] for d in decs]
         share = [d["share_of_log_gain_load_sharing"] for d in decs]
         lifts = ", ".join(f"{d['lift_g']:g}" for d in decs)

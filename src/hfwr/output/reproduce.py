@@ -21,7 +21,7 @@ from hfwr.output import figures, io
 from hfwr.output.claims import claims_document
 from hfwr.output.report_html import render_html
 from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult, nearest, run_reading
-from hfwr.physics.kinematics import wing_motion
+from hfwr.readings import wing_motion
 
 __all__ = ["FIG14", "FIG18_RATIOS", "ReproduceOutput", "reproduce"]
 

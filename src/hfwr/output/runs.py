@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hfwr.analysis.sweeps import decompose_gain, efficiency, sweep_with_optimum
+from hfwr.analysis import decompose_gain, efficiency, sweep_with_optimum
 from hfwr.config import Config
 from hfwr.point import evaluate_points
 from hfwr.readings import build_model
