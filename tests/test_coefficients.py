@@ -283,13 +283,13 @@ MALFORMED = {
     "missing column": (rows("alpha_deg,cl", "-180,0", "180,0"), ["header", "missing column 'cd'"]),
     "extra column": (
         rows("alpha_deg,cl,cd,cm", "-180,0,1,0", "180,0,1,0"),
-        ["header", "unexpected column 'cm'"],
+        ["header (line 1), column 4", "unexpected column name"],  # its text is not quoted
     ),
     "duplicate column": (rows("alpha_deg,cl,cd,cl", "-180,0,1,0"), ["header", "'cl' appears 2"]),
     "wrong cell count": (rows(GOOD_HEADER, "-180,0,1", "0,1", "180,0,1"), ["row 2", "2 cells"]),
     "non-numeric": (
         rows(GOOD_HEADER, "-180,0,1", "0,abc,1", "180,0,1"),
-        ["row 2, column cl", "'abc' is not a number"],
+        ["row 2, column cl (line 3)", "not a number"],  # the cell's text is not quoted
     ),
     "empty cell": (rows(GOOD_HEADER, "-180,0,", "180,0,1"), ["row 1, column cd", "not a number"]),
     "nan": (rows(GOOD_HEADER, "-180,0,1", "0,0,nan", "180,0,1"), ["row 2, column cd", "finite"]),

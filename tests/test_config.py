@@ -131,8 +131,7 @@ def test_phi_min_above_phi_max(tmp_path: Path) -> None:
 def test_k_above_one(tmp_path: Path) -> None:
     (line,) = problems_of(tmp_path, "[pitch]\nk = 1.5\n")
     assert line.startswith("pitch.k")
-    assert "1.5" in line
-    assert "less than or equal to 1" in line
+    assert line == "pitch.k = 1.5: must be in [0, 1]"
 
 
 @pytest.mark.parametrize(
@@ -141,8 +140,7 @@ def test_k_above_one(tmp_path: Path) -> None:
 )
 def test_unknown_field(tmp_path: Path, text: str, field: str) -> None:
     (line,) = problems_of(tmp_path, text)
-    assert line.startswith(field + ":")
-    assert "Extra inputs are not permitted" in line
+    assert line.startswith(field + ": unknown ")
 
 
 def test_several_problems_one_line_each(tmp_path: Path) -> None:
