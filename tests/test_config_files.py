@@ -12,7 +12,7 @@ import pytest
 from hfwr.config import MAX_CONFIG_BYTES, CheckResult, check_file, load_config
 from hfwr.config.loading import MAX_DEPTH
 from hfwr.errors import ConfigError, DataError
-from hfwr.physics.aero.coefficients import TABLE_MAX_BYTES, load_polar_table
+from hfwr.physics.aero.polar_table import TABLE_MAX_BYTES, load_polar_table
 
 SECRET = "s3cr3t:x:0:0:s3cr3t:/s3cr3t:/bin/bash"  # a passwd-like line
 GOOD_TABLE = "alpha_deg,cl,cd\n" + "".join(f"{a},0.1,1.0\n" for a in range(-180, 181, 10))

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from typing import Any
 
 import pytest
@@ -163,6 +164,24 @@ def _set(data: dict[str, Any], path: str, value: Any) -> None:
 
 
 @st.composite
+def chord_tables(draw: st.DrawFn) -> Any:
+    """A chord table: valid (random stations and chords) or with one entry mutated."""
+    inner = draw(st.lists(st.floats(0.01, 0.99), max_size=4, unique=True))
+    r_frac = [0.0, *sorted(inner), 1.0]
+    chord = draw(
+        st.lists(
+            st.one_of(st.floats(0.0, 1.0), st.sampled_from([0.0, 1.0])),
+            min_size=len(r_frac),
+            max_size=len(r_frac),
+        )
+    )
+    if draw(st.booleans()):
+        column = draw(st.sampled_from([r_frac, chord]))
+        column[draw(st.integers(0, len(column) - 1))] = draw(BAD_VALUES)
+    return draw(st.sampled_from([{"r_frac": r_frac, "chord_m": chord}, r_frac, "abc"]))
+
+
+@st.composite
 def mutated(draw: st.DrawFn) -> tuple[dict[str, Any], list[str]]:
     """The prototype with one to three fields mutated, and which."""
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in PROTOTYPE.items()}
@@ -171,10 +190,13 @@ def mutated(draw: st.DrawFn) -> tuple[dict[str, Any], list[str]]:
         if path in CUSTOM_STROKE:  # give the stroke by the pair this field belongs to
             data["flap"]["stroke"] = "custom"
             for partner, value in CUSTOM_STROKE[path].items():
-                data["flap"].setdefault(partner, value)
-                data["flap"][partner] = data["flap"][partner] or value
+                if data["flap"].get(partner) is None:
+                    data["flap"][partner] = value
     for path in paths:
         _set(data, path, draw(_value_for(path)))
+    if draw(st.integers(0, 4)) == 0:
+        data["geometry"]["chord_table"] = draw(chord_tables())
+        paths.append("geometry.chord_table")
     if draw(st.booleans()):  # exercise the DC motor model too
         _set(data, "readings.motor_model", "dc")
     return data, paths
@@ -207,8 +229,11 @@ def check_point(cfg: Config, outcomes: list[str] | None = None) -> list[str]:
         bad = _number_problems(s)
         if s["feasible"] and bad:
             failures.append(f"ratio {ratio}: feasible with {', '.join(bad)}")
-        if (not s["feasible"] or bad) and not str(s["reason"]).strip():
-            failures.append(f"ratio {ratio}: infeasible or null ({', '.join(bad)}) without reason")
+        unexplained = not s["feasible"] or not s["converged"] or bad
+        if unexplained and not str(s["reason"]).strip():
+            failures.append(
+                f"ratio {ratio}: infeasible, unconverged or null ({', '.join(bad)}) without reason"
+            )
     return failures
 
 
@@ -226,13 +251,11 @@ def test_valid_configs_give_sane_points(case: tuple[dict[str, Any], list[str]]) 
     except ConfigError as err:
         event("refused by the configuration")
         assert err.problems
+        named = {p.split(".")[0] for p in paths}
         for line in err.problems:
             assert "\n" not in line and "{" not in line, line  # no section dict dumped
-        named = {p.split(".")[0] for p in paths}
-        assert any(
-            line.split(".")[0].split(" ")[0].split("[")[0] in named or "flap" in line
-            for line in err.problems
-        ), (paths, err.problems)
+            head = re.match(r"[A-Za-z_]+|\.\.\. and", line)
+            assert head is not None and head.group() in named | {"... and"}, (paths, line)
         return
     outcomes: list[str] = []
     failures = check_point(cfg, outcomes)
@@ -246,3 +269,39 @@ def test_prototype_passes_the_contract(ratio: float) -> None:
     """The checker itself: the prototype's points are finite and feasible."""
     s = hfwr.operating_point(default_config(), POWER_W, ratio).summary()
     assert s["feasible"] and not _number_problems(s)
+    assert check_point(default_config()) == []
+
+
+class _FakePoint:
+    def __init__(self, **summary: Any) -> None:
+        self._summary = summary
+
+    def summary(self) -> dict[str, Any]:
+        return self._summary
+
+
+@pytest.mark.parametrize(
+    ("summary", "expected"),
+    [
+        ({"feasible": True, "converged": True, "reason": "", "lift_g": math.nan}, "feasible with"),
+        ({"feasible": True, "converged": True, "reason": "", "lift_g": None}, "feasible with"),
+        ({"feasible": False, "converged": True, "reason": "", "lift_g": 1.0}, "without reason"),
+        ({"feasible": True, "converged": False, "reason": " ", "lift_g": 1.0}, "without reason"),
+    ],
+)
+def test_the_checker_catches_silent_answers(
+    monkeypatch: pytest.MonkeyPatch, summary: dict[str, Any], expected: str
+) -> None:
+    """A checker that cannot fail proves nothing: feed it the answers it must refuse."""
+    monkeypatch.setattr(hfwr, "operating_point", lambda *a, **k: _FakePoint(**summary))
+    failures = check_point(default_config())
+    assert sum(expected in f for f in failures) == len(RATIOS), failures
+
+
+def test_the_checker_lets_an_exception_through(monkeypatch: pytest.MonkeyPatch) -> None:
+    def boom(*args: Any, **kwargs: Any) -> None:
+        raise ZeroDivisionError("not an hfwr error")
+
+    monkeypatch.setattr(hfwr, "operating_point", boom)
+    with pytest.raises(ZeroDivisionError):
+        check_point(default_config())

@@ -2,7 +2,7 @@
 
 :func:`check_file` validates the file as :func:`hfwr.config.load_config` does, then reads what
 the configuration refers to (with ``aero.polar = "table"``, the polar table through
-:func:`hfwr.physics.aero.coefficients.load_polar_table`), and adds notes a user should know
+:func:`hfwr.physics.aero.polar_table.load_polar_table`), and adds notes a user should know
 (an empty file means "every field at its default"; a table file that is set but not used).
 """
 
@@ -77,7 +77,7 @@ def _check_references(cfg: Config) -> tuple[list[str], list[str]]:
     path = cfg.resolve_path(aero.table_file)
     if aero.polar != "table":
         return [], [f"aero.table_file is not read: aero.polar = {aero.polar!r}"]
-    from hfwr.physics.aero.coefficients import load_polar_table
+    from hfwr.physics.aero.polar_table import load_polar_table
 
     try:
         table = load_polar_table(path)
