@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -93,9 +94,7 @@ def test_every_numeric_field_has_a_finite_range_and_a_reason() -> None:
         desc = info.description or ""
         assert "allowed " + info.json_schema_extra["allowed"] in desc, path
         assert "[" in desc.split(";")[0], f"{path}: the description gives the unit first"
-        assert len(desc.split(";")) >= 2 or path.startswith(("flap.", "pitch.phi")), (
-            f"{path}: the description says why the range is what it is"
-        )
+        assert len(desc.split(";")) >= 3, f"{path}: the description says why the range is"
 
 
 def test_the_prototype_is_unchanged_and_inside_every_range() -> None:
@@ -385,3 +384,14 @@ def test_many_problems_are_capped() -> None:
 def test_not_a_table_at_all() -> None:
     with pytest.raises(ConfigError, match="must be a table of sections"):
         validate_config([1, 2])  # type: ignore[arg-type]
+
+
+def test_the_reference_document_is_up_to_date() -> None:
+    """docs/configuration.md lists every field with its range: regenerate it with
+    ``python -m hfwr.config.reference > docs/configuration.md``."""
+    from hfwr.config.reference import field_rows, markdown
+
+    doc = Path(__file__).resolve().parents[1] / "docs" / "configuration.md"
+    assert doc.read_text(encoding="utf-8") == markdown()
+    documented = {row[0] for row in field_rows()}
+    assert set(NUMERIC) <= documented

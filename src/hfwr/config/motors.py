@@ -76,10 +76,14 @@ class Motors(BaseModel):
         f"Eq 18: M at Thr = 0 [N m]; {FRICTION_TEXT}",
     )
     throttle_min_pct: float = real(
-        0.0, Range(0.0, 100.0, hi_open=True, unit="%"), "lowest motor throttle [%] (a duty)"
+        0.0,
+        Range(0.0, 100.0, hi_open=True, unit="%"),
+        "lowest motor throttle [%]; a PWM duty, below throttle_max_pct",
     )
     throttle_max_pct: float = real(
-        100.0, Range(0.0, 100.0, lo_open=True, unit="%"), "highest motor throttle [%] (a duty)"
+        100.0,
+        Range(0.0, 100.0, lo_open=True, unit="%"),
+        "highest motor throttle [%]; a PWM duty, above throttle_min_pct",
     )
     efficiency: float = real(
         1.0,

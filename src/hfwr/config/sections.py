@@ -20,8 +20,10 @@ STRICT = ConfigDict(extra="forbid", frozen=True, validate_default=True)
 """Model settings of every section: unknown fields refused, frozen, defaults validated."""
 
 ANGLE = Range(-90.0, 90.0, unit="deg")
-"""A flap or pitch angle: beyond +-90 deg the wing would pass through the hub plane upside down
-(flap) or turn trailing edge first (pitch), which the kinematics (Eqs 3-12) do not describe."""
+"""A flap or pitch angle (:data:`FLAP_TEXT`, :data:`PITCH_TEXT` say why)."""
+
+FLAP_TEXT = "beyond +-90 deg the wing would fold through the hub plane, which Eqs 3-4 exclude"
+PITCH_TEXT = "beyond +-90 deg the wing would lead with its trailing edge, which Eqs 5-12 exclude"
 
 CHORD = Range(0.0, 1.0, unit="m")
 CHORD_TEXT = (
@@ -128,14 +130,18 @@ class Flap(BaseModel):
             "custom: beta_init_deg/beta_amp_deg (or beta_min_deg/beta_max_deg) below"
         ),
     )
-    beta_init_deg: float | None = real(None, ANGLE, "stroke centre [deg]")
+    beta_init_deg: float | None = real(None, ANGLE, f"stroke centre [deg]; {FLAP_TEXT}")
     beta_amp_deg: float | None = real(
-        None, Range(0.0, 90.0, unit="deg"), "stroke half-amplitude [deg]"
+        None,
+        Range(0.0, 90.0, unit="deg"),
+        f"stroke half-amplitude [deg]; centre +- amplitude stays within +-90 deg: {FLAP_TEXT}",
     )
-    beta_min_deg: float | None = real(None, ANGLE, "stroke bottom [deg]")
-    beta_max_deg: float | None = real(None, ANGLE, "stroke top [deg]")
+    beta_min_deg: float | None = real(None, ANGLE, f"stroke bottom [deg]; {FLAP_TEXT}")
+    beta_max_deg: float | None = real(None, ANGLE, f"stroke top [deg]; {FLAP_TEXT}")
     rest_deg: float | None = real(
-        None, ANGLE, "flap angle of a static wing (f = 0) [deg]; default: beta_INIT - beta_AMP"
+        None,
+        ANGLE,
+        f"flap angle of a static wing (f = 0) [deg], default beta_INIT - beta_AMP; {FLAP_TEXT}",
     )
 
     @model_validator(mode="after")
@@ -204,10 +210,10 @@ class Pitch(BaseModel):
     """Passive pitch (Eqs 5-12): stops and the stepping fraction k."""
 
     model_config = STRICT
-    phi_min_deg: float = real(10.0, ANGLE, "downstroke pitch stop [deg]")
-    phi_max_deg: float = real(25.0, ANGLE, "upstroke pitch stop [deg]")
+    phi_min_deg: float = real(10.0, ANGLE, f"downstroke pitch stop [deg]; {PITCH_TEXT}")
+    phi_max_deg: float = real(25.0, ANGLE, f"upstroke pitch stop [deg]; {PITCH_TEXT}")
     k: float = real(
-        0.9, Range(0.0, 1.0), "fraction of each stroke spent on a stop [-] (Eq 12; a fraction)"
+        0.9, Range(0.0, 1.0), "fraction of each stroke spent on a stop [-] (Eq 12); a fraction"
     )
     rest_stop: Literal["min", "max"] = Field(
         "min", description="stop a static wing rests on (lift aft of the pitch axis: 'min')"
