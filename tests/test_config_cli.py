@@ -16,19 +16,16 @@ CASES: dict[str, tuple[str | bytes, str]] = {
     "string": ('[geometry]\nspan_m = "0.1"\n', 'geometry.span_m = "0.1": must be a number'),
     "fraction for an integer": ("[geometry]\nn_elements = 12.5\n", "geometry.n_elements = 12.5"),
     "inf": ("[motors]\ncurrent_slope_a_per_pct = inf\n", "motors.current_slope_a_per_pct = inf"),
-    "huge": ("[motors]\nfriction_torque_nm = 1e308\n", "motors.friction_torque_nm = 1e+308"),
     "nan entry": ("[environment]\nhub_inflow_m_s = [nan, 0, 0]\n", "hub_inflow_m_s[0] = nan"),
     "nan chord": (
         "[geometry.chord_table]\nr_frac = [0, 0.5, 1]\nchord_m = [0.05, nan, 0.04]\n",
         "geometry.chord_table.chord_m[1] = nan",
     ),
-    "tiny mu": ("[cycle]\nmu_fixed = 1e-300\n", "cycle.mu_fixed = 1e-300: must be in [0.01, 0.99]"),
     "typo": (
         "[geometry]\nchrod_m = 0.05\n",
         "geometry.chrod_m: unknown field; did you mean chord_m?",
     ),
     "unknown section": ("[geomtery]\nspan_m = 0.1\n", "geomtery: unknown section; did you mean"),
-    "cross-field": ("[pitch]\nphi_min_deg = 30.0\nphi_max_deg = 20.0\n", "pitch.phi_min_deg"),
     "not utf-8": (b"[geometry]\nspan_m = 0.1 \xff\n", "line 2, column 14: not UTF-8 text"),
     "binary": (b"\x00\x01\x02\x03", "line 1, column 1: binary data"),
     "deep": ("a = " + "[" * 3000 + "]" * 3000 + "\n", "nested too deeply"),
@@ -37,10 +34,8 @@ CASES: dict[str, tuple[str | bytes, str]] = {
 
 TABLE_CASES: dict[str, tuple[str | bytes | None, str]] = {
     "table missing": (None, "no such polar table file"),
-    "table empty": ("", "empty file"),
     "table binary": (b"\x00\x01binary", "binary data"),
     "table passwd": ("s3cr3t:x:0:0:s3cr3t:/s3cr3t:/bin/bash\n", "none of the columns"),
-    "table nan": ("alpha_deg,cl,cd\n-180,0,1\n0,nan,1\n180,0,1\n", "row 2, column cl (line 3)"),
 }
 
 
@@ -85,9 +80,10 @@ def assert_one_line_exit_2(
     assert result.stdout == ""
 
 
-# Each run starts the CLI (about 1.5 s of imports): `point` reads the file through the same
-# loader as `config check`, so it runs on a sample of the cases.
-POINT_CASES = ("boolean", "inf", "nan entry", "typo", "not utf-8", "deep")
+# Each run starts the CLI (about 1.5 s of imports, most of the suite's time here): `point`
+# reads the file through the same loader as `config check`, so it runs on a sample of the
+# cases; every case is also tested in-process (tests/test_config_limits.py, _files.py).
+POINT_CASES = ("boolean", "nan entry", "not utf-8", "deep")
 
 
 @pytest.mark.parametrize("case", list(CASES), ids=list(CASES))
