@@ -60,8 +60,9 @@ _POSITION = re.compile(r"^(?P<msg>.*) \(at (?P<where>line \d+, column \d+|end of
 def read_text_file(path: Path, what: str, max_bytes: int) -> str:
     """The UTF-8 text of a regular file of at most ``max_bytes``, or a ConfigError line.
 
-    ``what`` names the file's role in messages ("configuration file", "polar table").
-    Directories, devices, pipes and sockets are refused before opening (a FIFO would block).
+    ``what`` names the file's role in messages ("configuration file", "polar table file").
+    Folders, devices, pipes and sockets are refused before opening (a FIFO would block, a
+    device may never end); the file is then opened non-blocking and checked again.
     """
     try:
         st = os.stat(path)
@@ -78,8 +79,12 @@ def read_text_file(path: Path, what: str, max_bytes: int) -> str:
     limit = f"at most {max_bytes} bytes ({max_bytes >> 10} KiB) are read"
     if st.st_size > max_bytes:
         raise ConfigError(f"{path}: {st.st_size} bytes, too large for a {what}; {limit}")
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0)
     try:
-        with open(path, "rb") as fh:
+        # non-blocking: should the path have turned into a pipe since the stat, do not hang
+        with os.fdopen(os.open(path, flags), "rb") as fh:
+            if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):
+                raise ConfigError(f"{path}: not a regular file (a {what} is expected)")
             data = fh.read(max_bytes + 1)
     except OSError as err:
         raise ConfigError(f"{path}: cannot read the {what} ({_reason(err)})") from None
