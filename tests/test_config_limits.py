@@ -12,7 +12,7 @@ import pytest
 from pydantic import BaseModel
 
 from hfwr.config import Config, default_config, validate_config
-from hfwr.config.messages import _section_type
+from hfwr.config.messages import section_type
 from hfwr.errors import ConfigError
 
 PROTOTYPE = default_config()
@@ -22,7 +22,7 @@ def _numeric_fields(model: type[BaseModel], prefix: str = "") -> dict[str, Any]:
     """dotted path -> FieldInfo of every numeric field (scalar, list or tuple) below model."""
     out: dict[str, Any] = {}
     for name, info in model.model_fields.items():
-        sub = _section_type(info)
+        sub = section_type(info)
         if sub is not None:
             out.update(_numeric_fields(sub, f"{prefix}{name}."))
         elif isinstance(info.json_schema_extra, dict) and "allowed" in info.json_schema_extra:
@@ -351,6 +351,10 @@ def test_text_fields(path: str, value: Any, fragment: str) -> None:
             "geometry.span_m = an integer of 101 digits: must be in [0.01, 2] m",
         ),
         ({"geometry": {"span_m": "x" * 500}}, None),
+        (
+            {"geometry": {"chord_table": {"r_frac": [0.0, 1.0]}}},
+            "geometry.chord_table.chord_m: missing (required)",
+        ),
     ],
 )
 def test_messages(data: dict[str, Any], expected: str | None) -> None:

@@ -23,7 +23,7 @@ from pydantic import BaseModel
 
 import hfwr
 from hfwr.config import Config, default_config, validate_config
-from hfwr.config.messages import _section_type
+from hfwr.config.messages import section_type
 from hfwr.errors import ConfigError, HfwrError
 
 PROTOTYPE = default_config().model_dump(exclude={"source_dir"})
@@ -41,7 +41,7 @@ def _leaves(model: type[BaseModel], prefix: str = "") -> dict[str, Any]:
     out: dict[str, Any] = {}
     for name, info in model.model_fields.items():
         path = f"{prefix}{name}"
-        sub = _section_type(info)
+        sub = section_type(info)
         if sub is not None and name != "chord_table":
             out.update(_leaves(sub, path + "."))
         elif name != "source_dir":

@@ -20,7 +20,14 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 from pydantic.fields import FieldInfo
 
-__all__ = ["MAX_PROBLEMS", "MAX_VALUE_CHARS", "format_errors", "render_value", "suggest"]
+__all__ = [
+    "MAX_PROBLEMS",
+    "MAX_VALUE_CHARS",
+    "format_errors",
+    "render_value",
+    "section_type",
+    "suggest",
+]
 
 MAX_VALUE_CHARS = 40
 """A value longer than this is cut (with an ellipsis) in a message."""
@@ -65,7 +72,7 @@ def render_value(value: Any) -> str:
     return text
 
 
-def _section_type(info: FieldInfo) -> type[BaseModel] | None:
+def section_type(info: FieldInfo) -> type[BaseModel] | None:
     """The model class of a section field (``Geometry``, or ``ChordTable | None``)."""
     ann = info.annotation
     candidates = typing.get_args(ann) if isinstance(ann, types.UnionType) else (ann,)
@@ -86,7 +93,7 @@ def _walk(root: type[BaseModel], loc: tuple[Any, ...]) -> tuple[str, type[BaseMo
             continue
         path = f"{path}.{part}" if path else str(part)
         if info is not None:
-            sub = _section_type(info)
+            sub = section_type(info)
             if sub is None:  # a name below a plain field (e.g. a union tag): stop descending
                 continue
             model = sub
@@ -101,15 +108,16 @@ def _holder(root: type[BaseModel], loc: tuple[Any, ...]) -> type[BaseModel]:
     if len(loc) <= 1:
         return root
     _, model, info = _walk(root, loc[:-1])
-    sub = _section_type(info) if info is not None else None
+    sub = section_type(info) if info is not None else None
     return sub if sub is not None else model
 
 
 def _all_fields(root: type[BaseModel]) -> dict[str, str]:
-    """Every field name of every section, mapped to ``section.name``."""
+    """Every field name of every section, mapped to ``[section] name`` (the first section that
+    has it)."""
     out: dict[str, str] = {}
     for sname, sinfo in root.model_fields.items():
-        sub = _section_type(sinfo)
+        sub = section_type(sinfo)
         if sub is not None:
             for fname in sub.model_fields:
                 out.setdefault(fname, f"[{sname}] {fname}")
@@ -130,7 +138,7 @@ def suggest(name: str, model: type[BaseModel], root: type[BaseModel] | None = No
             return f"; did you mean {elsewhere[close[0]]}?"
     if root is None or model is not root:
         return f"; known fields: {', '.join(known)}"
-    sections = [n for n, info in model.model_fields.items() if _section_type(info) is not None]
+    sections = [n for n, info in model.model_fields.items() if section_type(info) is not None]
     others = [n for n in known if n not in sections]
     return f"; known sections: {', '.join(sections)} (and fields {', '.join(others)})"
 
@@ -176,6 +184,8 @@ def _line(e: Any, root: type[BaseModel]) -> str:
         return _extra(path, value, loc, root)
     if etype == "missing" and loc and isinstance(loc[-1], int):
         return f"{path.rsplit('[', 1)[0]}: must have at least {loc[-1] + 1} entries"
+    if etype == "missing":
+        return f"{path}: missing (required)"
     if etype in _NUMBER_TYPES:
         return _number(path, value, etype, extra)
     if etype == "literal_error":

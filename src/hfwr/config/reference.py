@@ -12,7 +12,7 @@ from typing import Any
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
-from hfwr.config.messages import _section_type
+from hfwr.config.messages import section_type
 from hfwr.config.schema import Config
 
 __all__ = ["field_rows", "markdown"]
@@ -49,7 +49,7 @@ def field_rows(model: type[BaseModel] = Config, prefix: str = "") -> list[tuple[
     for name, info in model.model_fields.items():
         if name == "source_dir":
             continue
-        sub = _section_type(info)
+        sub = section_type(info)
         if sub is not None:
             rows += field_rows(sub, f"{prefix}{name}.")
             continue
