@@ -161,6 +161,7 @@ def test_config_check_ok(configs: dict[str, Path]) -> None:
         "file": str(configs["good"]),
         "ok": True,
         "problems": [],
+        "notes": [],
     }
 
 

@@ -41,17 +41,17 @@ def config_check(
     json_out: JsonOpt = False,
     quiet: QuietOpt = False,
 ) -> None:
-    """Validate a configuration: 'FILE: ok', or one line per problem on stderr (exit 2)."""
-    from hfwr.config import load_config
-    from hfwr.errors import ConfigError
+    """Validate a configuration: 'FILE: ok' (and notes), or one line per problem on stderr
+    (exit 2). A polar table the configuration uses is read and checked too."""
+    from hfwr.config import check_file
 
-    path = file if file is not None else config
-    label = str(path) if path is not None else "prototype.toml"
-    try:
-        load_config(path)
-    except ConfigError as err:
-        doc = {"file": label, "ok": False, "problems": err.problems}
-        render(Output(doc, errors=list(err.problems), exit_code=2), json_out, quiet)
+    result = check_file(file if file is not None else config)
+    doc = result.as_dict()
+    if not result.ok:
+        render(Output(doc, errors=list(result.problems), exit_code=2), json_out, quiet)
         return
-    doc = {"file": label, "ok": True, "problems": []}
-    render(Output(doc, view=lambda d: [f"{d['file']}: ok"]), json_out, quiet)
+
+    def view(d: dict[str, Any]) -> list[str]:
+        return [f"{d['file']}: ok", *(f"note: {n}" for n in d["notes"])]
+
+    render(Output(doc, view=view), json_out, quiet)

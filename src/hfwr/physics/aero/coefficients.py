@@ -2,7 +2,8 @@
 
 Every model takes the local angle of attack ``alpha`` in radians as an array of any shape and
 returns ``(cl, cd)``, two float64 arrays of the same shape (0-d for a scalar). No printing and no
-file I/O, except :func:`load_polar_table`, which reads a CSV polar.
+file I/O: :func:`load_polar_table` (:mod:`hfwr.physics.aero.polar_table`, re-exported here)
+reads a CSV polar.
 
 Each formula is written once, as a scalar function compiled by numba (``*_scalar``), and
 :func:`polar_scalar` picks one by its code. The array functions apply that scalar form
@@ -27,7 +28,6 @@ Models
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -39,7 +39,14 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from hfwr.errors import ConfigError, DataError
+from hfwr.errors import ConfigError
+from hfwr.physics.aero.polar_table import (
+    TABLE_COLUMNS,
+    TABLE_MAX_ABS,
+    TABLE_MAX_BYTES,
+    PolarTable,
+    load_polar_table,
+)
 from hfwr.physics.elementwise import apply
 
 if TYPE_CHECKING:
@@ -48,6 +55,7 @@ if TYPE_CHECKING:
 __all__ = [
     "TABLE_COLUMNS",
     "TABLE_MAX_ABS",
+    "TABLE_MAX_BYTES",
     "Polar",
     "PolarTable",
     "dickinson",
@@ -70,16 +78,6 @@ _DLS_CD0 = 1.92
 _DLS_CD_AMP = 1.55
 _DLS_CD_FREQ = 2.04
 _DLS_CD_PHASE_DEG = 9.82
-
-TABLE_COLUMNS: tuple[str, str, str] = ("alpha_deg", "cl", "cd")
-"""Required (and only allowed) CSV header columns of a polar table, in any order."""
-
-TABLE_MAX_ABS = 10.0
-"""Largest |cl| and |cd| accepted in a polar table [-]."""
-
-_TABLE_ALPHA_TOL_DEG = 1e-9
-_MAX_REPORTED_PROBLEMS = 25
-
 
 def _require_finite(**params: float) -> None:
     bad = [
@@ -348,208 +346,6 @@ def linear(alpha: ArrayLike, lift_slope: float, cd0: float) -> Coefficients:
     """
     _require_finite(lift_slope=lift_slope, cd0=cd0)
     return _apply(alpha, CODE_LINEAR, (lift_slope, cd0))
-
-
-@dataclass(frozen=True, eq=False)
-class PolarTable:
-    """A tabulated polar over -180..180 deg.
-
-    Attributes
-    ----------
-    alpha : ndarray of float64
-        Angle of attack [rad], 1-D, strictly increasing.
-    cl : ndarray of float64
-        Lift coefficient at each ``alpha`` [-].
-    cd : ndarray of float64
-        Drag coefficient at each ``alpha`` [-].
-    source : str
-        Where the table came from (file name), for messages; empty if built in code.
-
-    The arrays are stored as read-only copies. Building one directly checks the shapes and
-    the ordering only; :func:`load_polar_table` checks everything.
-    """
-
-    alpha: FloatArray
-    cl: FloatArray
-    cd: FloatArray
-    source: str = field(default="")
-
-    def __post_init__(self) -> None:
-        arrays = {}
-        for name in ("alpha", "cl", "cd"):
-            arr = np.array(getattr(self, name), dtype=np.float64, copy=True)
-            arr.setflags(write=False)
-            arrays[name] = arr
-            object.__setattr__(self, name, arr)
-        where = self.source or "polar table"
-        problems = [
-            f"{where}: {name} must be 1-D with at least 2 entries, got shape {arr.shape}"
-            for name, arr in arrays.items()
-            if arr.ndim != 1 or arr.size < 2
-        ]
-        if not problems:
-            n = arrays["alpha"].size
-            problems += [
-                f"{where}: {name} has {arr.size} entries but alpha has {n}"
-                for name, arr in arrays.items()
-                if arr.size != n
-            ]
-        if not problems and not np.all(np.diff(arrays["alpha"]) > 0):
-            problems.append(f"{where}: alpha must be strictly increasing")
-        if problems:
-            raise DataError(problems)
-
-
-def _fmt(value: float) -> str:
-    return f"{value:.10g}"
-
-
-def _header_problems(p: Path, header: list[str]) -> list[str]:
-    """Missing, duplicated or unexpected columns of a polar table's header row."""
-    problems: list[str] = []
-    for col in TABLE_COLUMNS:
-        if col not in header:
-            problems.append(f"{p}: header: missing column {col!r}")
-        elif header.count(col) > 1:
-            problems.append(f"{p}: header: column {col!r} appears {header.count(col)} times")
-    for i, name in enumerate(header):
-        if name not in TABLE_COLUMNS:
-            problems.append(
-                f"{p}: header: unexpected column {name!r} (position {i + 1}); "
-                f"allowed columns are {', '.join(TABLE_COLUMNS)}"
-            )
-    return problems
-
-
-def _alpha_problems(p: Path, alpha_deg: list[float], row_numbers: list[int]) -> list[str]:
-    """alpha_deg [deg] not strictly increasing, or not covering -180..180 deg."""
-    problems: list[str] = []
-    for k in range(1, len(alpha_deg)):
-        if not alpha_deg[k] > alpha_deg[k - 1]:
-            problems.append(
-                f"{p}: row {row_numbers[k]}, column alpha_deg: {_fmt(alpha_deg[k])} is not "
-                f"greater than {_fmt(alpha_deg[k - 1])} (row {row_numbers[k - 1]}); "
-                "alpha_deg must be strictly increasing"
-            )
-    if alpha_deg:
-        if alpha_deg[0] > -180.0 + _TABLE_ALPHA_TOL_DEG:
-            problems.append(
-                f"{p}: row {row_numbers[0]}, column alpha_deg: first value "
-                f"{_fmt(alpha_deg[0])} must be <= -180 (the table must cover -180..180 deg)"
-            )
-        if alpha_deg[-1] < 180.0 - _TABLE_ALPHA_TOL_DEG:
-            problems.append(
-                f"{p}: row {row_numbers[-1]}, column alpha_deg: last value "
-                f"{_fmt(alpha_deg[-1])} must be >= 180 (the table must cover -180..180 deg)"
-            )
-    return problems
-
-
-def load_polar_table(path: str | Path) -> PolarTable:
-    """Read a CSV polar table.
-
-    The file is comma-separated, UTF-8 (a BOM is accepted), with a header row naming exactly
-    the columns ``alpha_deg``, ``cl`` and ``cd`` in any order, then one row of numbers per
-    angle. Blank lines are skipped. Row numbers in messages count lines after the header
-    (header = row 0, first data row = row 1), i.e. row N is line N + 1 of the file.
-
-    Parameters
-    ----------
-    path : str or Path
-        The CSV file.
-
-    Returns
-    -------
-    PolarTable
-        With ``alpha`` converted to radians.
-
-    Raises
-    ------
-    DataError
-        With one line per problem, naming the file, row and column: missing or unreadable
-        file; empty file; header with a missing, duplicated or extra column; a row with the
-        wrong number of cells; a cell that is not a number or not finite; ``alpha_deg`` not
-        strictly increasing or not covering -180..180 (first <= -180, last >= 180, within
-        1e-9 deg); ``|cl|`` or ``|cd|`` above 10; ``cd`` below 0. At most 25 problems are
-        listed, then a count of the rest.
-    """
-    p = Path(path)
-    if not p.exists():
-        raise DataError(f"{p}: no such polar table file")
-    if not p.is_file():
-        raise DataError(f"{p}: not a file")
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as err:
-        raise DataError(f"{p}: cannot read polar table: {err}") from None
-
-    lines = text.splitlines()
-    rows = list(csv.reader(lines))
-    if not rows or all(not "".join(r).strip() for r in rows):
-        raise DataError(f"{p}: empty file (expected header {','.join(TABLE_COLUMNS)})")
-    header = [h.strip() for h in rows[0]]
-    problems = _header_problems(p, header)
-    if problems:
-        raise DataError(problems)
-
-    index = {col: header.index(col) for col in TABLE_COLUMNS}
-    values: dict[str, list[float]] = {col: [] for col in TABLE_COLUMNS}
-    row_numbers: list[int] = []
-    for row_no, row in enumerate(rows[1:], start=1):
-        if not "".join(row).strip():
-            continue
-        if len(row) != len(header):
-            problems.append(
-                f"{p}: row {row_no}: {len(row)} cells, expected {len(header)} ({','.join(header)})"
-            )
-            continue
-        parsed: dict[str, float] = {}
-        for col in TABLE_COLUMNS:
-            cell = row[index[col]].strip()
-            try:
-                value = float(cell)
-            except ValueError:
-                problems.append(f"{p}: row {row_no}, column {col}: {cell!r} is not a number")
-                continue
-            if not math.isfinite(value):
-                problems.append(f"{p}: row {row_no}, column {col}: {cell!r} is not finite")
-                continue
-            parsed[col] = value
-        for col in ("cl", "cd"):
-            if col in parsed and abs(parsed[col]) > TABLE_MAX_ABS:
-                problems.append(
-                    f"{p}: row {row_no}, column {col}: {_fmt(parsed[col])} is outside "
-                    f"[-{_fmt(TABLE_MAX_ABS)}, {_fmt(TABLE_MAX_ABS)}]"
-                )
-        if "cd" in parsed and parsed["cd"] < 0.0:
-            problems.append(f"{p}: row {row_no}, column cd: {_fmt(parsed['cd'])} must be >= 0")
-        if len(parsed) == len(TABLE_COLUMNS):
-            for col in TABLE_COLUMNS:
-                values[col].append(parsed[col])
-            row_numbers.append(row_no)
-        elif "alpha_deg" in parsed:
-            # Keep checking the ordering of alpha even when cl/cd of this row are bad.
-            values["alpha_deg"].append(parsed["alpha_deg"])
-            values["cl"].append(math.nan)
-            values["cd"].append(math.nan)
-            row_numbers.append(row_no)
-
-    alpha_deg = values["alpha_deg"]
-    if not row_numbers and not problems:
-        problems.append(f"{p}: no data rows after the header")
-    problems += _alpha_problems(p, alpha_deg, row_numbers)
-    if problems:
-        extra = len(problems) - _MAX_REPORTED_PROBLEMS
-        if extra > 0:
-            problems = [*problems[:_MAX_REPORTED_PROBLEMS], f"{p}: ... and {extra} more problems"]
-        raise DataError(problems)
-
-    return PolarTable(
-        alpha=np.radians(np.asarray(alpha_deg, dtype=np.float64)),
-        cl=np.asarray(values["cl"], dtype=np.float64),
-        cd=np.asarray(values["cd"], dtype=np.float64),
-        source=str(p),
-    )
 
 
 def tabulated(alpha: ArrayLike, table: PolarTable) -> Coefficients:
