@@ -131,4 +131,33 @@ def test_claims_are_unchanged_from_the_stored_fixture(run: tuple[Path, dict]) ->
     out, _ = run
     doc = json.loads((out / "claims.json").read_text())
     doc.pop("timing_s", None)
+    _drop_fields_added_after_the_fixture(doc["config"])
     assert_same(doc, json.loads((HERE / "claims.json").read_text()), "claims")
+
+
+# Configuration fields added after tests/regression/claims.json was stored (issue 13). The
+# recorded configuration must hold exactly these on top of the stored keys, each at its default;
+# every stored key is still compared by assert_same.
+ADDED_FIELDS = {
+    "aero": {
+        "section": "flat_plate",
+        "section_file": None,
+        "neuralfoil_model_size": "xlarge",
+        "neuralfoil_n_crit": 9.0,
+        "neuralfoil_re_min": 1e3,
+        "neuralfoil_re_max": 3e5,
+        "neuralfoil_confidence_min": 0.5,
+        "neuralfoil_blend_deg": 6.0,
+        "post_stall_cn90": 1.98,
+        "rotational_circulation": False,
+        "added_mass": False,
+        "centre_of_pressure": "dickinson",
+    },
+    "environment": {"air_dynamic_viscosity_pa_s": 1.7894e-5},
+}
+
+
+def _drop_fields_added_after_the_fixture(config: dict) -> None:
+    for section, fields in ADDED_FIELDS.items():
+        got = {k: config[section].pop(k) for k in fields if k in config[section]}
+        assert got == fields, f"config.{section}: added fields {got} != {fields}"

@@ -288,7 +288,7 @@ class Aero(BaseModel):
     """Aerofoil coefficient model (C_L, C_D of alpha*) and its parameters."""
 
     model_config = _STRICT
-    polar: Literal["dickinson", "sinusoidal", "linear", "table"] = Field(
+    polar: Literal["dickinson", "sinusoidal", "linear", "table", "neuralfoil"] = Field(
         "dickinson", description="C_L, C_D model by name (hfwr.physics.aero.coefficients)"
     )
     cl_max: float = Field(1.8, gt=0, le=10, description="sinusoidal: C_L = cl_max sin 2a [-]")
@@ -306,13 +306,88 @@ class Aero(BaseModel):
         ),
     )
     table_file: str | None = Field(
-        None, description="table: CSV with columns alpha_deg, cl, cd over -180..180 deg"
+        None,
+        description="table: CSV with columns alpha_deg, cl, cd over -180..180 deg (and "
+        "optionally re: an alpha x Re grid, hfwr.physics.aero.reynolds_table)",
+    )
+    # --- issue 13: Reynolds-aware polar, unsteady terms, centre of pressure (one block) ---
+    section: Literal["flat_plate", "cambered_plate", "file"] = Field(
+        "flat_plate",
+        description="neuralfoil: wing section; flat_plate = 2 % thick symmetric plate, "
+        "cambered_plate = 2 % thick on a 4 % circular arc (Pelletier & Mueller 2000, J. Aircraft "
+        "37:825), file = section_file (hfwr.physics.aero.sections)",
+    )
+    section_file: str | None = Field(
+        None, description="neuralfoil, section = file: Selig or Lednicer .dat coordinates"
+    )
+    neuralfoil_model_size: Literal[
+        "xxsmall", "xsmall", "small", "medium", "large", "xlarge", "xxlarge", "xxxlarge"
+    ] = Field("xlarge", description="neuralfoil: network size (NeuralFoil's default xlarge)")
+    neuralfoil_n_crit: float = Field(
+        9.0,
+        ge=1.0,
+        le=14.0,
+        description="neuralfoil: e^N transition amplification N_crit [-] (9: average wind "
+        "tunnel, XFoil manual; Drela 1989)",
+    )
+    neuralfoil_re_min: float = Field(
+        1e3, ge=1e2, le=1e7, description="neuralfoil: lowest Reynolds number of the table [-]"
+    )
+    neuralfoil_re_max: float = Field(
+        3e5,
+        ge=1e3,
+        le=1e8,
+        description="neuralfoil: highest Reynolds number of the table [-] (the prototype meets "
+        "~1e4-1e5: chord 0.055 m, up to ~25 m/s)",
+    )
+    neuralfoil_confidence_min: float = Field(
+        0.5,
+        ge=0.05,
+        le=0.99,
+        description="neuralfoil: trusted window = alpha range around 0 where NeuralFoil's "
+        "analysis_confidence (max over Re) is at least this [-]",
+    )
+    neuralfoil_blend_deg: float = Field(
+        6.0,
+        ge=0.5,
+        le=20.0,
+        description="neuralfoil: width of the raised-cosine blend into the post-stall model "
+        "inside each edge of the trusted window [deg]",
+    )
+    post_stall_cn90: float = Field(
+        1.98,
+        ge=0.5,
+        le=4.0,
+        description="neuralfoil: post-stall flat plate C_N = cn90 sin(alpha) [-] (2-D plate "
+        "normal to the flow, Hoerner 1965 ch. 3; Viterna & Corrigan 1982)",
+    )
+    rotational_circulation: bool = Field(
+        False,
+        description="add the rotational force of the pitch rate, C_rot = pi (0.75 - "
+        "pitch_axis_frac) (Sane & Dickinson 2002, J. Exp. Biol. 205:1087)",
+    )
+    added_mass: bool = Field(
+        False,
+        description="add the added-mass force rho pi c^2/4 of the mid-chord's normal "
+        "acceleration (Sane & Dickinson 2002; Whitney & Wood 2010, J. Fluid Mech. 660:197)",
+    )
+    centre_of_pressure: Literal["dickinson", "quarter_chord"] = Field(
+        "dickinson",
+        description="hinge moment: x_cp/c = 0.82|a|/pi + 0.05 (Dickinson, Lehmann & Sane "
+        "1999), mirrored beyond 90 deg; or thin-aerofoil quarter chord (3/4 beyond 90 deg)",
     )
 
     @model_validator(mode="after")
     def _check(self) -> Aero:
         if self.polar == "table" and not self.table_file:
             raise ValueError("aero.polar = 'table' needs aero.table_file (a CSV polar)")
+        if self.polar == "neuralfoil" and self.section == "file" and not self.section_file:
+            raise ValueError("aero.section = 'file' needs aero.section_file (a .dat file)")
+        if self.neuralfoil_re_min >= self.neuralfoil_re_max:
+            raise ValueError(
+                f"aero.neuralfoil_re_min = {self.neuralfoil_re_min:g} must be < "
+                f"aero.neuralfoil_re_max = {self.neuralfoil_re_max:g}"
+            )
         return self
 
 
@@ -325,6 +400,19 @@ class Environment(BaseModel):
         (0.0, 0.0, 0.0), description="V_inf,hub (x, y, z) in hub axes [m/s]; (0, 0, 0) is hover"
     )
     azimuth_deg: float = Field(0.0, ge=-360, le=360, description="blade azimuth Psi [deg]")
+    # --- issue 13 ---
+    air_dynamic_viscosity_pa_s: float = Field(
+        1.7894e-5,
+        ge=1e-6,
+        le=1e-4,
+        description="dynamic viscosity of air mu [Pa s]; Re = |W| c rho / mu (default 15 deg C "
+        "at sea level, ISO 2533:1975 Standard Atmosphere)",
+    )
+
+    @property
+    def kinematic_viscosity_m2_s(self) -> float:
+        """nu = mu / rho [m^2/s]."""
+        return self.air_dynamic_viscosity_pa_s / self.air_density_kg_m3
 
 
 class Readings(BaseModel):

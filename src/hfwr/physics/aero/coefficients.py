@@ -20,7 +20,11 @@ Models
 ``linear``
     Thin-aerofoil lift slope with constant drag; for validation only.
 ``table``
-    A tabulated polar over -180..180 deg, linearly interpolated.
+    A tabulated polar over -180..180 deg, linearly interpolated; with an ``re`` column a grid
+    over alpha and Reynolds number (:mod:`hfwr.physics.aero.reynolds_table`).
+``neuralfoil``
+    NeuralFoil at each element's Reynolds number, tabulated once per configuration and blended
+    into a flat-plate post-stall model (:mod:`hfwr.physics.aero.neuralfoil_polar`).
 
 :func:`make_polar` picks one from the :class:`hfwr.config.Aero` configuration.
 """
@@ -40,6 +44,14 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.errors import ConfigError, DataError
+from hfwr.physics.aero.reynolds_table import (
+    CODE_TABLE_RE,
+    KINEMATIC_VISCOSITY_ISA_M2_S,
+    PolarTableRe,
+    has_re_column,
+    load_polar_table_re,
+    tabulated_re,
+)
 from hfwr.physics.elementwise import apply
 
 if TYPE_CHECKING:
@@ -567,35 +579,63 @@ class Polar:
     Attributes
     ----------
     name : str
-        The model's name, as in ``aero.polar`` ("dickinson", "sinusoidal", "linear", "table").
+        The model's name, as in ``aero.polar``.
     function : callable
-        ``alpha [rad] -> (cl, cd)`` with the parameters bound.
-    code : int
-        The scalar formula :func:`polar_scalar` evaluates (``CODE_*``).
-    params : tuple of float
-        Its parameters (see :func:`polar_scalar`).
-    table : PolarTable or None
-        The table, for ``code == CODE_TABLE``.
+        ``alpha [rad] -> (cl, cd)`` (``(alpha, re)`` if Reynolds-aware), parameters bound.
+    code, params : int, tuple of float
+        The scalar formula :func:`polar_scalar` evaluates (``CODE_*``) and its parameters.
+    table, table_re : PolarTable or None, PolarTableRe or None
+        The table, for ``CODE_TABLE``; the (alpha, Re) table, for ``CODE_TABLE_RE``.
+    kinematic_viscosity_m2_s : float
+        nu [m^2/s] of the element Reynolds number |W| c / nu (Reynolds-aware polars).
     """
 
     name: str
-    function: Callable[[ArrayLike], Coefficients] = field(repr=False, compare=False)
+    function: Callable[..., Coefficients] = field(repr=False, compare=False)
     code: int = CODE_DICKINSON_ODD
     params: tuple[float, ...] = (0.0,)
     table: PolarTable | None = field(default=None, repr=False, compare=False)
+    table_re: PolarTableRe | None = field(default=None, repr=False, compare=False)
+    kinematic_viscosity_m2_s: float = KINEMATIC_VISCOSITY_ISA_M2_S
 
-    def __call__(self, alpha: ArrayLike) -> Coefficients:
-        """Lift and drag coefficients [-] at angle of attack ``alpha`` [rad]."""
-        return self.function(alpha)
+    @property
+    def reynolds_aware(self) -> bool:
+        """Whether C_L, C_D depend on the Reynolds number (an (alpha, Re) table)."""
+        return self.table_re is not None
+
+    def __call__(self, alpha: ArrayLike, re: ArrayLike | None = None) -> Coefficients:
+        """Lift and drag coefficients [-] at angle of attack ``alpha`` [rad] and, for a
+        Reynolds-aware polar (required there, ignored otherwise), Reynolds number ``re``."""
+        if self.table_re is None:
+            return self.function(alpha)
+        if re is None:
+            raise ConfigError(f"aero.polar = {self.name!r} depends on Re: give re")
+        return self.function(alpha, re)
 
     def kernel_args(self) -> tuple[int, FloatArray, FloatArray, FloatArray, FloatArray]:
-        """(code, params, table alpha [rad], table cl, table cd) for :func:`polar_scalar`."""
+        """(code, params, table alpha [rad], table cl, table cd) for :func:`polar_scalar`
+        (an (alpha, Re) table: :meth:`PolarTableRe.kernel_arrays` with this polar's nu)."""
+        if self.table_re is not None:
+            return (self.code, *self.table_re.kernel_arrays(self.kinematic_viscosity_m2_s))
         t = self.table
         cols = (_NO_TABLE,) * 3 if t is None else (t.alpha, t.cl, t.cd)
         return (self.code, np.asarray(self.params, dtype=np.float64), *cols)
 
 
-def make_polar(aero: Aero, resolve: Callable[[str], Path] | None = None) -> Polar:
+def _polar_re(name: str, table: PolarTableRe, nu: float | None) -> Polar:
+    nu = KINEMATIC_VISCOSITY_ISA_M2_S if nu is None else float(nu)
+    if not (math.isfinite(nu) and nu > 0.0):
+        raise ConfigError(f"kinematic viscosity = {nu!r}: must be a finite number > 0 m^2/s")
+    fn = partial(tabulated_re, table=table)
+    return Polar(name, fn, CODE_TABLE_RE, table_re=table, kinematic_viscosity_m2_s=nu)
+
+
+def make_polar(
+    aero: Aero,
+    resolve: Callable[[str], Path] | None = None,
+    *,
+    kinematic_viscosity_m2_s: float | None = None,
+) -> Polar:
     """Build the coefficient model named by ``aero.polar`` with its configured parameters.
 
     Parameters
@@ -608,6 +648,9 @@ def make_polar(aero: Aero, resolve: Callable[[str], Path] | None = None) -> Pola
         Maps ``aero.table_file`` to a path; pass ``Config.resolve_path`` so that relative
         paths are read against the configuration file's folder. Default :class:`pathlib.Path`
         (relative to the working directory).
+    kinematic_viscosity_m2_s : float, optional
+        nu [m^2/s] of a Reynolds-aware polar (``neuralfoil``, a table with ``re``):
+        ``Config.environment.kinematic_viscosity_m2_s``. Default: 15 deg C at sea level.
 
     Returns
     -------
@@ -637,8 +680,19 @@ def make_polar(aero: Aero, resolve: Callable[[str], Path] | None = None) -> Pola
         if not aero.table_file:
             raise ConfigError("aero.polar = 'table' needs aero.table_file (a CSV polar)")
         path = (resolve or Path)(aero.table_file)
+        if has_re_column(path):
+            return _polar_re(name, load_polar_table_re(path), kinematic_viscosity_m2_s)
         table = load_polar_table(path)
         return Polar(name, partial(tabulated, table=table), CODE_TABLE, table=table)
+    if name == "neuralfoil":
+        from hfwr.physics.aero.neuralfoil_polar import (  # only this polar imports it
+            neuralfoil_table,
+            request_from_aero,
+        )
+
+        table_re = neuralfoil_table(request_from_aero(aero, resolve))
+        return _polar_re(name, table_re, kinematic_viscosity_m2_s)
     raise ConfigError(
-        f"aero.polar = {name!r}: must be one of 'dickinson', 'sinusoidal', 'linear', 'table'"
+        f"aero.polar = {name!r}: must be one of 'dickinson', 'sinusoidal', 'linear', 'table', "
+        "'neuralfoil'"
     )
