@@ -8,17 +8,20 @@ of :mod:`hfwr.physics.aero.blade_element`, :mod:`hfwr.physics.aero.coefficients`
 holds no copy of any formula: it only wires them together and sums the element forces over the
 span.
 
-:func:`cycle_sums` is the full kernel (issue 13): an (alpha, Re) polar at each element's
-Reynolds number, the rotational and added-mass forces behind bit flags (``TERM_*``), the
-Reynolds range met and per-element extra histories (EXTRA_HISTORY_FIELDS: Re, the two unsteady
-forces, the hinge moment) when asked. :func:`span_sums` is the same kernel with every flag off,
-under its earlier signature: with the flags off the kernel does exactly the arithmetic of
-Eqs 1-2 and 13-16 it did before, so the 1-D polars' results are bit-identical.
+:func:`cycle_sums` runs the full kernel (issue 13): an (alpha, Re) polar at each element's
+Reynolds number, the rotational and added-mass forces, the Reynolds range met and per-element
+extra histories (EXTRA_HISTORY_FIELDS: Re, the two unsteady forces, the hinge moment), each
+only when asked. :func:`span_sums` keeps its earlier signature and runs the same kernel with
+nothing extra. What is not asked for is passed to the compiled kernel as ``None``, and numba
+compiles a separate specialisation in which those branches do not exist: with nothing extra
+the loop is exactly the arithmetic of Eqs 1-2 and 13-16 it was before (bit-identical results,
+same speed for the 1-D polars).
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -33,7 +36,7 @@ from hfwr.physics.aero.blade_element import (
     velocity_scalar,
 )
 from hfwr.physics.aero.coefficients import polar_scalar
-from hfwr.physics.aero.hinge_moment import element_hinge_moment_scalar
+from hfwr.physics.aero.hinge_moment import COP_DICKINSON, element_hinge_moment_scalar
 from hfwr.physics.aero.reynolds_table import (
     CODE_TABLE_RE,
     reynolds_number_scalar,
@@ -52,11 +55,9 @@ __all__ = [
     "EXTRA_HISTORY_FIELDS",
     "HISTORY_FIELDS",
     "TERM_ADDED_MASS",
-    "TERM_EXTRA_HISTORY",
-    "TERM_REYNOLDS_RANGE",
     "TERM_ROTATIONAL",
+    "CycleSums",
     "cycle_sums",
-    "polar_at_scalar",
     "span_sums",
 ]
 
@@ -70,31 +71,9 @@ HISTORY_FIELDS: tuple[str, ...] = ("w_x", "w_z", "b_star", "alpha", "c_l", "c_d"
 # about the pitch axis [N m], positive nose-up.
 EXTRA_HISTORY_FIELDS: tuple[str, ...] = ("re", "f_rot", "f_am", "m_pitch")
 
-# Bit flags of cycle_sums' ``terms``.
-TERM_ROTATIONAL = 1  # add the rotational force (aero.rotational_circulation)
-TERM_ADDED_MASS = 2  # add the added-mass force (aero.added_mass)
-TERM_REYNOLDS_RANGE = 4  # fill re_range[p] = (min, max) of Re over elements and samples
-TERM_EXTRA_HISTORY = 8  # fill extra_hist (EXTRA_HISTORY_FIELDS)
-
-
-@njit(cache=True)
-def polar_at_scalar(
-    code: int,
-    params: FloatArray,
-    t_alpha: FloatArray,
-    t_cl: FloatArray,
-    t_cd: FloatArray,
-    alpha: float,
-    re: float,
-) -> tuple[float, float]:
-    """(C_L, C_D) [-] at alpha [rad] and Reynolds number ``re`` [-]: the (alpha, Re) table
-    for CODE_TABLE_RE (``params[1:]`` its ln Re nodes), else the 1-D polar of
-    :func:`hfwr.physics.aero.coefficients.polar_scalar`, which ignores ``re``."""
-    if code == CODE_TABLE_RE:
-        return tabulated_re_scalar(alpha, re, params[1:], t_alpha, t_cl, t_cd)
-    return polar_scalar(code, params, t_alpha, t_cl, t_cd, alpha)
-
-
+# Bit flags of the kernel's ``terms``: which unsteady forces join Eq 16's.
+TERM_ROTATIONAL = 1  # the rotational force (aero.rotational_circulation)
+TERM_ADDED_MASS = 2  # the added-mass force (aero.added_mass)
 
 
 @njit(cache=True)
@@ -117,7 +96,6 @@ def _unsteady_forces(
     sin_phi: float,
     phi_dot: float,
     phi_ddot: float,
-    c_rot: float,
     pitch_axis_frac: float,
 ) -> tuple[float, float, float]:
     """(rotational force, added-mass force's own part, its coupling part) [N], normal to the
@@ -128,6 +106,7 @@ def _unsteady_forces(
     coupling = 0.0
     if terms & TERM_ROTATIONAL:
         w = math.sqrt(w_x * w_x + w_z * w_z)
+        c_rot = rotational_coefficient(pitch_axis_frac)
         f_rot = rotational_force_scalar(w, phi_dot, chord, dr, rho, c_rot)
     if terms & TERM_ADDED_MASS:
         w_x_dot, w_z_dot = inflow_rate_scalar(
@@ -144,7 +123,51 @@ def _unsteady_forces(
 
 
 @njit(cache=True)
-def cycle_sums(
+def _extra_terms(
+    p: int,
+    t: int,
+    k: int,
+    f_z: float,
+    f_x: float,
+    w_x: float,
+    w_z: float,
+    alpha: float,
+    re: float,
+    geometry: tuple[float, float, float, float, float, float],
+    motion: tuple[float, float, float, float, float, float, float],
+    hub: tuple[float, float, float, float, float],
+    rates: FloatArray | None,
+    terms: int,
+    cop_code: int,
+    extra_hist: FloatArray | None,
+) -> tuple[float, float]:
+    """The unsteady forces' (dF_z, dF_x) [N] to add to Eq 16's (zero without ``rates``), and
+    the extra histories of element k at sample (p, t) where ``extra_hist`` is given.
+    ``geometry`` = (r, chord, dr, rho, pitch_axis_frac, unused), ``motion`` = (Omega, v_i,
+    cos beta, sin beta, beta_dot, cos phi, sin phi)."""
+    r, chord, dr, rho, x0 = geometry[0], geometry[1], geometry[2], geometry[3], geometry[4]
+    om, vi, cb, sb, b_dot, c_ph, s_ph = motion
+    f_rot, f_own, f_cpl = 0.0, 0.0, 0.0
+    ph_ddot = 0.0
+    if rates is not None:
+        b_ddot, ph_dot, ph_ddot = rates[0, p, t], rates[1, p, t], rates[2, p, t]
+        f_rot, f_own, f_cpl = _unsteady_forces(
+            terms, r, chord, dr, rho, om, cb, sb, b_dot, b_ddot, vi, hub, w_x, w_z, c_ph, s_ph,
+            ph_dot, ph_ddot, x0,
+        )
+    if extra_hist is not None:
+        extra_hist[0, p, k, t] = re
+        extra_hist[1, p, k, t] = f_rot
+        extra_hist[2, p, k, t] = f_own + f_cpl
+        extra_hist[3, p, k, t] = element_hinge_moment_scalar(
+            f_x * s_ph + f_z * c_ph, f_rot, f_own, f_cpl, ph_ddot, alpha, x0, chord, dr, rho,
+            cop_code,
+        )
+    return normal_force_components_scalar(f_rot + f_own + f_cpl, c_ph, s_ph)
+
+
+@njit(cache=True)
+def _kernel(
     r: FloatArray,
     chord: FloatArray,
     dr: FloatArray,
@@ -166,49 +189,24 @@ def cycle_sums(
     detail: bool,
     hist: FloatArray,
     nu: float,
-    beta_ddot: FloatArray,
-    phi_dot: FloatArray,
-    phi_ddot: FloatArray,
+    re_table: FloatArray | None,
+    rates: FloatArray | None,
     terms: int,
     pitch_axis_frac: float,
     cop_code: int,
-    re_range: FloatArray,
-    extra_hist: FloatArray,
+    re_range: FloatArray | None,
+    extra_hist: FloatArray | None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """:func:`span_sums` with the issue-13 terms: thrust [N], torque [N m] and flap power [W]
-    of all wings at each time sample, ``(P, T)`` each.
-
-    Arguments up to ``hist`` as :func:`span_sums`. Then ``nu`` the kinematic viscosity
-    [m^2/s] of each element's Reynolds number Re = |W| c / nu (used by an (alpha, Re) polar,
-    CODE_TABLE_RE, and by the outputs below); ``beta_ddot`` [rad/s^2], ``phi_dot`` [rad/s],
-    ``phi_ddot`` [rad/s^2] of shape ``(P, T)`` (read only by the terms that need them: any
-    shape otherwise); ``terms`` the TERM_* bit flags; ``pitch_axis_frac`` x0 [-];
-    ``cop_code`` the centre-of-pressure model (hinge_moment.COP_*).
-
-    - TERM_ROTATIONAL, TERM_ADDED_MASS: the rotational and added-mass forces
-      (:mod:`hfwr.physics.aero.unsteady`) join each element's dF_z, dF_x before the sums, so
-      they enter thrust, torque and flap power as Eq 16's forces do. The histories' C_L, C_D,
-      C_z, C_x stay those of the polar (Eq 15).
-    - TERM_REYNOLDS_RANGE: ``re_range[p] = (min, max)`` of Re over elements and samples
-      (``re_range`` of shape ``(P, 2)``).
-    - TERM_EXTRA_HISTORY: ``extra_hist[k, p, element, t]`` for EXTRA_HISTORY_FIELDS
-      (shape ``(4, P, n_elements, T)``); the moment about the pitch axis is
-      :func:`hfwr.physics.aero.hinge_moment.element_hinge_moment_scalar` with the
-      translational normal force dF_x sin phi + dF_z cos phi of Eq 16.
-
-    With ``terms = 0`` no extra quantity is computed and the sums are bit-identical to those
-    of the kernel without these terms.
-    """
+    """The compiled loop behind :func:`span_sums` and :func:`cycle_sums` (see there). Each of
+    ``re_table``, ``rates``, ``re_range``, ``extra_hist`` may be None, which removes its
+    branches from the compiled specialisation. The polar is called directly in the loop, not
+    through a dispatching helper: that keeps it inlined, and LLVM then takes the loop-invariant
+    choice of formula out of the loop (a helper layer measured 1.9x slower)."""
     n_p, n_t = beta.shape
     n_e = r.size
     vx, vy, vz = hub_inflow[0], hub_inflow[1], hub_inflow[2]
     sin_psi, cos_psi = math.sin(psi), math.cos(psi)
     hub = (vx, vy, vz, sin_psi, cos_psi)
-    unsteady = (terms & (TERM_ROTATIONAL | TERM_ADDED_MASS)) != 0
-    want_range = (terms & TERM_REYNOLDS_RANGE) != 0
-    extra = (terms & TERM_EXTRA_HISTORY) != 0
-    need_re = code == CODE_TABLE_RE or want_range or extra
-    c_rot = rotational_coefficient(pitch_axis_frac)
     thrust = np.empty((n_p, n_t))
     torque = np.empty((n_p, n_t))
     flap = np.empty((n_p, n_t))
@@ -218,13 +216,6 @@ def cycle_sums(
         for t in range(n_t):
             b, b_dot, ph = beta[p, t], beta_dot[p, t], phi[p, t]
             cb, sb = math.cos(b), math.sin(b)
-            cos_ph, sin_ph, ph_dot, ph_ddot, b_ddot = 1.0, 0.0, 0.0, 0.0, 0.0
-            if unsteady or extra:
-                cos_ph, sin_ph = math.cos(ph), math.sin(ph)
-                if terms & (TERM_ROTATIONAL | TERM_ADDED_MASS):
-                    ph_dot = phi_dot[p, t]
-                if terms & TERM_ADDED_MASS:
-                    ph_ddot, b_ddot = phi_ddot[p, t], beta_ddot[p, t]
             s_z = 0.0
             s_x = 0.0
             s_f = 0.0
@@ -235,29 +226,24 @@ def cycle_sums(
                 )
                 b_star = inflow_angle_scalar(w_x, w_z)
                 alpha = effective_aoa_scalar(ph, b_star)
-                re = reynolds_number_scalar(w_x, w_z, chord[k], nu) if need_re else 0.0
-                c_l, c_d = polar_at_scalar(code, params, t_alpha, t_cl, t_cd, alpha, re)
+                re = 0.0
+                if re_table is not None or re_range is not None or extra_hist is not None:
+                    re = reynolds_number_scalar(w_x, w_z, chord[k], nu)
+                if re_table is None:  # a 1-D polar; the call stays inline (see _kernel)
+                    c_l, c_d = polar_scalar(code, params, t_alpha, t_cl, t_cd, alpha)
+                else:
+                    c_l, c_d = tabulated_re_scalar(alpha, re, re_table, t_alpha, t_cl, t_cd)
                 cos_bs, sin_bs = inflow_direction_scalar(w_x, w_z)
                 c_z, c_x = force_coefficients_scalar(c_l, c_d, cos_bs, sin_bs)
                 f_z, f_x = element_forces_scalar(c_z, c_x, w_x, w_z, rho, chord[k], dr[k])
-                if unsteady or extra:
-                    f_rot, f_own, f_cpl = _unsteady_forces(
-                        terms, rk, chord[k], dr[k], rho, om, cb, sb, b_dot, b_ddot, vi, hub,
-                        w_x, w_z, cos_ph, sin_ph, ph_dot, ph_ddot, c_rot, pitch_axis_frac,
+                if rates is not None or extra_hist is not None:
+                    geometry = (rk, chord[k], dr[k], rho, pitch_axis_frac, 0.0)
+                    motion = (om, vi, cb, sb, b_dot, math.cos(ph), math.sin(ph))
+                    d_z, d_x = _extra_terms(
+                        p, t, k, f_z, f_x, w_x, w_z, alpha, re, geometry, motion, hub, rates,
+                        terms, cop_code, extra_hist,
                     )
-                    if extra:
-                        f_n = f_x * sin_ph + f_z * cos_ph
-                        extra_hist[0, p, k, t] = re
-                        extra_hist[1, p, k, t] = f_rot
-                        extra_hist[2, p, k, t] = f_own + f_cpl
-                        extra_hist[3, p, k, t] = element_hinge_moment_scalar(
-                            f_n, f_rot, f_own, f_cpl, ph_ddot, alpha, pitch_axis_frac,
-                            chord[k], dr[k], rho, cop_code,
-                        )
-                    if unsteady:
-                        d_z, d_x = normal_force_components_scalar(
-                            f_rot + f_own + f_cpl, cos_ph, sin_ph
-                        )
+                    if rates is not None:
                         f_z += d_z
                         f_x += d_x
                 if k == 0:
@@ -268,7 +254,7 @@ def cycle_sums(
                     s_z += f_z * cb
                     s_x += f_x * (hinge_offset + rk * cb)
                     s_f += -f_z * rk * b_dot
-                if want_range:
+                if re_range is not None:
                     re_lo = min(re_lo, re)
                     re_hi = max(re_hi, re)
                 if detail:
@@ -283,7 +269,7 @@ def cycle_sums(
             thrust[p, t] = n_wings * s_z
             torque[p, t] = n_wings * s_x
             flap[p, t] = n_wings * s_f
-        if want_range:
+        if re_range is not None:
             re_range[p, 0] = re_lo
             re_range[p, 1] = re_hi
     return thrust, torque, flap
@@ -318,9 +304,11 @@ def span_sums(
     ``beta_dot`` [rad/s], ``phi`` [rad], shape ``(P, T)``), and per element (``r``, ``chord``,
     ``dr`` [m]): W from Eqs 13-14, beta* (Eq 1), alpha* (Eq 2), the polar ``code`` (see
     :func:`hfwr.physics.aero.coefficients.polar_scalar`; an (alpha, Re) table, CODE_TABLE_RE,
-    at Re = |W| c / nu with nu = ``params[0]``), C_z, C_x (Eq 15, with cos beta* and sin beta*
-    taken from W rather than from beta*: two transcendental calls fewer per sample) and dF_z,
-    dF_x (Eq 16), then summed over the span in element order and times ``n_wings``:
+    at Re = |W| c / nu with nu = ``params[0]``, see
+    :meth:`hfwr.physics.aero.reynolds_table.PolarTableRe.kernel_arrays`), C_z, C_x (Eq 15,
+    with cos beta* and sin beta* taken from W rather than from beta*: two transcendental calls
+    fewer per sample) and dF_z, dF_x (Eq 16), then summed over the span in element order and
+    times ``n_wings``:
 
     - thrust: dF_z cos beta;
     - torque about the rotation axis: dF_x (e + r cos beta);
@@ -329,12 +317,95 @@ def span_sums(
     ``hub_inflow`` (V_x, V_y, V_z) [m/s], ``psi`` the azimuth [rad]. With ``detail`` the
     per-element values named in HISTORY_FIELDS are written to ``hist[k, p, element, t]``
     (``hist`` of shape ``(len(HISTORY_FIELDS), P, n_elements, T)``; otherwise any shape).
-    Returns three ``(P, T)`` arrays. This is :func:`cycle_sums` with no extra term.
+    Returns three ``(P, T)`` arrays.
     """
-    nu = params[0] if code == CODE_TABLE_RE else 1.0
-    none_2d = np.empty((1, 1))  # placeholders: read only under flags that are off here
-    return cycle_sums(
+    if code == CODE_TABLE_RE:
+        return _kernel(
+            r, chord, dr, hinge_offset, n_wings, rho, hub_inflow, psi, omega, v_i, beta,
+            beta_dot, phi, code, params, t_alpha, t_cl, t_cd, detail, hist, params[0],
+            params[1:], None, 0, 0.25, COP_DICKINSON, None, None,
+        )
+    return _kernel(
         r, chord, dr, hinge_offset, n_wings, rho, hub_inflow, psi, omega, v_i, beta, beta_dot,
-        phi, code, params, t_alpha, t_cl, t_cd, detail, hist, nu, none_2d, none_2d, none_2d, 0,
-        0.25, 0, none_2d, np.empty((1, 1, 1, 1)),
+        phi, code, params, t_alpha, t_cl, t_cd, detail, hist, 1.0, None, None, 0, 0.25,
+        COP_DICKINSON, None, None,
     )
+
+
+class CycleSums(NamedTuple):
+    """What :func:`cycle_sums` returns: ``thrust``, ``torque``, ``flap_power`` of all wings
+    per time sample (P, T) [N, N m, W]; ``re_range`` (P, 2) [-], the (min, max) element
+    Reynolds number over elements and samples, or None; ``extra`` (EXTRA_HISTORY_FIELDS x P x
+    n_elements x T), or None."""
+
+    thrust: FloatArray
+    torque: FloatArray
+    flap_power: FloatArray
+    re_range: FloatArray | None
+    extra: FloatArray | None
+
+
+def cycle_sums(
+    r: FloatArray,
+    chord: FloatArray,
+    dr: FloatArray,
+    hinge_offset: float,
+    n_wings: float,
+    rho: float,
+    hub_inflow: FloatArray,
+    psi: float,
+    omega: FloatArray,
+    v_i: FloatArray,
+    beta: FloatArray,
+    beta_dot: FloatArray,
+    phi: FloatArray,
+    polar_args: tuple[int, FloatArray, FloatArray, FloatArray, FloatArray],
+    *,
+    nu: float,
+    hist: FloatArray | None = None,
+    rates: FloatArray | None = None,
+    rotational: bool = False,
+    added_mass: bool = False,
+    pitch_axis_frac: float = 0.25,
+    cop_code: int = COP_DICKINSON,
+    reynolds_range: bool = False,
+    extra_history: bool = False,
+) -> CycleSums:
+    """:func:`span_sums` with the issue-13 options (the kernel phase 2 calls).
+
+    Positional arguments as :func:`span_sums` up to ``phi``, then ``polar_args`` =
+    ``Polar.kernel_args()``. Keywords:
+
+    - ``nu``: kinematic viscosity [m^2/s] of each element's Re = |W| c / nu (used by an
+      (alpha, Re) polar and by the two outputs below);
+    - ``hist``: the HISTORY_FIELDS array to fill (as span_sums' ``detail``), or None;
+    - ``rates``: (3, P, T) = (beta_ddot [rad/s^2], phi_dot [rad/s], phi_ddot [rad/s^2]),
+      needed when ``rotational`` or ``added_mass`` is set: those forces
+      (:mod:`hfwr.physics.aero.unsteady`) then join each element's dF_z, dF_x before the sums,
+      so they enter thrust, torque and flap power as Eq 16's forces do. The histories' C_L,
+      C_D, C_z, C_x stay those of the polar (Eq 15);
+    - ``pitch_axis_frac``: x0 [-] (``geometry.pitch_axis_frac``); ``cop_code``: the centre of
+      pressure model (:func:`hfwr.physics.aero.hinge_moment.centre_of_pressure_code`);
+    - ``reynolds_range``: also return the (min, max) Re per point;
+    - ``extra_history``: also return EXTRA_HISTORY_FIELDS per element and sample; the hinge
+      moment is :func:`hfwr.physics.aero.hinge_moment.element_hinge_moment_scalar` with the
+      translational normal force dF_x sin phi + dF_z cos phi of Eq 16.
+
+    With every option off this is :func:`span_sums`, bit for bit.
+    """
+    code, params, t_alpha, t_cl, t_cd = polar_args
+    terms = (TERM_ROTATIONAL if rotational else 0) | (TERM_ADDED_MASS if added_mass else 0)
+    n_p, n_t = beta.shape
+    if terms and (rates is None or rates.shape != (3, n_p, n_t)):
+        raise ValueError(f"rates must have shape (3, {n_p}, {n_t}) for the unsteady terms")
+    re_table = np.ascontiguousarray(params[1:]) if code == CODE_TABLE_RE else None
+    re_range = np.empty((n_p, 2)) if reynolds_range else None
+    extra = np.empty((len(EXTRA_HISTORY_FIELDS), n_p, r.size, n_t)) if extra_history else None
+    thrust, torque, flap = _kernel(
+        r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow, float(psi),
+        omega, v_i, beta, beta_dot, phi, code, params, t_alpha, t_cl, t_cd, hist is not None,
+        np.empty((1, 1, 1, 1)) if hist is None else hist, float(nu), re_table,
+        np.ascontiguousarray(rates) if terms else None, terms, float(pitch_axis_frac),
+        int(cop_code), re_range, extra,
+    )
+    return CycleSums(thrust, torque, flap, re_range, extra)

@@ -9,8 +9,8 @@ section, grid, NeuralFoil version, model size and n_crit does not import NeuralF
 import takes seconds: it imports AeroSandbox).
 
 Grid (chosen by the interpolation-error study in docs/model.md, "Reynolds-aware polar"):
-alpha every 0.25 deg on |alpha| <= 30 deg, where NeuralFoil is evaluated, and every 1 deg
-beyond (the smooth post-stall model); Re log-uniform, 24 nodes per decade, from
+alpha every 0.25 deg over -180..180 deg, NeuralFoil evaluated on |alpha| <= 30 deg; Re
+log-uniform, 24 nodes per decade, from
 ``aero.neuralfoil_re_min`` to ``aero.neuralfoil_re_max``.
 
 Blend: NeuralFoil's ``analysis_confidence`` falls to zero beyond about +-24 deg at every Re
@@ -59,7 +59,6 @@ if TYPE_CHECKING:
 __all__ = [
     "ALPHA_NEURALFOIL_MAX_DEG",
     "ALPHA_STEP_DEG",
-    "ALPHA_STEP_POST_STALL_DEG",
     "CACHE_FORMAT",
     "RE_PER_DECADE",
     "NeuralFoilRequest",
@@ -75,10 +74,7 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 ALPHA_STEP_DEG = 0.25
-"""Spacing of the alpha nodes where NeuralFoil is evaluated [deg]."""
-
-ALPHA_STEP_POST_STALL_DEG = 1.0
-"""Spacing of the alpha nodes beyond ALPHA_NEURALFOIL_MAX_DEG [deg]."""
+"""Spacing of the alpha nodes [deg]."""
 
 ALPHA_NEURALFOIL_MAX_DEG = 30.0
 """NeuralFoil is evaluated on |alpha| <= this [deg] (its confidence is ~0 beyond 26 deg)."""
@@ -148,12 +144,11 @@ def reynolds_grid(re_min: float, re_max: float, per_decade: int = RE_PER_DECADE)
 
 
 def alpha_grid() -> tuple[FloatArray, FloatArray]:
-    """(all alpha nodes, the NeuralFoil ones) [deg]: -180..180, every ALPHA_STEP_DEG on
-    |alpha| <= ALPHA_NEURALFOIL_MAX_DEG and every ALPHA_STEP_POST_STALL_DEG beyond."""
-    edge = ALPHA_NEURALFOIL_MAX_DEG
-    inner = np.linspace(-edge, edge, round(2 * edge / ALPHA_STEP_DEG) + 1)
-    outer = np.linspace(edge, 180.0, round((180.0 - edge) / ALPHA_STEP_POST_STALL_DEG) + 1)[1:]
-    return np.concatenate([-outer[::-1], inner, outer]), inner
+    """(all alpha nodes, the NeuralFoil ones) [deg]: -180..180 every ALPHA_STEP_DEG (uniform,
+    so the kernel finds a cell by one multiplication); NeuralFoil's on |alpha| <=
+    ALPHA_NEURALFOIL_MAX_DEG."""
+    alpha = np.linspace(-180.0, 180.0, round(360.0 / ALPHA_STEP_DEG) + 1)
+    return alpha, alpha[np.abs(alpha) <= ALPHA_NEURALFOIL_MAX_DEG + 1e-9]
 
 
 def neuralfoil_version() -> str:

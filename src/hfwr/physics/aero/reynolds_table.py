@@ -9,9 +9,10 @@ laminar flow). Alpha is wrapped into [-pi, pi) as in the 1-D table; Re outside t
 held at the nearest end (no extrapolation; the Reynolds range met is reported separately).
 
 The kernel form (:meth:`PolarTableRe.kernel_arrays`) fits the 1-D polars' argument slots
-``(params, t_alpha, t_cl, t_cd)``: ``params = [nu, ln Re_0, ..., ln Re_{m-1}]``, ``t_alpha``
-the alpha nodes [rad] and ``t_cl``, ``t_cd`` the coefficients flattened Reynolds-major
-(``cl[j * n_alpha + i]`` at Re_j, alpha_i).
+``(params, t_alpha, t_cl, t_cd)``: ``params = [nu, 1/d_alpha, 1/d_lnRe, ln Re_0, ...,
+ln Re_{m-1}]`` (an inverse spacing of 0 marks non-uniform nodes, found by bisection; uniform
+ones by one multiplication), ``t_alpha`` the alpha nodes [rad] and ``t_cl``, ``t_cd`` the
+coefficients flattened Reynolds-major (``cl[j * n_alpha + i]`` at Re_j, alpha_i).
 """
 
 from __future__ import annotations
@@ -74,15 +75,35 @@ def reynolds_number_scalar(w_x: float, w_z: float, chord: float, nu: float) -> f
 
 
 @njit(cache=True)
-def _bracket(xp: FloatArray, x: float) -> tuple[int, float]:
-    """(j, t) with x = xp[j] + t (xp[j+1] - xp[j]), 0 <= t < 1; held at the ends (t = 0)."""
-    n = xp.size
-    if not x > xp[0]:  # also NaN: the first node (a NaN alpha is handled by the caller)
+def _bracket(
+    xp: FloatArray, off: int, n: int, x: float, inv_step: float
+) -> tuple[int, float]:
+    """(j, t) with x = xp[off + j] + t (xp[off + j + 1] - xp[off + j]), 0 <= t < 1, on the n
+    nodes xp[off:off + n]; held at the ends (t = 0). ``inv_step`` > 0 marks uniform nodes
+    (1 / spacing): the cell is then found by one multiplication, else by bisection; t is
+    computed from the nodes either way, so both give the same result."""
+    x0 = xp[off]
+    if not x > x0:  # also NaN: the first node (a NaN alpha is handled by the caller)
         return 0, 0.0
-    if x >= xp[n - 1]:
+    if x >= xp[off + n - 1]:
         return n - 1, 0.0
-    j = int(np.searchsorted(xp, x, side="right")) - 1
-    return j, (x - xp[j]) / (xp[j + 1] - xp[j])
+    if inv_step > 0.0:
+        j = min(int((x - x0) * inv_step), n - 2)
+        while j > 0 and x < xp[off + j]:
+            j -= 1
+        while j < n - 2 and x >= xp[off + j + 1]:
+            j += 1
+    else:
+        lo, hi = 0, n - 1  # xp[off + lo] <= x < xp[off + hi]
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if x >= xp[off + mid]:
+                lo = mid
+            else:
+                hi = mid
+        j = lo
+    a = xp[off + j]
+    return j, (x - a) / (xp[off + j + 1] - a)
 
 
 @njit(cache=True)
@@ -97,22 +118,24 @@ def _row(values: FloatArray, base: int, i: int, ta: float) -> float:
 def tabulated_re_scalar(
     alpha: float,
     re: float,
-    log_re: FloatArray,
+    re_table: FloatArray,
     t_alpha: FloatArray,
     t_cl: FloatArray,
     t_cd: FloatArray,
 ) -> tuple[float, float]:
     """(C_L, C_D) [-] at alpha [rad] and Reynolds number ``re`` [-], bilinear in alpha and
-    ln Re on the table (``log_re`` the ln Re nodes, ``t_alpha`` [rad], ``t_cl``, ``t_cd``
-    Reynolds-major; see the module docstring). Exact at the nodes; Re <= 0 is taken as the
-    lowest node."""
+    ln Re on the table: ``re_table`` = (1 / alpha spacing or 0, 1 / ln Re spacing or 0,
+    ln Re nodes...) (0 marks non-uniform nodes; see :meth:`PolarTableRe.kernel_arrays`),
+    ``t_alpha`` [rad], ``t_cl``, ``t_cd`` Reynolds-major. Exact at the nodes; Re <= 0 is
+    taken as the lowest node."""
     if math.isnan(alpha) or math.isnan(re):
         return math.nan, math.nan
-    a = (alpha + math.pi) % _TWO_PI - math.pi
-    i, ta = _bracket(t_alpha, a)
-    x = math.log(re) if re > 0.0 else log_re[0]
-    j, tr = _bracket(log_re, x)
+    # into [-pi, pi); the modulo only where alpha is outside (it is rare and slow)
+    a = alpha if -math.pi <= alpha < math.pi else (alpha + math.pi) % _TWO_PI - math.pi
     n_a = t_alpha.size
+    i, ta = _bracket(t_alpha, 0, n_a, a, re_table[0])
+    x = math.log(re) if re > 0.0 else re_table[2]
+    j, tr = _bracket(re_table, 2, re_table.size - 2, x, re_table[1])
     cl0 = _row(t_cl, j * n_a, i, ta)
     cd0 = _row(t_cd, j * n_a, i, ta)
     if tr == 0.0:
@@ -123,11 +146,20 @@ def tabulated_re_scalar(
 
 
 @njit(cache=True)
-def _tabulated_re_loop(alpha, re, log_re, t_alpha, t_cl, t_cd):
+def _tabulated_re_loop(alpha, re, re_table, t_alpha, t_cl, t_cd):
     out = np.empty((2, alpha.size))
     for k in range(alpha.size):
-        out[0, k], out[1, k] = tabulated_re_scalar(alpha[k], re[k], log_re, t_alpha, t_cl, t_cd)
+        out[0, k], out[1, k] = tabulated_re_scalar(
+            alpha[k], re[k], re_table, t_alpha, t_cl, t_cd
+        )
     return out[0], out[1]
+
+
+def _inverse_step(nodes: FloatArray) -> float:
+    """1 / spacing if the nodes are uniform (to 1e-9 of a spacing), else 0."""
+    d = np.diff(nodes)
+    step = (nodes[-1] - nodes[0]) / d.size
+    return float(1.0 / step) if np.all(np.abs(d - step) <= 1e-9 * step) else 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -191,8 +223,12 @@ class PolarTableRe:
 
     def kernel_arrays(self, nu: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """(params, t_alpha, t_cl, t_cd) for the kernel with kinematic viscosity ``nu``
-        [m^2/s]: params = [nu, ln Re_0, ...], coefficients flattened Reynolds-major."""
-        params = np.concatenate([[float(nu)], self.log_re])
+        [m^2/s]: params = [nu, 1 / alpha spacing, 1 / ln Re spacing, ln Re_0, ...] (a
+        spacing's inverse is 0 where the nodes are not uniform), coefficients flattened
+        Reynolds-major. ``params[1:]`` is :func:`tabulated_re_scalar`'s ``re_table``."""
+        log_re = self.log_re
+        grid = [float(nu), _inverse_step(self.alpha), _inverse_step(log_re)]
+        params = np.concatenate([grid, log_re])
         return (
             params,
             self.alpha,
@@ -206,8 +242,8 @@ def tabulated_re(
 ) -> tuple[FloatArray, FloatArray]:
     """(C_L, C_D) [-] at alpha [rad] and Reynolds number ``re`` [-] (broadcast), bilinear in
     alpha and ln Re on ``table`` (see :func:`tabulated_re_scalar`)."""
-    _, t_alpha, t_cl, t_cd = table.kernel_arrays(1.0)
-    cl, cd = apply(_tabulated_re_loop, (alpha, re), (table.log_re, t_alpha, t_cl, t_cd))
+    params, t_alpha, t_cl, t_cd = table.kernel_arrays(1.0)
+    cl, cd = apply(_tabulated_re_loop, (alpha, re), (params[1:], t_alpha, t_cl, t_cd))
     return cl, cd
 
 
