@@ -1,0 +1,45 @@
+"""Figure of merit (hfwr.physics.aero.figure_of_merit): the ideal rotor check through the
+whole model, and the closed form."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hfwr.config import default_config
+from hfwr.physics.aero.blade_element import discretise
+from hfwr.physics.aero.figure_of_merit import figure_of_merit, ideal_power
+from hfwr.point import operating_point
+
+
+def test_ideal_power_is_momentum_theory():
+    rho, area = 1.225, math.pi * 0.18**2
+    t = 2.0
+    v_i = math.sqrt(t / (2 * rho * area))
+    assert float(ideal_power(t, rho, area)) == pytest.approx(t * v_i, rel=1e-15)
+    assert np.isnan(ideal_power(-1.0, rho, area))
+    fm = figure_of_merit([t, t, t], [t * v_i, 2 * t * v_i, 0.0], rho, area)
+    assert fm[:2] == pytest.approx([1.0, 0.5], rel=1e-15)
+    assert np.isnan(fm[2])
+
+
+@pytest.mark.parametrize("power", [8.0, 15.0, 25.0])
+def test_pure_rotor_with_a_drag_free_linear_polar_has_a_figure_of_merit_of_one(power):
+    """Blade elements without profile drag under uniform momentum inflow need exactly T v_i
+    (the coned static wing included): FM = 1 (issue 13)."""
+    cfg = default_config().with_updates({"aero.polar": "linear", "aero.cd0_linear": 0.0})
+    op = operating_point(cfg, power, 0.0)
+    assert op.converged and op.frequency_hz == 0.0
+    area = discretise(cfg.geometry).disc_area
+    fm = figure_of_merit(op.lift_n, op.power_rot_aero_w + op.power_flap_drive_w, 1.225, area)
+    assert float(fm) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_profile_drag_lowers_the_figure_of_merit():
+    cfg = default_config().with_updates({"aero.polar": "linear", "aero.cd0_linear": 0.02})
+    op = operating_point(cfg, 15.0, 0.0)
+    area = discretise(cfg.geometry).disc_area
+    fm = float(figure_of_merit(op.lift_n, op.power_rot_aero_w, 1.225, area))
+    assert 0.3 < fm < 0.95
