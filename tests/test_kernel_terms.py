@@ -50,7 +50,10 @@ def reference() -> tuple[dict[str, np.ndarray], dict[str, list[np.ndarray]]]:
     return inputs, sums
 
 
-@pytest.mark.parametrize("name", ["dickinson_odd", "dickinson_raw", "sinusoidal", "linear", "table"])
+ONE_D = ["dickinson_odd", "dickinson_raw", "sinusoidal", "linear", "table"]
+
+
+@pytest.mark.parametrize("name", ONE_D)
 def test_one_d_polars_are_bit_identical_to_the_kernel_before_issue_13(reference, name):
     inputs, sums = reference
     # the inputs are the stored ones: the kinematics did not move either
@@ -126,7 +129,7 @@ def _sinusoidal_stroke(n: int = 200, omega: float = 0.0, v_i: float = 1.0):
 
 @pytest.mark.parametrize("omega", [0.0, 80.0])
 def test_added_mass_force_has_zero_cycle_mean_for_a_sinusoidal_stroke_at_constant_pitch(omega):
-    base, rates, w, mo = _sinusoidal_stroke(omega=omega)
+    base, rates, w, _ = _sinusoidal_stroke(omega=omega)
     args = ref.polars()["sinusoidal"].kernel_args()
     out = cycle_sums(*base, args, nu=NU, rates=rates, added_mass=True, extra_history=True)
     assert out.extra is not None
@@ -190,8 +193,9 @@ def test_kernel_hinge_moment_is_the_array_function_of_its_histories():
     args = ref.polars()["sinusoidal"].kernel_args()
     n_e, n_t = base[0].size, base[10].shape[1]
     hist = np.empty((len(HISTORY_FIELDS), 1, n_e, n_t))
-    out = cycle_sums(*base, args, nu=NU, hist=hist, rates=rates, rotational=True,
-                     pitch_axis_frac=0.3, cop_code=COP_QUARTER_CHORD, extra_history=True)  # fmt: skip
+    opts = {"rates": rates, "rotational": True, "pitch_axis_frac": 0.3}
+    out = cycle_sums(*base, args, nu=NU, hist=hist, cop_code=COP_QUARTER_CHORD,
+                     extra_history=True, **opts)  # fmt: skip
     assert out.extra is not None
     chord, dr = base[1][:, None], base[2][:, None]
     q_area = 0.5 * 1.225 * (hist[0, 0] ** 2 + hist[1, 0] ** 2) * chord * dr

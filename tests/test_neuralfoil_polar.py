@@ -129,7 +129,7 @@ def test_outside_the_trusted_window_the_table_is_the_post_stall_model(table: Pol
     assert np.all(np.isnan(table.confidence[:, np.abs(np.degrees(table.alpha)) > 30.01]))
 
 
-def test_an_unattainable_confidence_is_a_config_error(request_flat, cache):
+def test_an_unattainable_confidence_is_a_config_error(request_flat, cache, table):
     alpha_nf = alpha_grid()[1]
     re = reynolds_grid(RE_MIN, RE_MAX)
     raw, _, computed = neuralfoil_raw(request_flat, alpha_nf, re, cache=cache)

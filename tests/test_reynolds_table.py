@@ -20,11 +20,8 @@ from hfwr.physics.aero.reynolds_table import (
     load_polar_table_re,
     tabulated_re,
 )
-from hfwr.physics.aero.sections import (
-    cambered_plate,
-    flat_plate as flat_plate_section,
-    read_section_file,
-)
+from hfwr.physics.aero.sections import cambered_plate, read_section_file
+from hfwr.physics.aero.sections import flat_plate as flat_plate_section
 
 D = math.radians
 
@@ -117,9 +114,8 @@ def test_make_polar_dispatches_on_the_re_column(tmp_path):
     assert float(cl) == 0.0
     with pytest.raises(ConfigError, match="give re"):
         polar(0.0)
-    nu = make_polar(
-        Aero(polar="table", table_file="p.csv"), lambda f: tmp_path / f, kinematic_viscosity_m2_s=2e-5
-    )
+    aero = Aero(polar="table", table_file="p.csv")
+    nu = make_polar(aero, lambda f: tmp_path / f, kinematic_viscosity_m2_s=2e-5)
     assert nu.kernel_args()[1][0] == 2e-5
 
 

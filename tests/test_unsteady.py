@@ -71,7 +71,12 @@ def _theodorsen_lift(h_ddot: float, u: float, a_dot: float, a_ddot: float, x0: f
 
 @pytest.mark.parametrize(
     ("h_ddot", "a_dot", "a_ddot", "x0"),
-    [(3.0, 0.0, 0.0, 0.25), (0.0, 20.0, 0.0, 0.25), (0.0, 0.0, 900.0, 0.25), (1.5, -8.0, 400.0, 0.1)],
+    [
+        (3.0, 0.0, 0.0, 0.25),
+        (0.0, 20.0, 0.0, 0.25),
+        (0.0, 0.0, 900.0, 0.25),
+        (1.5, -8.0, 400.0, 0.1),
+    ],
 )
 def test_added_mass_is_theodorsens_noncirculatory_lift_at_small_pitch(h_ddot, a_dot, a_ddot, x0):
     """A plate at phi = 0 in a uniform stream U (air along -x_bl): plunging down with h_ddot
