@@ -36,7 +36,7 @@ import numpy as np
 from hfwr import __version__
 from hfwr.analysis.sweeps import solve_sweep
 from hfwr.config import Config, default_config
-from hfwr.equilibrium import WORK
+from hfwr.equilibrium import WORK, cycle_loads
 from hfwr.point import evaluate_points
 from hfwr.readings import build_model
 
@@ -102,6 +102,34 @@ def startup_line(runs: int = 7) -> str:
     return (
         f"start-up (median of {runs}): hfwr power --json {med['hfwr']:.3f} s, "
         f'python -c "import numpy" {med["numpy"]:.3f} s, ratio {med["hfwr"] / med["numpy"]:.1f}x'
+    )
+
+
+def reynolds_polar_line(cfg: Config, n: int = 2000, reps: int = 15) -> str:
+    """One cycle evaluation (:func:`hfwr.equilibrium.cycle_loads`, default blade, n points) with
+    the tabulated Reynolds-aware polar (``aero.polar = "neuralfoil"``, flat plate) against the
+    Dickinson polar, best of ``reps`` interleaved runs (issue 13: at most 1.5x). Builds the
+    NeuralFoil table first if it is not in the cache."""
+    models = {
+        "dickinson": build_model(cfg),
+        "neuralfoil": build_model(cfg.with_updates({"aero.polar": "neuralfoil"})),
+    }
+    rng = np.random.default_rng(13)
+    f, om, vi = rng.uniform(0, 20, n), rng.uniform(50, 250, n), rng.uniform(0, 3, n)
+    mu = np.full(n, 0.5)
+    best = {name: np.inf for name in models}
+    for m in models.values():
+        cycle_loads(m, f[:2], mu[:2], om[:2], vi[:2])  # compile / load outside the timing
+    for _ in range(reps):
+        for name, m in models.items():
+            t = time.perf_counter()
+            cycle_loads(m, f, mu, om, vi)
+            best[name] = min(best[name], time.perf_counter() - t)
+    us = {name: 1e6 * b / n for name, b in best.items()}
+    return (
+        f"cycle evaluation per point (best of {reps} x {n:,}): dickinson {us['dickinson']:.1f} us, "
+        f"neuralfoil (alpha, Re) table {us['neuralfoil']:.1f} us, "
+        f"ratio {best['neuralfoil'] / best['dickinson']:.2f}x (issue 13 limit 1.5x)"
     )
 
 
@@ -222,6 +250,7 @@ def main() -> None:
             f" {floor:>8.3f} {dt / floor:>7.1f}x {work['point_evaluations'] / n:>8.1f}  {note}"
         )
     print("loop s: per-point loop scaled from a timed sample; one core (no --workers).")
+    print(reynolds_polar_line(cfg, n=500 if args.quick else 2000))
     print(startup_line(runs=5 if args.quick else 11))
 
 

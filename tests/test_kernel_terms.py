@@ -222,3 +222,17 @@ def test_re_table_polar_runs_through_span_sums_at_the_element_reynolds_number():
     re = speed * blade.chord / NU
     want = 2.0 * np.sum(0.5 * 1.225 * speed**2 * blade.chord * blade.dr * np.log(re) / 10.0)
     assert thrust[0] == pytest.approx([want, want], rel=1e-12)
+
+
+def test_rotational_force_at_a_quarter_chord_axis_leaves_the_hinge_moment_alone():
+    """The rotational force acts at the quarter chord: about a quarter-chord axis it adds no
+    moment, and (without the added-mass switch) no added pitch inertia either."""
+    base, rates, _, _ = _sinusoidal_stroke(omega=90.0)
+    rates[1], rates[2] = 30.0, 5e4
+    args = ref.polars()["sinusoidal"].kernel_args()
+    plain = cycle_sums(*base, args, nu=NU, extra_history=True)
+    rot = cycle_sums(*base, args, nu=NU, rates=rates, rotational=True, extra_history=True)
+    am = cycle_sums(*base, args, nu=NU, rates=rates, added_mass=True, extra_history=True)
+    assert plain.extra is not None and rot.extra is not None and am.extra is not None
+    assert np.array_equal(plain.extra[3], rot.extra[3])
+    assert not np.allclose(plain.extra[3], am.extra[3])

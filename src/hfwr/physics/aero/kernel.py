@@ -148,20 +148,22 @@ def _extra_terms(
     r, chord, dr, rho, x0 = geometry[0], geometry[1], geometry[2], geometry[3], geometry[4]
     om, vi, cb, sb, b_dot, c_ph, s_ph = motion
     f_rot, f_own, f_cpl = 0.0, 0.0, 0.0
-    ph_ddot = 0.0
+    inertia_ddot = 0.0  # the added pitch inertia belongs to the added-mass term
     if rates is not None:
         b_ddot, ph_dot, ph_ddot = rates[0, p, t], rates[1, p, t], rates[2, p, t]
         f_rot, f_own, f_cpl = _unsteady_forces(
             terms, r, chord, dr, rho, om, cb, sb, b_dot, b_ddot, vi, hub, w_x, w_z, c_ph, s_ph,
             ph_dot, ph_ddot, x0,
         )
+        if terms & TERM_ADDED_MASS:
+            inertia_ddot = ph_ddot
     if extra_hist is not None:
         extra_hist[0, p, k, t] = re
         extra_hist[1, p, k, t] = f_rot
         extra_hist[2, p, k, t] = f_own + f_cpl
         extra_hist[3, p, k, t] = element_hinge_moment_scalar(
-            f_x * s_ph + f_z * c_ph, f_rot, f_own, f_cpl, ph_ddot, alpha, x0, chord, dr, rho,
-            cop_code,
+            f_x * s_ph + f_z * c_ph, f_rot, f_own, f_cpl, inertia_ddot, alpha, x0, chord, dr,
+            rho, cop_code,
         )
     return normal_force_components_scalar(f_rot + f_own + f_cpl, c_ph, s_ph)
 
