@@ -16,6 +16,7 @@ from hfwr.physics.aero.reynolds_table import (
     _MAX_ABS,
     CODE_TABLE_RE,
     KINEMATIC_VISCOSITY_ISA_M2_S,
+    TABLE_RE_MAX_BYTES,
     PolarTableRe,
     load_polar_table_re,
     tabulated_re,
@@ -122,18 +123,18 @@ def test_make_polar_dispatches_on_the_re_column(tmp_path):
 @pytest.mark.parametrize(
     ("rows", "message"),
     [
-        (["alpha_deg,cl,cd,re,extra", "0,0,0,1,2"], "line 1, position 5: unexpected column"),
-        (["alpha_deg,cl,re"], "line 1: missing column cd"),
-        ([GOOD[0], "1e4,-180,0,x"], "line 2, column cd: not a number"),
-        ([GOOD[0], "1e4,-180,0,-1"], "line 2, column cd: must be >= 0"),
-        ([GOOD[0], "0,-180,0,1"], "line 2, column re: must be > 0"),
-        ([GOOD[0], "1e4,-180,11,1"], "line 2, column cl: outside"),
-        ([GOOD[0], "1e4,-180,0,1,4"], "line 2: 5 cells, expected 4"),
-        ([GOOD[0], "1e4,-180,0,nan"], "line 2, column cd: not finite"),
+        (["alpha_deg,cl,cd,re,extra", "0,0,0,1,2"], "header (line 1), position 5: unexpected"),
+        (["alpha_deg,cl,re"], "header (line 1): missing column cd"),
+        ([GOOD[0], "1e4,-180,0,x"], "row 1, column cd (line 2): not a number"),
+        ([GOOD[0], "1e4,-180,0,-1"], "row 1, column cd (line 2): must be >= 0"),
+        ([GOOD[0], "0,-180,0,1"], "row 1, column re (line 2): must be > 0"),
+        ([GOOD[0], "1e4,-180,11,1"], "row 1, column cl (line 2): outside"),
+        ([GOOD[0], "1e4,-180,0,1,4"], "row 1 (line 2): 5 cells, expected 4"),
+        ([GOOD[0], "1e4,-180,0,nan"], "row 1, column cd (line 2): not finite"),
         ([*GOOD[:5]], "column re: 1 distinct value"),
-        ([*GOOD[:4], *GOOD[5:]], "column alpha_deg: the block of this re must cover"),
-        ([GOOD[0], *GOOD[5:], *GOOD[1:5]], "line 6, column re: smaller than the block before"),
-        ([GOOD[0], GOOD[1], GOOD[3], GOOD[2], GOOD[4], *GOOD[5:]], "line 4, column alpha_deg"),
+        ([*GOOD[:4], *GOOD[5:]], "column alpha_deg (line 2): the block of this re must cover"),
+        ([GOOD[0], *GOOD[5:], *GOOD[1:5]], "row 5, column re (line 6): smaller than the block"),
+        ([GOOD[0], GOOD[1], GOOD[3], *GOOD[2:3], *GOOD[4:]], "row 3, column alpha_deg (line 4)"),
         ([GOOD[0], *GOOD[1:5], "50000,-180,0,1", "50000,10,0,1", "50000,180,0,1"], "same angles"),
     ],
 )
@@ -149,8 +150,13 @@ def test_csv_with_re_problems_are_one_line_each_naming_file_line_column(tmp_path
     assert secret not in text
 
 
-def test_csv_limits_match_the_one_dimensional_table():
+def test_csv_limits_match_the_one_dimensional_table(tmp_path):
     assert _MAX_ABS == TABLE_MAX_ABS
+    big = tmp_path / "big.csv"
+    with big.open("wb") as fh:
+        fh.truncate(TABLE_RE_MAX_BYTES + 1)
+    with pytest.raises(DataError, match="not read"):
+        load_polar_table_re(big)
 
 
 # --------------------------------------------------------------------------- post-stall

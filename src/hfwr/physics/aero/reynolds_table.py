@@ -35,6 +35,7 @@ __all__ = [
     "CODE_TABLE_RE",
     "KINEMATIC_VISCOSITY_ISA_M2_S",
     "TABLE_RE_COLUMNS",
+    "TABLE_RE_MAX_BYTES",
     "PolarTableRe",
     "has_re_column",
     "load_polar_table_re",
@@ -61,6 +62,9 @@ KINEMATIC_VISCOSITY_ISA_M2_S = AIR_DYNAMIC_VISCOSITY_ISA_PA_S / AIR_DENSITY_ISA_
 TABLE_RE_COLUMNS: tuple[str, ...] = ("alpha_deg", "re", "cl", "cd")
 """Required (and only allowed) header columns of a CSV polar with a Reynolds column."""
 
+TABLE_RE_MAX_BYTES = 32 << 20
+"""Largest (alpha, Re) table file read [bytes] (a 0.25 deg x 60 Re grid is about 3 MB)."""
+
 _MAX_ABS = 10.0  # as hfwr.physics.aero.coefficients.TABLE_MAX_ABS (tested equal)
 _ALPHA_TOL_DEG = 1e-9
 _MAX_PROBLEMS = 25
@@ -75,9 +79,7 @@ def reynolds_number_scalar(w_x: float, w_z: float, chord: float, nu: float) -> f
 
 
 @njit(cache=True)
-def _bracket(
-    xp: FloatArray, off: int, n: int, x: float, inv_step: float
-) -> tuple[int, float]:
+def _bracket(xp: FloatArray, off: int, n: int, x: float, inv_step: float) -> tuple[int, float]:
     """(j, t) with x = xp[off + j] + t (xp[off + j + 1] - xp[off + j]), 0 <= t < 1, on the n
     nodes xp[off:off + n]; held at the ends (t = 0). ``inv_step`` > 0 marks uniform nodes
     (1 / spacing): the cell is then found by one multiplication, else by bisection; t is
@@ -149,9 +151,7 @@ def tabulated_re_scalar(
 def _tabulated_re_loop(alpha, re, re_table, t_alpha, t_cl, t_cd):
     out = np.empty((2, alpha.size))
     for k in range(alpha.size):
-        out[0, k], out[1, k] = tabulated_re_scalar(
-            alpha[k], re[k], re_table, t_alpha, t_cl, t_cd
-        )
+        out[0, k], out[1, k] = tabulated_re_scalar(alpha[k], re[k], re_table, t_alpha, t_cl, t_cd)
     return out[0], out[1]
 
 
@@ -258,9 +258,17 @@ def has_re_column(path: str | Path) -> bool:
     return "re" in (h.strip() for h in header)
 
 
+def _at(line: int, col: str) -> str:
+    """``row N, column col (line L)``: rows count from the header (row 0), as the 1-D table's
+    messages do; lines count from 1."""
+    return f"row {line - 1}, column {col} (line {line})"
+
+
 def _read_rows(p: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     if not p.is_file():
         raise DataError(f"{p}: no such polar table file")
+    if p.stat().st_size > TABLE_RE_MAX_BYTES:
+        raise DataError(f"{p}: larger than {TABLE_RE_MAX_BYTES >> 20} MiB, not read")
     try:
         text = p.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as err:
@@ -269,14 +277,16 @@ def _read_rows(p: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     if not rows or all(not "".join(r).strip() for _, r in rows):
         raise DataError(f"{p}: empty file (expected header {','.join(TABLE_RE_COLUMNS)})")
     header = [h.strip() for h in rows[0][1]]
-    problems = [f"{p}: line 1: missing column {c}" for c in TABLE_RE_COLUMNS if c not in header]
+    problems = [
+        f"{p}: header (line 1): missing column {c}" for c in TABLE_RE_COLUMNS if c not in header
+    ]
     problems += [
-        f"{p}: line 1: column {c} appears {header.count(c)} times"
+        f"{p}: header (line 1): column {c} appears {header.count(c)} times"
         for c in TABLE_RE_COLUMNS
         if header.count(c) > 1
     ]
     problems += [
-        f"{p}: line 1, position {i + 1}: unexpected column; allowed are "
+        f"{p}: header (line 1), position {i + 1}: unexpected column; allowed are "
         f"{', '.join(TABLE_RE_COLUMNS)}"
         for i, h in enumerate(header)
         if h not in TABLE_RE_COLUMNS
@@ -293,23 +303,24 @@ def _parse_cells(
     good = []
     for no, row in rows:
         if len(row) != len(header):
-            problems.append(f"{p}: line {no}: {len(row)} cells, expected {len(header)}")
+            n_cells = len(header)
+            problems.append(f"{p}: row {no - 1} (line {no}): {len(row)} cells, expected {n_cells}")
             continue
         vals: dict[str, float] = {}
         for col in TABLE_RE_COLUMNS:
             try:
                 v = float(row[header.index(col)].strip())
             except ValueError:
-                problems.append(f"{p}: line {no}, column {col}: not a number")
+                problems.append(f"{p}: {_at(no, col)}: not a number")
                 continue
             if not math.isfinite(v):
-                problems.append(f"{p}: line {no}, column {col}: not finite")
+                problems.append(f"{p}: {_at(no, col)}: not finite")
             elif col in ("cl", "cd") and abs(v) > _MAX_ABS:
-                problems.append(f"{p}: line {no}, column {col}: outside [-10, 10]")
+                problems.append(f"{p}: {_at(no, col)}: outside [-10, 10]")
             elif col == "cd" and v < 0.0:
-                problems.append(f"{p}: line {no}, column cd: must be >= 0")
+                problems.append(f"{p}: {_at(no, 'cd')}: must be >= 0")
             elif col == "re" and not v > 0.0:
-                problems.append(f"{p}: line {no}, column re: must be > 0")
+                problems.append(f"{p}: {_at(no, 're')}: must be > 0")
             else:
                 vals[col] = v
         if len(vals) == len(TABLE_RE_COLUMNS):
@@ -327,7 +338,7 @@ def _grid_problems(p: Path, good: list[tuple[int, dict[str, float]]]) -> list[st
             blocks[-1].append(item)
         elif blocks and item[1]["re"] < blocks[-1][0][1]["re"]:
             problems.append(
-                f"{p}: line {item[0]}, column re: smaller than the block before; "
+                f"{p}: {_at(item[0], 're')}: smaller than the block before; "
                 "rows must be grouped by re in increasing order"
             )
         else:
@@ -342,19 +353,19 @@ def _grid_problems(p: Path, good: list[tuple[int, dict[str, float]]]) -> list[st
         for k in range(1, len(block)):
             if not alpha[k] > alpha[k - 1]:
                 problems.append(
-                    f"{p}: line {block[k][0]}, column alpha_deg: not greater than "
-                    "the line before; must be strictly increasing within each re"
+                    f"{p}: {_at(block[k][0], 'alpha_deg')}: not greater than "
+                    "the row before; must be strictly increasing within each re"
                 )
         if alpha[0] > -180.0 + _ALPHA_TOL_DEG or alpha[-1] < 180.0 - _ALPHA_TOL_DEG:
             problems.append(
-                f"{p}: line {block[0][0]}, column alpha_deg: the block of this re "
+                f"{p}: {_at(block[0][0], 'alpha_deg')}: the block of this re "
                 "must cover -180..180 deg"
             )
         if len(alpha) != len(ref) or any(
             abs(a - b) > _ALPHA_TOL_DEG for a, b in zip(alpha, ref, strict=False)
         ):
             problems.append(
-                f"{p}: line {block[0][0]}, column alpha_deg: the block of this re "
+                f"{p}: {_at(block[0][0], 'alpha_deg')}: the block of this re "
                 "must list the same angles as the first block"
             )
     return problems
@@ -372,8 +383,9 @@ def load_polar_table_re(path: str | Path) -> PolarTableRe:
     Raises
     ------
     DataError
-        One line per problem naming the file, the line (header = line 1) and the column, never
-        the cell's content; at most 25 are listed, then a count of the rest.
+        One line per problem naming the file, the row (header = row 0), the column and the
+        line, never the cell's content; at most 25 are listed, then a count of the rest. A file
+        over TABLE_RE_MAX_BYTES is not read.
     """
     p = Path(path)
     header, rows = _read_rows(p)
