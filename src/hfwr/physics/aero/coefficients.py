@@ -642,12 +642,13 @@ def make_polar(
     ----------
     aero : hfwr.config.Aero
         ``polar`` selects the model; ``dickinson_extension`` (dickinson), ``cl_max``, ``cd0``,
-        ``cd90`` (sinusoidal), ``lift_slope_per_rad``, ``cd0_linear`` (linear) and
-        ``table_file`` (table) give its parameters.
+        ``cd90`` (sinusoidal), ``lift_slope_per_rad``, ``cd0_linear`` (linear),
+        ``table_file`` (table) and ``section``, ``neuralfoil_*``, ``post_stall_cn90``
+        (neuralfoil) give its parameters.
     resolve : callable, optional
-        Maps ``aero.table_file`` to a path; pass ``Config.resolve_path`` so that relative
-        paths are read against the configuration file's folder. Default :class:`pathlib.Path`
-        (relative to the working directory).
+        Maps ``aero.table_file`` (and ``aero.section_file``) to a path; pass
+        ``Config.resolve_path`` so that relative paths are read against the configuration
+        file's folder. Default :class:`pathlib.Path` (relative to the working directory).
     kinematic_viscosity_m2_s : float, optional
         nu [m^2/s] of a Reynolds-aware polar (``neuralfoil``, a table with ``re``):
         ``Config.environment.kinematic_viscosity_m2_s``. Default: 15 deg C at sea level.

@@ -229,7 +229,7 @@ def _store(path: Path, key: str, raw: dict[str, FloatArray], meta: dict[str, obj
             with os.fdopen(fd, "wb") as fh:
                 arrays: dict[str, NDArray[np.generic]] = dict(raw)
                 arrays.update(key=np.array(key), meta=np.array(json.dumps(meta)))
-                np.savez(fh, allow_pickle=False, **arrays)
+                np.savez(fh, **arrays)
             os.replace(tmp, path)
         finally:
             if os.path.exists(tmp):
