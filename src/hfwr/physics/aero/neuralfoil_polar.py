@@ -227,9 +227,15 @@ def _store(path: Path, key: str, raw: dict[str, FloatArray], meta: dict[str, obj
         fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".npz", dir=path.parent)
         try:
             with os.fdopen(fd, "wb") as fh:
-                arrays: dict[str, NDArray[np.generic]] = dict(raw)
-                arrays.update(key=np.array(key), meta=np.array(json.dumps(meta)))
-                np.savez(fh, **arrays)
+                np.savez(
+                    fh,
+                    key=np.array(key),
+                    meta=np.array(json.dumps(meta)),
+                    cl=raw["cl"],
+                    cd=raw["cd"],
+                    cm=raw["cm"],
+                    confidence=raw["confidence"],
+                )
             os.replace(tmp, path)
         finally:
             if os.path.exists(tmp):
