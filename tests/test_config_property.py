@@ -253,7 +253,10 @@ def test_valid_configs_give_sane_points(case: tuple[dict[str, Any], list[str]]) 
         assert err.problems
         named = {p.split(".")[0] for p in paths}
         for line in err.problems:
-            assert "\n" not in line and "{" not in line, line  # no section dict dumped
+            # no section dict dumped (a string value the user wrote may hold a brace: the
+            # quoted value echoed after "field = " is not a dump)
+            outside = re.sub(r"^([\w.\[\]]+ = )(\".*?\"|'.*?')(?=: )", r"\1", line)
+            assert "\n" not in line and "{" not in outside, line
             head = re.match(r"[A-Za-z_]+|\.\.\. and", line)
             assert head is not None and head.group() in named | {"... and"}, (paths, line)
         return

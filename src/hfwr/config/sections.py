@@ -94,9 +94,9 @@ class Geometry(BaseModel):
     pitch_axis_frac: float = real(
         0.25,
         Range(0.0, 1.0),
-        "pitch-hinge position, fraction of chord from leading edge [-] (leading to trailing "
-        "edge); recorded as the reason for pitch.rest_stop, enters no equation (no "
-        "pitch-moment model)",
+        "pitch-hinge position x0, fraction of chord from leading edge [-] (leading to trailing "
+        "edge); enters the rotational force C_rot = pi (0.75 - x0) (aero.rotational_circulation) "
+        "and the hinge moment (hfwr.physics.aero.hinge_moment)",
     )
     n_elements: int = count(
         12,
