@@ -19,6 +19,7 @@ from hfwr.cli import (
     efficiency_cmd,
     kinematics_cmd,
     motor_cmd,
+    optimize_cmd,
     point_cmd,
     power_cmd,
     reproduce_cmd,
@@ -152,6 +153,7 @@ for _command in (
     motor_cmd.motor,
     efficiency_cmd.efficiency,
     reproduce_cmd.reproduce,
+    optimize_cmd.optimize,
 ):
     app.command()(_command)
 app.add_typer(config_app, name="config")
