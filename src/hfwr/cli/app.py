@@ -23,6 +23,7 @@ from hfwr.cli import (
     point_cmd,
     power_cmd,
     reproduce_cmd,
+    sensitivity_cmd,
     sweep_cmd,
 )
 from hfwr.cli.calibrate import calibrate_app
@@ -154,6 +155,7 @@ for _command in (
     efficiency_cmd.efficiency,
     reproduce_cmd.reproduce,
     optimize_cmd.optimize,
+    sensitivity_cmd.sensitivity,
 ):
     app.command()(_command)
 app.add_typer(config_app, name="config")

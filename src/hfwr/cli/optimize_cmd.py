@@ -103,6 +103,7 @@ def design_progress(total: int, label: str, unit: str, silent: bool) -> Any:
         TextColumn("evaluations · best {task.fields[best]}"),
         console=stderr_console(),
         disable=silent,
+        transient=True,
     )
     task = bar.add_task(label, total=total, best="–")
 

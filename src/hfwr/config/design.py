@@ -246,7 +246,9 @@ class SensitivitySection(BaseModel):
         "Sobol' base sample N [-]: N (D + 2) model runs; a power of 2 keeps the sequence balanced",
     )
     trajectories: int = count(
-        10, Range(2, 100_000, integer=True), "Morris trajectories r [-]: r (D + 1) model runs"
+        10,
+        Range(1, 100_000, integer=True),
+        "Morris trajectories r [-]: r (D + 1) model runs; 1 is a one-at-a-time screen",
     )
     levels: int = count(4, Range(2, 1000, integer=True), "Morris grid levels [-]")
     resamples: int = count(
