@@ -95,7 +95,7 @@ def _drivers(
     effect on the claim's outputs (mu*, relative to the output's spread)."""
     steps = _steps(x, len(names))
     cols = [outs.index(_name(o)) for o in CLAIM_OUTPUTS[claim]]
-    rows = []
+    rows: list[dict[str, Any]] = []
     for i, n in enumerate(names):
         mine = [(a, b) for k, a, b in steps if k == i]
         flips = sum(bool(holds[a] != holds[b]) for a, b in mine)
@@ -112,7 +112,7 @@ def _drivers(
         rows.append(
             {"input": n, "flips": flips, "steps": len(mine), "relative_effect": effect / len(cols)}
         )
-    rows.sort(key=lambda r: (-r["flips"], -r["relative_effect"], r["input"]))
+    rows.sort(key=lambda r: (-int(r["flips"]), -float(r["relative_effect"]), str(r["input"])))
     return rows
 
 
