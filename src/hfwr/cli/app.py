@@ -17,6 +17,7 @@ from typer.core import TyperGroup
 
 from hfwr.cli import (
     efficiency_cmd,
+    explore_cmd,
     kinematics_cmd,
     motor_cmd,
     optimize_cmd,
@@ -156,6 +157,7 @@ for _command in (
     reproduce_cmd.reproduce,
     optimize_cmd.optimize,
     sensitivity_cmd.sensitivity,
+    explore_cmd.explore,
 ):
     app.command()(_command)
 app.add_typer(config_app, name="config")
