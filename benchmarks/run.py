@@ -227,5 +227,39 @@ def main() -> None:
     print(startup_line(runs=5 if args.quick else 11))
 
 
+def design_population_line(quick: bool = False) -> str:
+    """Evaluations per second of an optimiser's population (issue 15): distinct designs
+    (span, k, ratio) at 35 g, each one model and one constant-lift root find, as
+    `hfwr optimize --lift 35` evaluates a generation; in one process and in two workers."""
+    from hfwr.analysis.design.evaluate import Runner, evaluate_candidates, parse_objectives
+
+    cfg = default_config()
+    n = 12 if quick else 48
+    rng = np.random.default_rng(15)
+    cands = [
+        ({"geometry.span_m": float(s), "pitch.k": float(k)}, float(r), None)
+        for s, k, r in zip(
+            rng.uniform(0.1, 0.2, n), rng.uniform(0.7, 0.95, n), rng.uniform(0.05, 1, n),
+            strict=True,
+        )
+    ]
+    objs = parse_objectives(["efficiency@35"])
+    evaluate_candidates(cfg, cands[:1], objs)  # compiled kernels loaded
+    rates = []
+    for workers in (1, 2):
+        with Runner(workers) as run:
+            if workers > 1:  # the workers started, their kernels loaded, before the clock
+                evaluate_candidates(cfg, cands[-2 * workers :], objs, run)
+            t = time.perf_counter()
+            recs = evaluate_candidates(cfg, cands, objs, run)
+            rates.append(n / (time.perf_counter() - t))
+    feasible = sum(bool(r["feasible"]) for r in recs)
+    return (
+        f"optimize population ({n} designs at 35 g, {feasible} feasible): "
+        f"{rates[0]:.1f} evaluations/s in one process, {rates[1]:.1f} with 2 workers"
+    )
+
+
 if __name__ == "__main__":
     main()
+    print(design_population_line("--quick" in sys.argv))

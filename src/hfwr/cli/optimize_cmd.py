@@ -182,6 +182,39 @@ def _view(doc: dict[str, Any]) -> list[Any]:
     return blocks
 
 
+def load_config_of(path: Path | None) -> Any:
+    """:func:`hfwr.config.load_config` (imported when a command runs)."""
+    from hfwr.config import load_config
+
+    return load_config(path)
+
+
+def _problem(
+    cfg: Config,
+    bounds: Path | None,
+    lift: str | None,
+    power: str | None,
+    objectives: str | None,
+    seed: int | None,
+    population: int | None,
+    generations: int | None,
+    polish: bool | None,
+) -> Any:
+    """The optimisation problem the options and the study file describe (checked)."""
+    from hfwr.analysis.design.evaluate import parse_objectives
+    from hfwr.analysis.design.optimize import Problem
+    from hfwr.analysis.design.space import space_from_bounds
+    from hfwr.config.design import OptimizeSection
+
+    section = study_file(bounds).optimize or OptimizeSection()
+    settings = _settings(section, seed, population, generations, polish)
+    objs = parse_objectives(_objective_texts(lift, power, objectives, settings), "--objectives")
+    variables = dict(settings.variables)
+    variables.setdefault("ratio", [0.0, 1.0])
+    space = space_from_bounds(cfg, variables, settings.choices)
+    return Problem(cfg, space, tuple(objs), settings)
+
+
 def optimize(
     lift: Annotated[
         str | None,
@@ -263,24 +296,14 @@ def optimize(
     Differential evolution then a local polish (one objective), NSGA-II (several). Writes
     best.toml, a complete configuration for --config, the history and a plot to --out.
     """
-    from hfwr.analysis.design.evaluate import Runner, parse_objectives
-    from hfwr.analysis.design.optimize import Problem
+    from hfwr.analysis.design.evaluate import Runner
     from hfwr.analysis.design.optimize import optimize as run_optimize
-    from hfwr.analysis.design.space import space_from_bounds
-    from hfwr.config import load_config
-    from hfwr.config.design import OptimizeSection
     from hfwr.errors import InputError
     from hfwr.output.design import optimize_document, write_optimize_files
 
-    cfg = with_motor_model(load_config(config), motor_model)
-    section = study_file(bounds).optimize or OptimizeSection()
-    settings = _settings(section, seed, population, generations, polish)
-    texts = _objective_texts(lift, power, objectives, settings)
-    objs = parse_objectives(texts, "--objectives")
-    variables = dict(settings.variables)
-    variables.setdefault("ratio", [0.0, 1.0])
-    space = space_from_bounds(cfg, variables, settings.choices)
-    problem = Problem(cfg, space, tuple(objs), settings)
+    cfg = with_motor_model(load_config_of(config), motor_model)
+    problem = _problem(cfg, bounds, lift, power, objectives, seed, population, generations, polish)
+    objs, space, settings = problem.objectives, problem.space, problem.settings
     if out.exists() and not out.is_dir():
         raise InputError(f"--out = {out}: is a file, give a folder")
     silent = quiet or json_out

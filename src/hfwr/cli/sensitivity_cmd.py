@@ -139,6 +139,65 @@ def sensitivity(
     First-order and total Sobol' indices with confidence intervals, or Morris μ* and σ, per
     output and input; seeded. Inputs, outputs and sample sizes from the [sensitivity] section.
     """
+    result = _run(
+        inputs,
+        outputs,
+        method,
+        samples,
+        trajectories,
+        seed,
+        ratios,
+        reading,
+        function,
+        workers,
+        scheduler,
+        config,
+        motor_model,
+        quiet or json_out,
+    )
+    doc = result.document()
+    doc["reading"] = reading
+    written: list[Path] = []
+    if out is not None:
+        written = _write(result, doc, out)
+    render(Output(doc, view=_view, written=written), json_out, quiet)
+
+
+def _settings(inputs: Path | None, outputs: str | None, overrides: dict[str, Any]) -> Any:
+    """The [sensitivity] section of the study file with the command line's overrides."""
+    from hfwr.config.design import SensitivitySection, validate_design
+
+    section = study_file(inputs).sensitivity or SensitivitySection()
+    data = section.model_dump()
+    data.update({k: v for k, v in overrides.items() if v is not None})
+    if outputs is not None:
+        data["outputs"] = [t for t in outputs.split(",") if t.strip()]
+    data["inputs"] = {
+        k: (v if not isinstance(v, dict) else {a: b for a, b in v.items() if b is not None})
+        for k, v in data["inputs"].items()
+    }
+    settings = validate_design({"sensitivity": data}, "options").sensitivity
+    assert settings is not None
+    return settings
+
+
+def _run(
+    inputs: Path | None,
+    outputs: str | None,
+    method: str | None,
+    samples: int | None,
+    trajectories: int | None,
+    seed: int | None,
+    ratios: str,
+    reading: str | None,
+    function: str | None,
+    workers: int,
+    scheduler: str | None,
+    config: Path | None,
+    motor_model: str | None,
+    silent: bool,
+) -> Any:
+    """The sensitivity run the options ask for (the model, or the Ishigami check)."""
     import math
 
     from hfwr.analysis.design.evaluate import Runner
@@ -150,57 +209,34 @@ def sensitivity(
         run_sensitivity,
     )
     from hfwr.config import load_config
-    from hfwr.config.design import SensitivitySection, validate_design
     from hfwr.errors import InputError
     from hfwr.ranges import parse_range
 
-    section = study_file(inputs).sensitivity or SensitivitySection()
-    data = section.model_dump()
-    for key, value in (
-        ("method", method),
-        ("samples", samples),
-        ("trajectories", trajectories),
-        ("seed", seed),
-    ):
-        if value is not None:
-            data[key] = value
-    if outputs is not None:
-        data["outputs"] = [t for t in outputs.split(",") if t.strip()]
-    data["inputs"] = {
-        k: (v if not isinstance(v, dict) else {a: b for a, b in v.items() if b is not None})
-        for k, v in data["inputs"].items()
-    }
-    settings = validate_design({"sensitivity": data}, "options").sensitivity
-    assert settings is not None
-    silent = quiet or json_out
+    settings = _settings(
+        inputs,
+        outputs,
+        {"method": method, "samples": samples, "trajectories": trajectories, "seed": seed},
+    )
     if function is not None:
         if function != "ishigami":
             raise InputError(f"--function = {function!r}: the only test function is ishigami")
         problem = problem_from_specs({f"x{i}": [-math.pi, math.pi] for i in (1, 2, 3)})
-        names = ["ishigami"]
-        result = run_sensitivity(problem, ishigami, settings, names)
-    else:
-        cfg = with_motor_model(load_config(config), motor_model)
-        if reading is not None:
-            from hfwr.output.runs import READINGS
+        return run_sensitivity(problem, ishigami, settings, ["ishigami"])
+    cfg = with_motor_model(load_config(config), motor_model)
+    if reading is not None:
+        from hfwr.output.runs import READINGS
 
-            if reading not in READINGS:
-                raise InputError(f"--reading = {reading!r}: one of {', '.join(READINGS)}")
-            cfg = cfg.with_updates(READINGS[reading])
-        parsed = parse_outputs(settings.outputs or ["ratio_cz@15", "gain@30", "gain@40"])
-        names = [f"{n}@{v:g}" for n, v in parsed]
-        problem = input_problem(cfg, settings.inputs)
-        ratio_values = parse_range(ratios, "--ratios")
-        bar, report = _progress(0, silent)
-        with bar, Runner(workers, scheduler) as runner:
-            f = model_function(cfg, problem, parsed, ratio_values, runner, report)
-            result = run_sensitivity(problem, f, settings, names)
-    doc = result.document()
-    doc["reading"] = reading
-    written: list[Path] = []
-    if out is not None:
-        written = _write(result, doc, out)
-    render(Output(doc, view=_view, written=written), json_out, quiet)
+        if reading not in READINGS:
+            raise InputError(f"--reading = {reading!r}: one of {', '.join(READINGS)}")
+        cfg = cfg.with_updates(READINGS[reading])
+    parsed = parse_outputs(settings.outputs or ["ratio_cz@15", "gain@30", "gain@40"])
+    names = [f"{n}@{v:g}" for n, v in parsed]
+    problem = input_problem(cfg, settings.inputs)
+    ratio_values = parse_range(ratios, "--ratios")
+    bar, report = _progress(0, silent)
+    with bar, Runner(workers, scheduler) as runner:
+        f = model_function(cfg, problem, parsed, ratio_values, runner, report)
+        return run_sensitivity(problem, f, settings, names)
 
 
 def _write(result: Any, doc: dict[str, Any], out: Path) -> list[Path]:

@@ -81,7 +81,8 @@ def explore_html(data: dict[str, Any], title: str = "hfwr explore") -> str:
     """The page as HTML text, BokehJS inlined."""
     from bokeh.embed import file_html
     from bokeh.layouts import column, gridplot
-    from bokeh.models import ColumnDataSource, CustomJS, Div, HoverTool, Slider
+    from bokeh.models import ColumnDataSource, CustomJS, HoverTool
+    from bokeh.models.widgets import Div, Slider
     from bokeh.plotting import figure
     from bokeh.resources import INLINE
 
@@ -95,7 +96,7 @@ def explore_html(data: dict[str, Any], title: str = "hfwr explore") -> str:
             **{k: [np.nan if v is None else v for v in first[k]] for k in keys},
         },
     )
-    figs = []
+    figs: list[Any] = []
     for key, label, fmt in PANELS:
         fig = figure(
             width=460,
