@@ -17,11 +17,14 @@ from typer.core import TyperGroup
 
 from hfwr.cli import (
     efficiency_cmd,
+    explore_cmd,
     kinematics_cmd,
     motor_cmd,
+    optimize_cmd,
     point_cmd,
     power_cmd,
     reproduce_cmd,
+    sensitivity_cmd,
     sweep_cmd,
 )
 from hfwr.cli.calibrate import calibrate_app
@@ -152,6 +155,9 @@ for _command in (
     motor_cmd.motor,
     efficiency_cmd.efficiency,
     reproduce_cmd.reproduce,
+    optimize_cmd.optimize,
+    sensitivity_cmd.sensitivity,
+    explore_cmd.explore,
 ):
     app.command()(_command)
 app.add_typer(config_app, name="config")
