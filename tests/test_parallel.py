@@ -39,7 +39,8 @@ def test_chunked_equals_plain_sweep(serial: xr.Dataset) -> None:
 
 
 def test_local_workers_identical(serial: xr.Dataset, tmp_path: Path) -> None:
-    _identical(run_sweep(default_config(), POWERS, RATIOS, tmp_path, workers=2), serial)
+    ds = run_sweep(default_config(), POWERS, RATIOS, tmp_path, workers=2, chunk_points=3)
+    _identical(ds, serial)  # three chunks, two processes
 
 
 def test_dask_local_cluster_identical(serial: xr.Dataset, tmp_path: Path) -> None:
@@ -50,7 +51,7 @@ def test_dask_local_cluster_identical(serial: xr.Dataset, tmp_path: Path) -> Non
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        ds = run_sweep(default_config(), POWERS, RATIOS, tmp_path, scheduler=client)
+        ds = run_sweep(default_config(), POWERS, RATIOS, tmp_path, scheduler=client, chunk_points=3)
     _identical(ds, serial)
 
 
@@ -69,7 +70,13 @@ def test_killed_sweep_resumes_to_the_same_result(tmp_path: Path) -> None:
         str(tmp_path),
         "--quiet",
     ]
-    env = {**os.environ, "PYTHONPATH": SRC, "HFWR_ABORT_AFTER_CHUNKS": "2"}
+    # one power row (3 ratios) per chunk, so that the sweep has six chunks
+    env = {
+        **os.environ,
+        "PYTHONPATH": SRC,
+        "HFWR_ABORT_AFTER_CHUNKS": "2",
+        "HFWR_CHUNK_POINTS": "3",
+    }
     # run until the process is killed after two chunks (the hook ends it with os._exit)
     # (--resume on an empty store starts fresh; it also selects the chunked path)
     proc = subprocess.Popen(

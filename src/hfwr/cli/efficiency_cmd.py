@@ -8,11 +8,16 @@ from typing import Annotated, Any
 import typer
 
 from hfwr.cli.options import (
+    MAX_POINTS,
     ConfigOpt,
     JsonOpt,
+    MaxPointsOpt,
     MotorModelOpt,
     QuietOpt,
     RatiosOpt,
+    check_count,
+    check_out_folder,
+    output_folder,
     with_motor_model,
 )
 from hfwr.cli.render import Output, delayed_status, fmt, render, table
@@ -100,7 +105,11 @@ def efficiency(
     out: Annotated[
         Path | None,
         typer.Option(
-            "--out", "-o", help="Folder for efficiency.nc/.csv and targets.json.", file_okay=False
+            "--out",
+            "-o",
+            help="Folder for efficiency.nc/.csv and targets.json (one result set, written "
+            "whole; locked while the command runs).",
+            file_okay=False,
         ),
     ] = None,
     config: ConfigOpt = None,
@@ -115,6 +124,7 @@ def efficiency(
         ),
     ] = False,
     motor_model: MotorModelOpt = None,
+    max_points: MaxPointsOpt = MAX_POINTS,
 ) -> None:
     """Constant-lift efficiency ε and power per ratio (Eq 26).
 
@@ -126,23 +136,28 @@ def efficiency(
     from hfwr.config import load_config
     from hfwr.ranges import parse_range
 
+    hint = "; pass --max-points N to allow more"
     cfg = with_motor_model(load_config(config), motor_model)
-    lifts = parse_range(lift, "--lift")
-    ratio_values = parse_range(ratios, "--ratios")
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+    lifts = parse_range(lift, "--lift", max_points, hint)
+    ratio_values = parse_range(ratios, "--ratios", max_points, hint)
     n = len(lifts) * len(ratio_values)
-    with delayed_status(f"solving {n} constant-lift points…", enabled=not (quiet or json_out)):
-        sol = analysis_efficiency(cfg, lifts, ratio_values)
-        decomposition = decompose_gain(cfg, eff=sol) if decompose else None
-    written: list[Path] = []
-    if out is not None:
-        from hfwr.output.io import write_dataset, write_json
+    check_count(n, max_points, "--lift × --ratios")
+    out = check_out_folder(out)
+    with output_folder(out):
+        with delayed_status(f"solving {n} constant-lift points…", enabled=not (quiet or json_out)):
+            sol = analysis_efficiency(cfg, lifts, ratio_values)
+            decomposition = decompose_gain(cfg, eff=sol) if decompose else None
+        written: list[Path] = []
+        if out is not None:
+            from hfwr.output.io import write_dataset, write_json
+            from hfwr.output.results import result_set
 
-        written += write_dataset(sol.dataset, out, "efficiency")
-        written.append(write_json(out / "targets.json", sol.targets))
-        if decomposition is not None:
-            written.append(write_json(out / "decomposition.json", decomposition))
+            with result_set(out, "efficiency") as rs:
+                write_dataset(sol.dataset, rs.staging, "efficiency")
+                write_json(rs.staging / "targets.json", sol.targets)
+                if decomposition is not None:
+                    write_json(rs.staging / "decomposition.json", decomposition)
+            written = rs.published
     doc: dict[str, Any] = {
         "targets": sol.targets,
         "mu_rule": sol.dataset.attrs["mu_rule"],

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -17,6 +18,7 @@ if TYPE_CHECKING:
 __all__ = ["MAX_SAMPLES", "kinematics"]
 
 MAX_SAMPLES = 1_000_000
+"""The most samples of one command, over all its series (about 5 s of work, 200 MB of JSON)."""
 SERIES = ("t_s", "beta_deg", "beta_dot_deg_s", "phi_deg")
 
 _SUMMARY = (
@@ -66,12 +68,13 @@ def _view(title: str, data: Any) -> list[Any]:
     return blocks
 
 
-def _csv_rows(records: list[dict[str, Any]], is_list: bool, samples: int) -> list[list[Any]]:
-    return [
-        ([rec["frequency_hz"], rec["mu"]] if is_list else []) + [rec[c][i] for c in SERIES]
-        for rec in records
-        for i in range(samples)
-    ]
+def _csv_rows(records: list[dict[str, Any]], is_list: bool, samples: int) -> Iterator[Any]:
+    """The CSV rows, one record after the other (columns made Python lists once)."""
+    for rec in records:
+        columns = [rec[c].tolist() for c in SERIES]
+        if is_list:
+            columns = [[rec["frequency_hz"]] * samples, [rec["mu"]] * samples, *columns]
+        yield from zip(*columns, strict=True)
 
 
 def kinematics(
@@ -97,7 +100,12 @@ def kinematics(
         typer.Option("--k", help="Pitch stepping fraction k in [0, 1] (default: pitch.k)."),
     ] = None,
     samples: Annotated[
-        int, typer.Option("--samples", "-n", help="Samples over one period (>= 2).")
+        int,
+        typer.Option(
+            "--samples",
+            "-n",
+            help="Samples over one period, 2 to 1000000 (over all series together).",
+        ),
     ] = 201,
     config: ConfigOpt = None,
     json_out: JsonOpt = False,
@@ -141,8 +149,13 @@ def kinematics(
         raise InputError(f"--k = {kk:g}: the pitch stepping fraction must be in [0, 1]")
     if not 2 <= samples <= MAX_SAMPLES:
         raise InputError(f"--samples = {samples}: the number of samples must be in [2, 1000000]")
+    if samples * f_arr.size > MAX_SAMPLES:
+        raise InputError(
+            f"--samples = {samples} for {f_arr.size} series: at most {MAX_SAMPLES:,} samples in "
+            "all (--samples × the number of --frequency/--mu values)"
+        )
     check_output(csv_path, "--csv")
-    check_output(plot, "--plot")
+    check_output(plot, "--plot", figure=True)
     records = [
         _record(cfg, float(f), float(m), kk, samples) for f, m in zip(f_arr, mu_arr, strict=True)
     ]

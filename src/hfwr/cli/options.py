@@ -12,6 +12,9 @@ import the model inside their bodies.
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager, nullcontext
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -21,21 +24,33 @@ from hfwr.errors import ConfigError, HfwrError, InputError
 
 __all__ = [
     "FIGURE_FORMATS",
+    "MAX_POINTS",
     "BaseConfigOpt",
     "ConfigOpt",
     "JsonOpt",
+    "MaxPointsOpt",
     "MotorModelOpt",
     "QuietOpt",
     "RatiosOpt",
+    "check_count",
+    "check_out_folder",
     "check_output",
+    "check_powers",
+    "check_workers",
     "echo_error",
     "error_exit_code",
     "error_text",
     "new_typer",
+    "output_folder",
     "with_motor_model",
 ]
 
 FIGURE_FORMATS = ("png", "pdf", "svg")
+
+MAX_POINTS = 1_000_000
+"""The most points (grid points, combinations, values of one option) a command computes unless
+``--max-points`` allows more: a range such as ``0:1:1e-12`` is refused before anything is
+allocated."""
 
 
 def new_typer(**kwargs: Any) -> typer.Typer:
@@ -103,6 +118,73 @@ MotorModelOpt = Annotated[
 """``--motor-model`` of the model commands (point, sweep, efficiency)."""
 
 
+MaxPointsOpt = Annotated[
+    int,
+    typer.Option(
+        "--max-points",
+        min=1,
+        help=f"Refuse grids of more points than this (default {MAX_POINTS:,}).",
+    ),
+]
+"""``--max-points`` of the commands that compute a grid of points (sweep, efficiency, point)."""
+
+
+def check_count(count: int, limit: int, what: str, option: bool = True) -> None:
+    """InputError when a command would compute more than ``limit`` points."""
+    if count > limit:
+        hint = "; pass --max-points N to allow more" if option else ""
+        raise InputError(f"{what}: {count:,} points, more than the limit of {limit:,}{hint}")
+
+
+def check_powers(cfg: Any, powers: Any, option: str = "--power") -> None:
+    """Total powers within ten times what both motors draw at full throttle (Eq 17).
+
+    Above that every point is infeasible anyway, and the power split's numbers overflow.
+    """
+    from hfwr.physics.power import motor_power
+
+    limit = 20.0 * float(motor_power(cfg.motors.throttle_max_pct, cfg.motors))
+    high = [float(p) for p in powers if float(p) > limit]
+    if high:
+        raise InputError(
+            f"{option} = {high[0]:g} W: the total power must be at most {limit:.4g} W (ten "
+            "times what both motors draw at full throttle, Eq 17)"
+        )
+
+
+def check_workers(workers: int) -> None:
+    """``--workers`` in [1, the CPUs of this machine] (a sweep starts at most that many)."""
+    limit = max(1, os.cpu_count() or 1)
+    if not 1 <= workers <= limit:
+        raise InputError(
+            f"--workers = {workers}: must be in [1, {limit}] (the CPUs of this machine)"
+        )
+
+
+def check_out_folder(out: Path | None, option: str = "--out") -> Path | None:
+    """``out`` as an output folder (created), refused if it exists as something else."""
+    if out is None:
+        return None
+    from hfwr.output.results import check_folder
+
+    return check_folder(out, option)
+
+
+def output_folder(out: Path | None, option: str = "--out") -> Any:
+    """The lock of the output folder ``out`` for the command's run (nothing without ``out``)."""
+    if out is None:
+        return nullcontext(None)
+    return _locked(out, option)
+
+
+@contextmanager
+def _locked(out: Path, option: str) -> Iterator[Path]:
+    from hfwr.output.results import locked_folder
+
+    with locked_folder(out, option) as folder:
+        yield folder
+
+
 def with_motor_model(cfg: Any, motor_model: str | None) -> Any:
     """``cfg`` with readings.motor_model overridden (validated by the config), or unchanged."""
     return cfg if motor_model is None else cfg.with_updates({"readings.motor_model": motor_model})
@@ -126,12 +208,17 @@ def echo_error(line: str) -> None:
 def check_output(path: Path | None, option: str, figure: bool = False) -> None:
     """Fail before any computation if an output file cannot be written where asked.
 
-    With ``figure``, the file must also end in one of :data:`FIGURE_FORMATS`.
+    The path must be missing or a regular file: a symlink, a device node (``/dev/null``), a
+    pipe or a folder is refused, never replaced. With ``figure``, the file must also end in one
+    of :data:`FIGURE_FORMATS`.
     """
     if path is None:
         return
-    if path.is_dir():
+    from hfwr.output.results import check_output_file
+
+    if path.is_dir() and not path.is_symlink():
         raise InputError(f"{option} = {path}: is a folder, give a file name")
+    check_output_file(path, option)
     if not path.parent.is_dir():
         raise InputError(f"{option} = {path}: folder {path.parent} does not exist")
     if figure:

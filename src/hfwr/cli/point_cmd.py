@@ -12,11 +12,15 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from hfwr.cli.options import (
+    MAX_POINTS,
     ConfigOpt,
     JsonOpt,
+    MaxPointsOpt,
     MotorModelOpt,
     QuietOpt,
+    check_count,
     check_output,
+    check_powers,
     with_motor_model,
 )
 from hfwr.cli.render import Column, Output, render, table
@@ -119,6 +123,7 @@ def point(
     ] = None,
     motor_model: MotorModelOpt = None,
     quiet: QuietOpt = False,
+    max_points: MaxPointsOpt = MAX_POINTS,
 ) -> None:
     """Solve operating points: Ω, f, v_i, coefficients, lift, ε.
 
@@ -139,7 +144,12 @@ def point(
         options.append(values(mu, "--mu"))
     if omega is not None:
         options.append(values(omega, "--omega"))
-    check_output(plot, "--plot")
+    check_output(plot, "--plot", figure=True)
+    check_powers(cfg, options[0].numbers)
+    total = 1
+    for o in options:
+        total *= len(o.numbers)
+    check_count(total, max_points, "--power × --ratio (× --mu × --omega)")
     combos = combinations(*options)
     several = any(o.is_list for o in options)
     if plot is not None and len(combos) > 1:

@@ -10,7 +10,7 @@ from typing import Annotated, Any
 
 import typer
 
-from hfwr.cli.options import ConfigOpt, JsonOpt, QuietOpt
+from hfwr.cli.options import ConfigOpt, JsonOpt, QuietOpt, check_powers
 from hfwr.cli.render import Output, render, table
 
 __all__ = ["POWER_KEYS", "POWER_UNITS", "power"]
@@ -88,6 +88,7 @@ def power(
     cfg = load_config(config)
     pv, rv = values(power_w, "--power"), values(ratio, "--ratio")
     p, r = paired(pv, rv)
+    check_powers(cfg, p)
     sp = split_power(p, r, cfg.motors)
     records = [{k: getattr(sp, k)[i] for k in POWER_KEYS} for i in range(p.size)]
     data = records if (pv.is_list or rv.is_list) else records[0]

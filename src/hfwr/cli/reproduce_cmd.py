@@ -7,7 +7,7 @@ from typing import Annotated, Any
 
 import typer
 
-from hfwr.cli.options import ConfigOpt, JsonOpt, QuietOpt
+from hfwr.cli.options import ConfigOpt, JsonOpt, QuietOpt, check_out_folder, output_folder
 from hfwr.cli.render import Output, progress_printer, render, table
 
 __all__ = ["reproduce"]
@@ -45,7 +45,11 @@ def reproduce(
     out: Annotated[
         Path,
         typer.Option(
-            "--out", "-o", help="Folder for figures, data, claims and the report.", file_okay=False
+            "--out",
+            "-o",
+            help="Folder for figures, data, claims and the report (one result set, written "
+            "whole; locked while the command runs).",
+            file_okay=False,
         ),
     ] = Path("reproduce-out"),
     config: ConfigOpt = None,
@@ -59,15 +63,19 @@ def reproduce(
     """
     from hfwr.config import load_config
     from hfwr.output.reproduce import reproduce as run_reproduce
+    from hfwr.output.results import result_set
 
     cfg = load_config(config)
-    result = run_reproduce(cfg, out, progress=progress_printer(quiet or json_out))
+    folder = check_out_folder(out)
+    assert folder is not None
+    with output_folder(folder), result_set(folder, "reproduce") as rs:
+        result = run_reproduce(cfg, rs.staging, progress=progress_printer(quiet or json_out))
     render(
         Output(
             result.claims,
             view=lambda doc: _view(result.seconds, doc),
-            written=list(result.files),
-            folder=result.out_dir,
+            written=[rs.final(p) for p in result.files],
+            folder=folder,
             hint=" (open report.html)",
         ),
         json_out,

@@ -2,7 +2,9 @@
 
 Small grids are solved in this process; large ones (> :data:`CHUNKED_ABOVE` points), several
 workers, a dask scheduler, ``--resume`` or a design grid take the chunked path of
-:mod:`hfwr.analysis.parallel`.
+:mod:`hfwr.analysis.parallel`. Both paths print the same tables and write the same files
+(sweep.nc, sweep.csv, optimum.json) as one result set under the folder's lock
+(:mod:`hfwr.output.results`); a design grid adds a summary per case and the best case.
 """
 
 from __future__ import annotations
@@ -13,11 +15,18 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from hfwr.cli.options import (
+    MAX_POINTS,
     ConfigOpt,
     JsonOpt,
+    MaxPointsOpt,
     MotorModelOpt,
     QuietOpt,
     RatiosOpt,
+    check_count,
+    check_out_folder,
+    check_powers,
+    check_workers,
+    output_folder,
     with_motor_model,
 )
 from hfwr.cli.render import Output, delayed_status, fmt, render, stderr_console, table
@@ -27,7 +36,7 @@ if TYPE_CHECKING:
 
     from hfwr.config import Config
 
-__all__ = ["CHUNKED_ABOVE", "DEFAULT_POWERS_TEXT", "SWEEP_POINT_KEYS", "sweep"]
+__all__ = ["CHUNKED_ABOVE", "DEFAULT_POWERS_TEXT", "SWEEP_POINT_KEYS", "best_case", "sweep"]
 
 DEFAULT_POWERS_TEXT = "10,15,20,25,30"
 """``--power``'s default, :data:`hfwr.analysis.sweeps.DEFAULT_POWERS` as text (a test pins it)."""
@@ -105,6 +114,77 @@ def _view(data: dict[str, Any]) -> list[Any]:
     return blocks
 
 
+SUMMARY_COLUMNS = (
+    ("case", "case"),
+    ("lift_max_g", "lift max [g]"),
+    ("lift_power_w", "at P [W]"),
+    ("ratio_max_lift", "ϑ"),
+    ("cz_max", "C_Z max"),
+    ("cz_power_w", "at P [W]"),
+    ("ratio_max_cz", "ϑ"),
+)
+
+
+def _best(rows: list[dict[str, Any]], key: str) -> dict[str, Any] | None:
+    """The optimum row with the largest ``key`` (None where no power has a feasible one)."""
+    usable = [r for r in rows if r.get(key) is not None]
+    return max(usable, key=lambda r: r[key]) if usable else None
+
+
+def case_summary(index: int, updates: dict[str, Any], rows: list[dict[str, Any]]) -> dict:
+    """One design case in a line: its largest lift and C_Z over the grid, and where."""
+    lift, cz = _best(rows, "lift_max_g"), _best(rows, "cz_max")
+    return {
+        "case": index,
+        "updates": updates,
+        "lift_max_g": lift["lift_max_g"] if lift else None,
+        "lift_power_w": lift["power_w"] if lift else None,
+        "ratio_max_lift": lift["ratio_max_lift"] if lift else None,
+        "cz_max": cz["cz_max"] if cz else None,
+        "cz_power_w": cz["power_w"] if cz else None,
+        "ratio_max_cz": cz["ratio_max_cz"] if cz else None,
+        "feasible_powers": sum(r.get("lift_max_g") is not None for r in rows),
+    }
+
+
+def best_case(summary: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """The case of the largest feasible lift anywhere on its grid (the first of equals)."""
+    usable = [s for s in summary if s["lift_max_g"] is not None]
+    if not usable:
+        return None
+    best = max(usable, key=lambda s: (s["lift_max_g"], -s["case"]))
+    return {**best, "criterion": "largest feasible lift over the power x ratio grid"}
+
+
+def _grid_view(data: dict[str, Any]) -> list[Any]:
+    """The design-grid form: a summary row per case and the best case."""
+    keys = sorted({k for c in data["cases"] for k in c})
+    rows = [
+        [s["case"], *(s["updates"].get(k) for k in keys), *(s[c] for c, _ in SUMMARY_COLUMNS[1:])]
+        for s in data["summary"]
+    ]
+    headers = ["case", *keys, *(h for _, h in SUMMARY_COLUMNS[1:])]
+    blocks: list[Any] = [
+        table(f"Design grid: {len(rows)} cases (best ratio per case)", headers, rows, left=0)
+    ]
+    best = data["best_case"]
+    if best is None:
+        blocks.append("best case: none (no case has a feasible point)")
+    else:
+        where = ", ".join(
+            f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
+            for k, v in best["updates"].items()
+        )
+        blocks.append(
+            f"best case: {best['case']} ({where or 'the base configuration'}): "
+            f"{fmt(best['lift_max_g'])} g at {fmt(best['lift_power_w'])} W, "
+            f"ϑ = {fmt(best['ratio_max_lift'])}"
+        )
+    if not data["converged"]:
+        blocks.append("warning: not every point converged (see --json or the netCDF file)")
+    return blocks
+
+
 def _marked(value: Any, feasible: bool) -> str:
     return fmt(value) + ("" if feasible else "*")
 
@@ -123,125 +203,251 @@ def sweep(
     out: Annotated[
         Path | None,
         typer.Option(
-            "--out", "-o", help="Folder for sweep.nc, sweep.csv and optimum.json.", file_okay=False
+            "--out",
+            "-o",
+            help="Folder for sweep.nc, sweep.csv and optimum.json (one result set, written "
+            "whole, with manifest.json last; locked while the sweep runs).",
+            file_okay=False,
         ),
     ] = None,
     config: ConfigOpt = None,
     json_out: JsonOpt = False,
     quiet: QuietOpt = False,
     workers: Annotated[
-        int, typer.Option("--workers", "-w", help="Local worker processes (chunked sweep).")
+        int,
+        typer.Option(
+            "--workers", "-w", help="Local worker processes (chunked sweep; at most the CPUs)."
+        ),
     ] = 1,
     scheduler: Annotated[
         str | None,
         typer.Option(
-            "--scheduler", help="Address of a dask.distributed scheduler (chunked sweep)."
+            "--scheduler",
+            help="Address of a dask.distributed scheduler, tls://host:port or tcp://host:port "
+            "(chunked sweep). The cluster runs the code it is sent and its results are "
+            "unpickled here: use only a cluster you trust.",
+        ),
+    ] = None,
+    scheduler_security: Annotated[
+        Path | None,
+        typer.Option(
+            "--scheduler-security",
+            help="TLS settings for --scheduler: a TOML file with ca_file, cert_file, key_file, "
+            "require_encryption (docs/grids.md). Default: dask's own configuration.",
+            dir_okay=False,
         ),
     ] = None,
     resume: Annotated[
-        bool, typer.Option("--resume", help="Keep finished chunks in --out and compute the rest.")
+        bool,
+        typer.Option(
+            "--resume",
+            help="Keep the finished chunks in --out whose checksums match, compute the rest.",
+        ),
     ] = False,
     grid: Annotated[
         Path | None,
-        typer.Option("--grid", help="Design-grid TOML ([grid], [montecarlo]): one sweep per case."),
+        typer.Option(
+            "--grid",
+            help="Design-grid TOML ([grid], [montecarlo]; docs/grids.md): one sweep per case, "
+            "a summary per case and the best case.",
+        ),
     ] = None,
+    max_points: MaxPointsOpt = MAX_POINTS,
     motor_model: MotorModelOpt = None,
 ) -> None:
     """Sweep power × hybrid ratio (Eqs 17-25) for the best ratio.
 
     Lift [g] per total power [W] and ratio, and the ratio of largest C_Z and of largest lift
     per power. More than 5000 points, --workers, --scheduler, --resume or --grid: the chunked
-    path (files in --out).
+    path (chunks in --out/sweep.chunks), with the same tables and files.
     """
     from hfwr.config import load_config
     from hfwr.ranges import parse_range
 
+    hint = "; pass --max-points N to allow more"
     cfg = with_motor_model(load_config(config), motor_model)
-    powers = parse_range(power_w, "--power")
-    ratio_values = parse_range(ratios, "--ratios")
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+    powers = parse_range(power_w, "--power", max_points, hint)
+    ratio_values = parse_range(ratios, "--ratios", max_points, hint)
     n = len(powers) * len(ratio_values)
+    check_count(n, max_points, "--power × --ratios")
+    check_powers(cfg, powers)
+    check_workers(workers)
+    chunked = workers > 1 or scheduler is not None or resume or grid is not None
+    security = _check_scheduler(scheduler, scheduler_security)
+    if resume and out is None:
+        from hfwr.errors import InputError
+
+        raise InputError("--resume needs --out DIR (the folder holding the finished chunks)")
+    out = check_out_folder(out)
     silent = quiet or json_out
-    if workers > 1 or scheduler is not None or resume or grid is not None or n > CHUNKED_ABOVE:
-        result = _chunked_sweep(
-            cfg, powers, ratio_values, out, workers, scheduler, resume, grid, silent
-        )
-        render(result, json_out, quiet)
-        return
+    with output_folder(out):
+        if chunked or n > CHUNKED_ABOVE:
+            job = _Chunked(cfg, powers, ratio_values, out, workers, scheduler, security, resume)
+            result = job.run(grid, max_points, silent)
+        else:
+            result = _plain_sweep(cfg, powers, ratio_values, out, silent)
+    render(result, json_out, quiet)
+
+
+def _check_scheduler(scheduler: str | None, security_file: Path | None) -> Any:
+    """The scheduler address checked and the TLS settings loaded, before anything is solved."""
+    from hfwr.errors import InputError
+
+    if scheduler is None:
+        if security_file is not None:
+            raise InputError("--scheduler-security: only applies with --scheduler")
+        return None
+    from hfwr.analysis.parallel import check_scheduler_address, load_security
+
+    address = check_scheduler_address(scheduler)
+    if security_file is None:
+        return None
+    if not address.startswith("tls://"):
+        raise InputError(f"--scheduler = {address}: --scheduler-security needs a tls:// address")
+    return load_security(security_file)
+
+
+def _publish(out: Path | None, write: Any) -> list[Path]:
+    """Write a result set with ``write(folder)`` into ``out``, whole or not at all."""
+    if out is None:
+        return []
+    from hfwr.output.results import result_set
+
+    with result_set(out, "sweep") as rs:
+        write(rs.staging)
+    return rs.published
+
+
+def _plain_sweep(
+    cfg: Config, powers: list[float], ratios: list[float], out: Path | None, silent: bool
+) -> Output:
+    """The in-process path: solve, then publish sweep.nc, sweep.csv, optimum.json."""
     from hfwr.analysis.sweeps import sweep_with_optimum
 
+    n = len(powers) * len(ratios)
     with delayed_status(f"solving {n} operating points…", enabled=not silent):
-        ds, optimum = sweep_with_optimum(cfg, powers, ratio_values)
-    written: list[Path] = []
-    if out is not None:
+        ds, optimum = sweep_with_optimum(cfg, powers, ratios)
+
+    def write(folder: Path) -> None:
         from hfwr.output.io import write_dataset, write_json
 
-        written += write_dataset(ds, out, "sweep")
-        written.append(write_json(out / "optimum.json", optimum))
+        write_dataset(ds, folder, "sweep")
+        write_json(folder / "optimum.json", optimum)
+
+    written = _publish(out, write)
     data = {
         "points": sweep_points(ds),
         "optimum": optimum,
         "converged": bool(ds.attrs["converged"]),
     }
-    render(Output(data, view=_view, written=written), json_out, quiet)
+    return Output(data, view=_view, written=written)
 
 
-def _chunked_sweep(
-    cfg: Config,
-    powers: list[float],
-    ratios: list[float],
-    out: Path | None,
-    workers: int,
-    scheduler: str | None,
-    resume: bool,
-    grid: Path | None,
-    silent: bool,
-) -> Output:
+class _Chunked:
     """The chunked, resumable, parallel path of `hfwr sweep` (hfwr.analysis.parallel)."""
-    import json
-    import tempfile
 
-    from hfwr.analysis import parallel
-    from hfwr.errors import InputError
-    from hfwr.output.io import write_dataset
+    def __init__(
+        self,
+        cfg: Config,
+        powers: list[float],
+        ratios: list[float],
+        out: Path | None,
+        workers: int,
+        scheduler: str | None,
+        security: Any,
+        resume: bool,
+    ) -> None:
+        self.cfg, self.powers, self.ratios, self.out = cfg, powers, ratios, out
+        self.workers, self.scheduler, self.security, self.resume = (
+            workers,
+            scheduler,
+            security,
+            resume,
+        )
 
-    if resume and out is None:
-        raise InputError("--resume needs --out DIR (the folder holding the finished chunks)")
-    cases = parallel.load_grid(grid, cfg) if grid is not None else None
-    n_cases = len(cases) if cases else 1
-    with tempfile.TemporaryDirectory(prefix="hfwr-sweep-") as tmp:
-        store = out if out is not None else Path(tmp)
-        with _ChunkProgress(len(powers) * n_cases, len(ratios), silent) as report:
-            ds = parallel.run_sweep(
-                cfg,
-                powers,
-                ratios,
-                store,
-                cases=cases,
-                workers=workers,
-                scheduler=scheduler,
-                resume=resume,
-                progress=report,
-            )
-        written = list(write_dataset(ds, out, "sweep")) if out is not None else []
-        converged = bool(ds.attrs.get("converged", 1))
-        if "case" in ds.dims:
-            data: dict[str, Any] = {
-                "cases": json.loads(ds.attrs["cases_json"]),
-                "points": [sweep_points(ds.isel(case=i)) for i in range(ds.sizes["case"])],
-                "converged": converged,
-            }
-        else:
-            data = {"points": sweep_points(ds), "converged": converged}
-        solved = f"solved {ds['lift_g'].size} operating points in {n_cases} case(s)"
-    return Output(data, view=lambda _d: [solved], written=written)
+    def run(self, grid: Path | None, max_points: int, silent: bool) -> Output:
+        """Solve the chunks, merge them and publish the files, under one progress bar."""
+        import tempfile
+
+        with _ChunkProgress(len(self.powers) * len(self.ratios), silent) as bar:
+            cases = None
+            if grid is not None:
+                from hfwr.analysis import parallel
+
+                bar.stage("reading the design grid")
+                cases = parallel.load_grid(grid, self.cfg)
+                bar.points *= len(cases)
+                check_count(bar.points, max_points, "--grid cases × --power × --ratios")
+            with tempfile.TemporaryDirectory(prefix="hfwr-sweep-") as tmp:
+                store = self.out if self.out is not None else Path(tmp)
+                result = self._solve(store, cases, bar)
+                bar.stage("writing files")
+                doc, optimum_file = _chunked_document(result)
+                written = _publish(self.out, lambda f: _write_chunked(f, result, optimum_file))
+                bar.finish()
+        view = _view if "cases" not in doc else _grid_view
+        return Output(doc, view=view, written=written)
+
+    def _solve(self, store: Path, cases: Any, bar: _ChunkProgress) -> Any:
+        from hfwr.analysis import parallel
+
+        bar.stage("solving")
+        return parallel.run_chunked(
+            self.cfg,
+            self.powers,
+            self.ratios,
+            store,
+            cases=cases,
+            workers=self.workers,
+            scheduler=self.scheduler,
+            security=self.security,
+            resume=self.resume,
+            progress=bar.report,
+        )
+
+
+def _chunked_document(result: Any) -> tuple[dict[str, Any], Any]:
+    """(the JSON document, optimum.json's content) of a merged chunked sweep."""
+    ds = result.dataset
+    converged = bool(ds.attrs.get("converged", 1))
+    if "case" not in ds.dims:
+        doc = {"points": sweep_points(ds), "optimum": result.optimum, "converged": converged}
+        return doc, result.optimum
+    summary = [
+        case_summary(i, case, rows)
+        for i, (case, rows) in enumerate(zip(result.cases, result.optimum, strict=True))
+    ]
+    best = best_case(summary)
+    doc = {
+        "cases": result.cases,
+        "points": [sweep_points(ds.isel(case=i)) for i in range(ds.sizes["case"])],
+        "optimum": result.optimum,
+        "summary": summary,
+        "best_case": best,
+        "converged": converged,
+    }
+    per_case = [
+        {"case": s["case"], "updates": s["updates"], "optimum": rows, "summary": s}
+        for s, rows in zip(summary, result.optimum, strict=True)
+    ]
+    return doc, {"cases": per_case, "best_case": best}
+
+
+def _write_chunked(folder: Path, result: Any, optimum_file: Any) -> None:
+    from hfwr.output.io import write_dataset, write_json
+
+    write_dataset(result.dataset, folder, "sweep")
+    write_json(folder / "optimum.json", optimum_file)
 
 
 class _ChunkProgress:
-    """A rich progress bar over the chunks on stderr; ``with`` gives the ``progress`` callback."""
+    """A rich progress bar on stderr over the whole command: the chunks, then the files.
 
-    def __init__(self, total: int, per_task: int, silent: bool) -> None:
+    ``with`` gives the bar; :meth:`report` is the ``progress`` callback of the chunks,
+    :meth:`stage` names what runs now.
+    """
+
+    def __init__(self, points: int, silent: bool) -> None:
         import time
 
         from rich.progress import (
@@ -256,31 +462,41 @@ class _ChunkProgress:
         self._clock = time.perf_counter
         self._t0 = self._clock()
         self._start: int | None = None
-        self._per_task = per_task
+        self.points = points  # points of the whole grid
         self._bar = Progress(
-            TextColumn("sweep"),
+            TextColumn("sweep: {task.fields[stage]}"),
             BarColumn(),
             MofNCompleteColumn(),
-            TextColumn("chunks · {task.fields[rate]} points/s"),
+            TextColumn("steps · {task.fields[rate]} points/s"),
             TimeElapsedColumn(),
             TextColumn("ETA"),
             TimeRemainingColumn(),
             console=stderr_console(),
             disable=silent,
         )
-        self._task = self._bar.add_task("sweep", total=total, rate="–")
+        self._task = self._bar.add_task("sweep", total=None, rate="–", stage="starting")
+        self._total = 0
 
-    def __enter__(self) -> Any:
+    def __enter__(self) -> _ChunkProgress:
         self._bar.__enter__()
-        return self.report
+        return self
 
     def __exit__(self, *exc: object) -> None:
         self._bar.__exit__(None, None, None)
 
+    def stage(self, text: str) -> None:
+        """Name the stage that runs now."""
+        self._bar.update(self._task, stage=text)
+
     def report(self, done: int, total: int) -> None:
-        """Move the bar to ``done`` of ``total`` chunks, with the rate since the first call."""
+        """``done`` of ``total`` chunks finished; one more step counts the files."""
         if self._start is None:
             self._start = done
+        self._total = total
         dt = max(self._clock() - self._t0, 1e-9)
-        rate = (done - self._start) * self._per_task / dt
-        self._bar.update(self._task, completed=done, total=total, rate=f"{rate:,.0f}")
+        rate = (done - self._start) * self.points / max(total, 1) / dt
+        self._bar.update(self._task, completed=done, total=total + 1, rate=f"{rate:,.0f}")
+
+    def finish(self) -> None:
+        """Every step done (the files are written)."""
+        self._bar.update(self._task, completed=self._total + 1, total=self._total + 1, stage="done")

@@ -14,7 +14,7 @@ import math
 import os
 import tempfile
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
@@ -30,6 +30,7 @@ __all__ = [
     "atomic_write_text",
     "dataset_table",
     "dumps_json",
+    "netcdf_bytes",
     "read_dataset",
     "save_figure",
     "to_jsonable",
@@ -50,6 +51,8 @@ def to_jsonable(obj: Any) -> Any:
     tuples become lists, paths become strings, and every NaN or infinity becomes ``None``."""
     if obj is None or isinstance(obj, bool):
         return obj
+    if type(obj) is float:  # the common case first
+        return obj if math.isfinite(obj) else None
     if isinstance(obj, str):
         return str(obj)
     if isinstance(obj, np.bool_):
@@ -60,6 +63,8 @@ def to_jsonable(obj: Any) -> Any:
         x = float(obj)
         return x if math.isfinite(x) else None
     if isinstance(obj, np.ndarray):
+        if obj.dtype.kind == "f" and bool(np.isfinite(obj).all()):
+            return obj.astype(float).tolist()  # finite floats: no per-element work
         return to_jsonable(obj.tolist())
     if isinstance(obj, np.generic):
         return to_jsonable(obj.item())
@@ -146,6 +151,14 @@ def _new_file_mode(target: Path) -> int:
         return 0o666 & ~mask
 
 
+def _refuse_special(target: Path) -> None:
+    """Refuse to replace anything but a regular file: a symlink, device node, pipe or folder
+    given as an output file stays as it is (InputError, one line)."""
+    from hfwr.output.results import check_output_file
+
+    check_output_file(target, "output file")
+
+
 @contextmanager
 def _atomic_path(path: PathLike, suffix: str = ".tmp") -> Iterator[Path]:
     """A temporary path beside ``path``; renamed over ``path`` if the block succeeds, else removed.
@@ -153,6 +166,7 @@ def _atomic_path(path: PathLike, suffix: str = ".tmp") -> Iterator[Path]:
     ``suffix`` ends the temporary name (writers that infer a format from it need the real one).
     """
     target = Path(path)
+    _refuse_special(target)
     fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=target.parent)
     os.close(fd)
     tmp = Path(tmp_name)
@@ -194,6 +208,8 @@ def write_json(path: PathLike, obj: Any) -> Path:
 
 
 def _csv_cell(value: Any) -> Any:
+    if type(value) is float:  # the common case first
+        return value if math.isfinite(value) else ""
     v = to_jsonable(value)
     return "" if v is None else v
 
@@ -218,11 +234,30 @@ def write_csv(path: PathLike, header: Sequence[str], rows: Iterable[Sequence[Any
 # --------------------------------------------------------------------------- datasets
 
 
+def netcdf_bytes(ds: xr.Dataset) -> bytes:
+    """``ds`` as the bytes of a netCDF-4 file (h5netcdf engine), built in memory.
+
+    HDF5 never writes to disk itself: a full disk then fails in Python's own write, as a plain
+    ``OSError`` (HDF5 left a file it could not flush in a state that crashed the process with
+    SIGSEGV on its next call).
+    """
+    try:  # on a dask worker, xarray would take a cluster-wide lock named after the buffer
+        import dask
+
+        scheduler: Any = dask.config.set(scheduler="synchronous")
+    except ImportError:  # pragma: no cover - dask is optional
+        scheduler = nullcontext()
+    with scheduler:
+        return bytes(ds.drop_encoding().to_netcdf(engine="h5netcdf"))
+
+
 def write_netcdf(ds: xr.Dataset, path: PathLike) -> Path:
-    """Write ``ds`` as netCDF-4 (h5netcdf engine), atomically."""
-    with _atomic_path(path, suffix=".nc.tmp") as tmp:
-        ds.to_netcdf(tmp, engine="h5netcdf")
-    return Path(path)
+    """Write ``ds`` as netCDF-4 (h5netcdf engine), atomically (see :func:`netcdf_bytes`).
+
+    Encodings read from other files are dropped, so that strings are written whole (a
+    ``reason`` read from a file whose strings were all empty carried a one-character width).
+    """
+    return atomic_write_bytes(path, netcdf_bytes(ds))
 
 
 def read_dataset(path: PathLike) -> xr.Dataset:
