@@ -38,13 +38,16 @@ COLUMN = {
 
 CFG = default_config()
 
+
 def write(path: Path, text: str) -> Path:
     path.write_text(text, encoding="utf-8")
     return path
 
+
 def write_rows(path: Path, header: list[str], rows: list[list[float]]) -> Path:
     lines = [",".join(header)] + [",".join(repr(float(v)) for v in row) for row in rows]
     return write(path, "\n".join(lines) + "\n")
+
 
 def bench_file(
     path: Path, thr: np.ndarray, noise: dict[str, float] | None = None, seed: int = 0
@@ -58,13 +61,16 @@ def bench_file(
     rows = [[t, *(cols[q][i] for q in EQ)] for i, t in enumerate(thr)]
     return write_rows(path, header, rows)
 
+
 def sig(x: float, n: int = 4) -> str:
     return f"{x:.{n - 1}e}"
+
 
 def one_line(err: pytest.ExceptionInfo[ConfigError]) -> str:
     text = str(err.value)
     assert "\n" not in text
     return text
+
 
 GOOD_BENCH = "throttle_pct,current_a,voltage_v\n10,1.4,0.46\n20,2.3,0.73\n30,3.2,1.02\n"
 GOOD_LIFT = "power_w,ratio,lift_g\n10,0.5,40\n10,0.5,41\n15,0.25,60\n"
@@ -74,12 +80,12 @@ BAD_BENCH = {
     "missing column": ("throttle_pct,current_a\n10,1\n", ["header (line 1)", "voltage_v"]),
     "wrong unit": (
         "throttle_pct,current_mA,voltage_v\n10,1400,0.46\n",
-        ["header (line 1)", "current_mA", "wrong unit", "current_a"],
+        ["header (line 1)", "column 2", "wrong unit", "current_a"],
     ),
     "no unit": ("throttle_pct,current,voltage_v\n10,1,0.46\n", ["column current", "current_a"]),
     "non-numeric cell": (
         "throttle_pct,current_a,voltage_v\n10,1.4,0.46\n20,abc,0.73\n",
-        ["row 2 (line 3)", "column current_a", "'abc'"],
+        ["row 2 (line 3)", "column current_a", "not a number"],
     ),
     "empty file": ("", ["line 1", "empty file", "throttle_pct", "current_a", "voltage_v"]),
     "blank file": ("\n  \n", ["line 1", "empty file", "current_a"]),
@@ -122,7 +128,7 @@ BAD_BENCH = {
     ),
     "duplicate column": (
         "throttle_pct,current_a,Current_A,voltage_v\n10,1,1,1\n",
-        ["header (line 1)", "Current_A", "duplicate"],
+        ["header (line 1)", "column 3", "duplicate"],
     ),
     "row after blank lines": (
         "throttle_pct,current_a,voltage_v\n\n10,1.4,0.46\n\n20,x,1\n",
@@ -130,7 +136,7 @@ BAD_BENCH = {
     ),
     "speed as omega": (
         "throttle_pct,current_a,voltage_v,omega_rad_s\n10,1.4,0.46,700\n",
-        ["header (line 1)", "omega_rad_s", "rpm"],
+        ["header (line 1)", "column 4", "rpm"],
     ),
     "negative rpm": (
         "throttle_pct,current_a,voltage_v,rpm\n10,1.4,0.46,-5\n",
@@ -142,14 +148,14 @@ BAD_LIFT = {
     "missing column": ("power_w,ratio\n10,0.5\n", ["header (line 1)", "lift_g"]),
     "wrong unit": (
         "power_w,ratio,lift_N\n10,0.5,0.4\n",
-        ["header (line 1)", "lift_N", "wrong unit", "lift_g"],
+        ["header (line 1)", "column 3", "wrong unit", "lift_g"],
     ),
-    "wrong power unit": ("power_mw,ratio,lift_g\n10,0.5,4\n", ["power_mw", "power_w"]),
-    "ratio in percent": ("power_w,ratio_pct,lift_g\n10,50,4\n", ["ratio_pct", "wrong unit"]),
-    "rpm as omega": ("power_w,ratio,lift_g,omega_rad_s\n10,0.5,4,100\n", ["omega_rad_s", "rpm"]),
+    "wrong power unit": ("power_mw,ratio,lift_g\n10,0.5,4\n", ["column 1", "power_w"]),
+    "ratio in percent": ("power_w,ratio_pct,lift_g\n10,50,4\n", ["column 2", "wrong unit"]),
+    "rpm as omega": ("power_w,ratio,lift_g,omega_rad_s\n10,0.5,4,100\n", ["column 4", "rpm"]),
     "non-numeric cell": (
         "power_w,ratio,lift_g\n10,0.5,4\n12,half,5\n",
-        ["row 2 (line 3)", "column ratio", "'half'"],
+        ["row 2 (line 3)", "column ratio", "not a number"],
     ),
     "empty file": ("", ["line 1", "empty file", "power_w", "ratio", "lift_g"]),
     "header only": ("power_w,ratio,lift_g\n", ["row 1 (line 2)", "no data rows", "lift_g"]),
@@ -192,6 +198,7 @@ def lift_file(path: Path, cfg: Config, sigma: float, seed: int, trials: int = 3)
         for _ in range(trials)
     ]
     return write_rows(path, ["power_w", "ratio", "lift_g"], rows)
+
 
 def strict_json(text: str) -> Any:
     def reject(name: str) -> Any:

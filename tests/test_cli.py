@@ -339,7 +339,13 @@ def test_sweep_json_contract(swept: tuple[Any, Path]) -> None:
 
 def test_sweep_files_round_trip(swept: tuple[Any, Path]) -> None:
     data, out = swept
-    assert sorted(p.name for p in out.iterdir()) == ["optimum.json", "sweep.csv", "sweep.nc"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        ".hfwr.lock",  # the folder's lock (hfwr.output.results)
+        "manifest.json",  # the result set's manifest, written last
+        "optimum.json",
+        "sweep.csv",
+        "sweep.nc",
+    ]
     ds = read_dataset(out / "sweep.nc")
     assert ds["lift_g"].dims == ("power", "ratio")
     lift = [p["lift_g"] for p in data["points"]]

@@ -15,7 +15,11 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from hfwr._cache import configure_numba_cache
+
 __version__ = "0.1.0"
+
+configure_numba_cache()  # numba's cache in a per-user folder, before numba is imported
 
 __all__ = [
     "__version__",

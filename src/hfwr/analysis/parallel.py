@@ -566,7 +566,7 @@ def _run_dask(
             ): t
             for t in todo
         }
-        for fu in as_completed(list(futs)):
+        for fu in as_completed(list(futs), loop=client.loop):
             t = futs[fu]
             try:
                 data = fu.result()

@@ -29,6 +29,7 @@ from hfwr.calibrate.statistics import (
     normal_two_sided_p,
     ols,
     r_squared,
+    residual_summary,
     significant,
     t_interval,
     t_quantile,
@@ -138,26 +139,30 @@ class DCMotorFit:
             }
         return params
 
-    def _voltage_fit_dict(self) -> dict[str, Any]:
-        rows = [
-            {
-                "line": int(ln),
-                "current_a": i,
-                "rpm": w * RPM_PER_RAD_S,
-                "measured_voltage_v": u,
-                "fitted_voltage_v": f,
-                "residual_v": f - u,
-            }
-            for ln, i, w, u, f in zip(
-                self.voltage_lines,
-                self.current_a,
-                self.motor_omega_rad_s,
-                self.voltage_v,
-                self.voltage_fitted_v,
-                strict=True,
-            )
-        ]
-        return {
+    def _voltage_fit_dict(self, with_rows: bool) -> dict[str, Any]:
+        rows = (
+            [
+                {
+                    "line": int(ln),
+                    "current_a": i,
+                    "rpm": w * RPM_PER_RAD_S,
+                    "measured_voltage_v": u,
+                    "fitted_voltage_v": f,
+                    "residual_v": f - u,
+                }
+                for ln, i, w, u, f in zip(
+                    self.voltage_lines,
+                    self.current_a,
+                    self.motor_omega_rad_s,
+                    self.voltage_v,
+                    self.voltage_fitted_v,
+                    strict=True,
+                )
+            ]
+            if with_rows
+            else []
+        )
+        record: dict[str, Any] = {
             "equation": "U - V_b = R I + omega_m / Kv, omega_m = rpm * pi / 30, "
             f"V_b = {self.brush_drop_v:g} V fixed",
             "r2": self.voltage_r2,
@@ -165,10 +170,15 @@ class DCMotorFit:
             "n": self.voltage_n,
             "dof": self.voltage_dof,
             "correlation_r_inv_kv": self.correlation,
-            "residuals": rows,
+            "residuals": residual_summary(
+                self.voltage_fitted_v - self.voltage_v, self.voltage_lines, "V"
+            ),
         }
+        if with_rows:
+            record["residual_rows"] = rows
+        return record
 
-    def _current_fit_dict(self) -> dict[str, Any] | None:
+    def _current_fit_dict(self, with_rows: bool) -> dict[str, Any] | None:
         if (
             self.torque_nm is None
             or self.motor_torque_nm is None
@@ -177,13 +187,8 @@ class DCMotorFit:
             or self.current_fitted_a is None
         ):
             return None
-        return {
-            "equation": "I = I0 + Kv Q_m, Q_m = (torque_nm + Q_f) / (N eta)",
-            "r2": self.current_r2,
-            "rmse_a": self.current_rmse_a,
-            "n": self.current_n,
-            "dof": self.current_dof,
-            "residuals": [
+        rows = (
+            [
                 {
                     "line": int(ln),
                     "torque_nm": q,
@@ -200,10 +205,26 @@ class DCMotorFit:
                     self.current_fitted_a,
                     strict=True,
                 )
-            ],
+            ]
+            if with_rows
+            else []
+        )
+        record: dict[str, Any] = {
+            "equation": "I = I0 + Kv Q_m, Q_m = (torque_nm + Q_f) / (N eta)",
+            "r2": self.current_r2,
+            "rmse_a": self.current_rmse_a,
+            "n": self.current_n,
+            "dof": self.current_dof,
+            "residuals": residual_summary(
+                self.current_fitted_a - self.measured_current_a, self.current_lines, "A"
+            ),
         }
+        if with_rows:
+            record["residual_rows"] = rows
+        return record
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self, rows: bool = False) -> dict[str, Any]:
+        """The DC fit as JSON; ``residuals`` are summaries, ``rows`` adds ``residual_rows``."""
         return {
             "model": "first-order DC motor (motor1 with a brush drop): U = R I + V_b + omega_m/Kv, "
             "I = I0 + Kv Q_m",
@@ -222,8 +243,8 @@ class DCMotorFit:
                 "friction_torque_nm": self.friction_torque_nm,
             },
             "parameters": self._parameters_dict(),
-            "voltage_fit": self._voltage_fit_dict(),
-            "current_fit": self._current_fit_dict(),
+            "voltage_fit": self._voltage_fit_dict(rows),
+            "current_fit": self._current_fit_dict(rows),
             "kv_consistency": self.kv_consistency,
             "identifiable": list(self.identifiable),
             "confidence": CONFIDENCE,
@@ -408,8 +429,7 @@ def _current_equation(
         )
     if np.ptp(torque) <= 0.0:
         raise DataError(
-            f"{where_q}: every row has torque_nm = {torque[0]:g}; I = I0 + Kv Q_m needs two "
-            "torques"
+            f"{where_q}: every row has torque_nm = {torque[0]:g}; I = I0 + Kv Q_m needs two torques"
         )
     design_q = np.column_stack([q_m, np.ones(nq)])
     fit = ols(design_q, i_meas)
@@ -601,8 +621,7 @@ def _no_load_update(fit: DCMotorFit, base: Config) -> tuple[float | None, str, s
         )
     return (
         None,
-        f"fitted I0 = {i0.value:.4g} A is significantly negative: kept from the base "
-        "configuration",
+        f"fitted I0 = {i0.value:.4g} A is significantly negative: kept from the base configuration",
         f"no_load_current_a kept from the base configuration ({kept:g} A): "
         f"the fitted I0 = {i0.value:.4g} A is significantly negative",
     )

@@ -17,7 +17,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hfwr.calibrate.dc_fit import VOLTAGE_AT, DCMotorFit, dc_motor_updates, fit_dc_motor
-from hfwr.calibrate.statistics import CONFIDENCE, ols, r_squared, t_interval, t_quantile
+from hfwr.calibrate.statistics import (
+    CONFIDENCE,
+    ols,
+    r_squared,
+    residual_summary,
+    t_interval,
+    t_quantile,
+)
 from hfwr.calibrate.tables import Table
 from hfwr.config import Config
 from hfwr.errors import ConfigError, DataError, InputError
@@ -79,8 +86,23 @@ class LineFit:
         """fitted - measured, per row."""
         return self.fitted - self.measured
 
-    def to_dict(self) -> dict[str, Any]:
-        return {
+    def residual_rows(self) -> list[dict[str, Any]]:
+        """One record per row: file line, throttle, measured, fitted, residual (fit - data)."""
+        return [
+            {"line": int(ln), "throttle_pct": t, "measured": m, "fitted": f, "residual": r}
+            for ln, t, m, f, r in zip(
+                self.lines,
+                self.throttle.tolist(),
+                self.measured.tolist(),
+                self.fitted.tolist(),
+                self.residuals.tolist(),
+                strict=True,
+            )
+        ]
+
+    def to_dict(self, rows: bool = False) -> dict[str, Any]:
+        """The fit as JSON; ``residuals`` is a summary, ``rows`` adds ``residual_rows``."""
+        record = {
             "column": self.column,
             "unit": self.unit,
             "slope": self.slope,
@@ -95,18 +117,11 @@ class LineFit:
             "n": self.n,
             "dof": self.dof,
             "fields": {self.slope_field: self.slope, self.offset_field: self.offset},
-            "residuals": [
-                {"line": int(ln), "throttle_pct": t, "measured": m, "fitted": f, "residual": r}
-                for ln, t, m, f, r in zip(
-                    self.lines,
-                    self.throttle,
-                    self.measured,
-                    self.fitted,
-                    self.residuals,
-                    strict=True,
-                )
-            ],
+            "residuals": residual_summary(self.residuals, self.lines, self.unit),
         }
+        if rows:
+            record["residual_rows"] = self.residual_rows()
+        return record
 
 
 def fit_line(data: Table, quantity: str) -> LineFit:
@@ -130,6 +145,11 @@ def fit_line(data: Table, quantity: str) -> LineFit:
     if np.ptp(x) <= 0.0:
         raise DataError(
             f"{where}: every row has throttle_pct = {x[0]:g}; a line needs two throttles"
+        )
+    if np.ptp(y) <= 0.0:
+        raise DataError(
+            f"{where}: every row has {column} = {y[0]:g} {unit}; the line of Eq 17/18 needs "
+            "values that change with the throttle"
         )
     line = ols(np.column_stack([x, np.ones(n)]), y)
     slope, offset = float(line.coef[0]), float(line.coef[1])
@@ -156,6 +176,11 @@ def fit_line(data: Table, quantity: str) -> LineFit:
             f"motors.{slope_field} > 0"
         )
     resid = y - (slope * x + offset)
+    stats = (slope, offset, se_slope, se_offset, r_squared(y, resid))
+    if not all(math.isfinite(v) for v in stats):
+        raise DataError(
+            f"{where}: the fit's statistics are not finite numbers; check the column's values"
+        )
     return LineFit(
         quantity=quantity,
         column=column,
@@ -199,11 +224,11 @@ class MotorFit:
     dc_comments: dict[str, str] = field(default_factory=dict)
     dc_notes: tuple[str, ...] = ()
 
-    def dc_dict(self) -> dict[str, Any] | None:
+    def dc_dict(self, rows: bool = False) -> dict[str, Any] | None:
         """The ``"dc"`` record of the JSON: the DC fit, what it wrote and what it kept."""
         if self.dc is None:
             return None
-        record = self.dc.to_dict()
+        record = self.dc.to_dict(rows)
         written = {k.removeprefix("motor."): v for k, v in self.dc_fields.items()}
         section = self.config.motor.model_dump()
         record["torque_at"] = self.torque_at
@@ -213,14 +238,15 @@ class MotorFit:
         record["motor"] = section
         return record
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self, rows: bool = False) -> dict[str, Any]:
+        """The fit as JSON (docs/calibration.md); ``rows``: every row's residual as well."""
         m = self.config.motors
         fields = [f for q in MOTOR_LINES.values() for f in q[2:]]
         record = {
             "data": self.data.path,
             "n_rows": self.data.n_rows,
             "ignored_columns": list(self.data.ignored),
-            "fits": {q: f.to_dict() for q, f in self.fits.items()},
+            "fits": {q: f.to_dict(rows) for q, f in self.fits.items()},
             "motors": {f: getattr(m, f) for f in fields},
             "kept_from_config": list(self.kept),
             "idle_power_w": idle_power(m),
@@ -228,7 +254,7 @@ class MotorFit:
             "warnings": list(self.warnings),
         }
         if self.dc is not None:
-            record["dc"] = self.dc_dict()
+            record["dc"] = self.dc_dict(rows)
         return record
 
 

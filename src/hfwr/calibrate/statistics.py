@@ -27,6 +27,7 @@ __all__ = [
     "normal_two_sided_p",
     "ols",
     "r_squared",
+    "residual_summary",
     "significant",
     "t_interval",
     "t_quantile",
@@ -109,9 +110,35 @@ def ols(design: FloatArray, y: FloatArray) -> LeastSquares:
 
 
 def r_squared(y: FloatArray, resid: FloatArray) -> float:
-    """``R² = 1 - SSR / SST``, SST about the mean of ``y``; NaN when y is constant [-]."""
-    sst = float(np.sum((y - y.mean()) ** 2))
-    return 1.0 - float(resid @ resid) / sst if sst > 0 else float("nan")
+    """``R² = 1 - SSR / SST``, SST about the mean of ``y``; NaN when y is constant [-].
+
+    Computed on ``y`` scaled by its largest magnitude (R² does not depend on the scale), so
+    that values near the limits of floating point neither overflow nor underflow.
+    """
+    scale = float(np.max(np.abs(y))) if y.size else 0.0
+    if not math.isfinite(scale) or scale == 0.0:
+        return float("nan")
+    ys, rs = y / scale, resid / scale
+    sst = float(np.sum((ys - ys.mean()) ** 2))
+    return 1.0 - float(rs @ rs) / sst if sst > 0 else float("nan")
+
+
+def residual_summary(residuals: FloatArray, lines: NDArray[np.int_], unit: str) -> dict[str, Any]:
+    """The residuals of a fit in a few numbers: how many, their RMS and the largest one.
+
+    ``max_abs_line`` is the file line of the largest |residual| (``None`` without rows).
+    """
+    n = int(residuals.size)
+    if n == 0:
+        return {"n": 0, "rms": None, "max_abs": None, "max_abs_line": None, "unit": unit}
+    k = int(np.argmax(np.abs(residuals)))
+    return {
+        "n": n,
+        "rms": float(np.sqrt(np.mean(residuals**2))),
+        "max_abs": float(abs(residuals[k])),
+        "max_abs_line": int(lines[k]),
+        "unit": unit,
+    }
 
 
 @dataclass(frozen=True)

@@ -9,8 +9,11 @@ Column names carry the unit as a suffix (docs/calibration.md):
   ``frequency_hz``: one row per trial; repeated trials at one (power, ratio) are allowed.
 
 :func:`read_table` validates every cell and raises :class:`hfwr.errors.DataError` with one line
-that names the file, the data row (and file line) and the column. Values are kept in the units
-of the column names (%, A, V, Hz, N m, rpm, W, g); the fits convert to SI.
+that names the file, the data row (and file line) and the column, never the text of the file
+(a file that is not what it should be may hold anything). Every column has a physical range
+(:data:`BENCH_COLUMNS`, :data:`LIFT_COLUMNS`, docs/calibration.md); a file holds at most
+:data:`MAX_ROWS` data rows. Values are kept in the units of the column names (%, A, V, Hz,
+N m, rpm, W, g); the fits convert to SI.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from hfwr.errors import DataError
 __all__ = [
     "BENCH_COLUMNS",
     "LIFT_COLUMNS",
+    "MAX_ROWS",
     "Column",
     "Table",
     "load_bench_csv",
@@ -76,29 +80,32 @@ class Column:
 
 BENCH_COLUMNS: tuple[Column, ...] = (
     Column("throttle_pct", "throttle", "%", True, 0.0, 100.0, "ESC PWM duty Thr", ("thr", "pwm")),
-    Column("current_a", "current", "A", True, 0.0, None, "motor current I (Eq 17)"),
-    Column("voltage_v", "voltage", "V", True, 0.0, None, "motor voltage U (Eq 17)"),
-    Column("frequency_hz", "frequency", "Hz", False, 0.0, None, "flapping frequency f (Eq 18)"),
-    Column("torque_nm", "torque", "N m", False, 0.0, None, "rotation-motor torque M (Eq 18)"),
+    Column("current_a", "current", "A", True, 0.0, 1000.0, "motor current I (Eq 17)"),
+    Column("voltage_v", "voltage", "V", True, 0.0, 1000.0, "motor voltage U (Eq 17)"),
+    Column("frequency_hz", "frequency", "Hz", False, 0.0, 1000.0, "flapping frequency f (Eq 18)"),
+    Column("torque_nm", "torque", "N m", False, 0.0, 100.0, "rotation-motor torque M (Eq 18)"),
     Column(
         "rpm",
         "rpm",
         "rpm",
         False,
         0.0,
-        None,
+        1e6,
         "motor shaft speed [rev/min] (DC fit, --dc)",
         ("omega", "speed"),
     ),
 )
 
 LIFT_COLUMNS: tuple[Column, ...] = (
-    Column("power_w", "power", "W", True, 0.0, None, "total electrical power P_total"),
+    Column("power_w", "power", "W", True, 0.0, 1e4, "total electrical power P_total"),
     Column("ratio", "ratio", "", True, 0.0, 1.0, "hybrid ratio ϑ (Eq 19)", ("theta",)),
-    Column("lift_g", "lift", "g", True, 0.0, None, "measured mean lift, grams-force"),
-    Column("rpm", "rpm", "rpm", False, 0.0, None, "rotation speed [rev/min]", ("omega", "speed")),
-    Column("frequency_hz", "frequency", "Hz", False, 0.0, None, "flapping frequency f"),
+    Column("lift_g", "lift", "g", True, 0.0, 1e5, "measured mean lift, grams-force"),
+    Column("rpm", "rpm", "rpm", False, 0.0, 1e6, "rotation speed [rev/min]", ("omega", "speed")),
+    Column("frequency_hz", "frequency", "Hz", False, 0.0, 1000.0, "flapping frequency f"),
 )
+
+MAX_ROWS = 1_000_000
+"""The most data rows a calibration file may hold (reading 10⁶ rows takes about 10 s)."""
 
 
 def schema_text(columns: Sequence[Column]) -> str:
@@ -154,11 +161,11 @@ def _header_problem(cell: str, columns: Sequence[Column]) -> str | None:
     words = [w for w in re.split(r"[_\s\[\]()/.-]+", cell) if w]
     if not words:
         return None
-    head, unit = words[0], "_".join(words[1:])
+    head, unit = words[0], "_".join(words[1:])  # unit: only tested, never quoted
     for col in columns:
         expect = f"{col.name} [{col.unit}]" if col.unit else f"{col.name} (a fraction 0..1)"
         if head == col.quantity:
-            got = f"wrong unit {unit!r}" if unit else "no unit"
+            got = "wrong unit" if unit else "no unit"
             return f"{got} for the {col.description}: expected the column {expect}"
         if head in col.aliases:
             return f"the {col.description} must be headed {expect}"
@@ -236,12 +243,12 @@ def _column_index(
             continue
         if cell in index:
             raise DataError(
-                f"{where_h}, column {raw_header[j]}: duplicate column (columns {index[cell] + 1}"
+                f"{where_h}, column {j + 1}: duplicate column {cell} (columns {index[cell] + 1}"
                 f" and {j + 1})"
             )
         problem = _header_problem(cell, columns)
         if problem:
-            raise DataError(f"{where_h}, column {raw_header[j]}: {problem}")
+            raise DataError(f"{where_h}, column {j + 1}: {problem}")
         if any(cell == c.name for c in columns):
             index[cell] = j
         else:
@@ -260,17 +267,15 @@ def _cell_value(cell: str, col: Column, where_c: str) -> float:
     try:
         x = float(cell)
     except ValueError:
-        raise DataError(f"{where_c}: {cell!r} is not a number") from None
+        raise DataError(f"{where_c}: not a number; {col.name} must be {col.range_text()}") from None
     if not math.isfinite(x):
-        raise DataError(f"{where_c}: {cell!r} is not a finite number")
+        raise DataError(f"{where_c}: not a finite number; {col.name} must be {col.range_text()}")
     lo, hi = col.minimum, col.maximum
     if lo is not None and x < lo:
         what = "negative" if lo == 0.0 else f"below {lo:g}"
-        raise DataError(f"{where_c}: {cell} is {what}; {col.name} must be {col.range_text()}")
+        raise DataError(f"{where_c}: {x:g} is {what}; {col.name} must be {col.range_text()}")
     if hi is not None and x > hi:
-        raise DataError(
-            f"{where_c}: {cell} is above {hi:g}; {col.name} must be {col.range_text()}"
-        )
+        raise DataError(f"{where_c}: {x:g} is above {hi:g}; {col.name} must be {col.range_text()}")
     return x
 
 
@@ -287,8 +292,13 @@ def read_table(path: str | Path, columns: Sequence[Column], kind: str) -> Table:
     records = rows.records
     if not records:
         raise DataError(
-            f"{name}: row 1 (line {rows.header_line + 1}): no data rows below the header (columns "
-            f"{', '.join(rows.raw_header)})"
+            f"{name}: row 1 (line {rows.header_line + 1}): no data rows below the header; "
+            f"expected rows of {schema}"
+        )
+    if len(records) > MAX_ROWS:
+        raise DataError(
+            f"{name}: {len(records):,} data rows, more than the {MAX_ROWS:,} a calibration "
+            "file may hold"
         )
     values = {c.name: np.full(len(records), np.nan) for c in columns if c.name in index}
     lines = np.array([ln for ln, _ in records], dtype=int)

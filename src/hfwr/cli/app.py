@@ -9,6 +9,7 @@ matplotlib, numba or the calibration code.
 from __future__ import annotations
 
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import Annotated, Any
 
@@ -71,20 +72,30 @@ class OneLineErrors(TyperGroup):
 
         if not standalone_mode:
             return run()
+        with warnings.catch_warnings(record=True) as caught:
+            code = self._run_one_line(run)
+        if code == 0:  # an error is one line: the warnings on the way to it are dropped
+            for w in caught:
+                warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+        sys.exit(code)
+
+    @staticmethod
+    def _run_one_line(run: Any) -> int:
+        """Run the command; its exit status, hfwr and usage errors printed as one line."""
         try:
             rv = run()
         except HfwrError as err:
             echo_error(error_text(err))
-            sys.exit(error_exit_code(err))
+            return error_exit_code(err)
         except _ClickException as err:
-            sys.exit(_usage_error(err))
+            return _usage_error(err)
         except typer.Abort:
             echo_error("aborted")
-            sys.exit(1)
+            return 1
         except OSError as err:
             echo_error(str(err))
-            sys.exit(1)
-        sys.exit(rv if isinstance(rv, int) else 0)
+            return 1
+        return rv if isinstance(rv, int) else 0
 
 
 def _usage_error(err: Exception) -> int:

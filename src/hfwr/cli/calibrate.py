@@ -231,6 +231,14 @@ def motor(
             "[motor] rotation gear) or at the 'motor' shaft.",
         ),
     ] = None,
+    rows: Annotated[
+        bool,
+        typer.Option(
+            "--rows",
+            help="With --json: every row's residual too (residual_rows); by default each fit's "
+            "residuals are a summary (n, rms, max_abs, max_abs_line).",
+        ),
+    ] = False,
     quiet: QuietOpt = False,
 ) -> None:
     """Fit Eq 17 (I, U vs throttle) and Eq 18 (f, M vs throttle).
@@ -268,7 +276,7 @@ def motor(
             atomic_write_text(out, motor_config_toml(fit))
         if plot is not None:
             save_figure(motor_fit_figure(fit), plot)
-        result = _fit_output(fit.to_dict(), lambda _d: _motor_view(fit), out, plot)
+        result = _fit_output(fit.to_dict(rows), lambda _d: _motor_view(fit), out, plot)
         render(result, json_out, quiet)
 
 

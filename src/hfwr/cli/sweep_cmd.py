@@ -44,6 +44,11 @@ DEFAULT_POWERS_TEXT = "10,15,20,25,30"
 CHUNKED_ABOVE = 5000
 """Grids with more points than this take the chunked path."""
 
+CHUNK_POINTS = 2000
+"""Points per chunk of the chunked path (:data:`hfwr.analysis.parallel.CHUNK_POINTS`, pinned
+by a test): ``--workers N`` on a grid of at most this many points solves it in this process,
+as one chunk would."""
+
 SWEEP_POINT_KEYS = (
     "power_w",
     "ratio",
@@ -248,8 +253,8 @@ def sweep(
         Path | None,
         typer.Option(
             "--grid",
-            help="Design-grid TOML ([grid], [montecarlo]; docs/grids.md): one sweep per case, "
-            "a summary per case and the best case.",
+            help="Design-grid TOML ([grid], [montecarlo]): one sweep per case, a summary per "
+            "case and the best case (docs/grids.md).",
         ),
     ] = None,
     max_points: MaxPointsOpt = MAX_POINTS,
@@ -258,8 +263,9 @@ def sweep(
     """Sweep power × hybrid ratio (Eqs 17-25) for the best ratio.
 
     Lift [g] per total power [W] and ratio, and the ratio of largest C_Z and of largest lift
-    per power. More than 5000 points, --workers, --scheduler, --resume or --grid: the chunked
-    path (chunks in --out/sweep.chunks), with the same tables and files.
+    per power. More than 5000 points, --workers (on more than 2000 points), --scheduler,
+    --resume or --grid: the chunked path (chunks in --out/sweep.chunks), with the same tables
+    and files.
     """
     from hfwr.config import load_config
     from hfwr.ranges import parse_range
@@ -272,7 +278,10 @@ def sweep(
     check_count(n, max_points, "--power × --ratios")
     check_powers(cfg, powers)
     check_workers(workers)
-    chunked = workers > 1 or scheduler is not None or resume or grid is not None
+    # --workers splits a grid into chunks; a grid of one chunk has nothing to split
+    chunked = (
+        (workers > 1 and n > CHUNK_POINTS) or scheduler is not None or resume or grid is not None
+    )
     security = _check_scheduler(scheduler, scheduler_security)
     if resume and out is None:
         from hfwr.errors import InputError
