@@ -94,3 +94,52 @@ def test_motor_fit_needs_three_rows_and_two_throttles(tmp_path: Path) -> None:
     )
     with pytest.raises(DataError, match="slope"):
         fit_motor(load_bench_csv(flat), CFG)
+
+
+# --------------------------------------------------------------------------- issue 17
+
+
+def test_json_summarises_residuals_and_lists_rows_on_request(tmp_path: Path) -> None:
+    """Item 14: the JSON held every row's residual (77 MB at 10^5 rows)."""
+    path = bench_file(tmp_path / "bench.csv", np.arange(10.0, 100.1, 5.0), {"current": 0.02})
+    fit = fit_motor(load_bench_csv(path), CFG)
+    line = fit.fits["current"]
+    summary = fit.to_dict()["fits"]["current"]["residuals"]
+    k = int(np.argmax(np.abs(line.residuals)))
+    assert summary == {
+        "n": line.n,
+        "rms": pytest.approx(float(np.sqrt(np.mean(line.residuals**2))), rel=1e-12),
+        "max_abs": pytest.approx(abs(float(line.residuals[k])), rel=1e-12),
+        "max_abs_line": int(line.lines[k]),
+        "unit": "A",
+    }
+    assert "residual_rows" not in fit.to_dict()["fits"]["current"]
+    rows = fit.to_dict(rows=True)["fits"]["current"]["residual_rows"]
+    assert len(rows) == line.n and rows[k]["line"] == summary["max_abs_line"]
+
+
+def test_a_column_that_does_not_change_is_refused(tmp_path: Path) -> None:
+    """Item 11: a constant column fitted a slope of rounding noise with R² null."""
+    text = "throttle_pct,current_a,voltage_v\n" + "".join(
+        f"{t},1.5,{0.5 + 0.01 * t}\n" for t in (10, 20, 30, 40)
+    )
+    with pytest.raises(DataError, match=r"current_a = 1\.5 A") as err:
+        fit_line(load_bench_csv(write(tmp_path / "flat.csv", text)), "current")
+    assert "change with the throttle" in one_line(err)
+
+
+def test_tiny_values_give_finite_statistics_or_one_line(tmp_path: Path) -> None:
+    """Item 11: values near the floating-point limits gave a null R² (finite statistics or a
+    one-line DataError, never a NaN)."""
+    for scale in (1e-150, 1e-300):
+        text = "throttle_pct,current_a,voltage_v\n" + "".join(
+            f"{t},{t * scale * (1 + 0.01 * (t % 3))},{t * scale}\n" for t in (10, 20, 30, 40, 50)
+        )
+        data = load_bench_csv(write(tmp_path / "tiny.csv", text))
+        try:
+            fit = fit_line(data, "current")
+        except DataError as err:
+            assert "\n" not in str(err) and "current_a" in str(err)
+            continue
+        assert np.isfinite([fit.slope, fit.offset, fit.slope_stderr, fit.r2]).all()
+        assert 0.9 < fit.r2 <= 1.0

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -84,3 +85,75 @@ def test_schemas_carry_units_in_names() -> None:
     ]
     assert [c.name for c in LIFT_COLUMNS if c.required] == ["power_w", "ratio", "lift_g"]
     assert [c.name for c in BENCH_COLUMNS if not c.required] == ["frequency_hz", "torque_nm", "rpm"]
+
+
+# --------------------------------------------------------------------------- issue 17
+
+
+@pytest.mark.parametrize(
+    ("loader", "header", "column", "value"),
+    [
+        (load_bench_csv, "throttle_pct,current_a,voltage_v", "current_a", "1e300"),
+        (load_bench_csv, "throttle_pct,current_a,voltage_v", "voltage_v", "5000"),
+        (load_bench_csv, "throttle_pct,current_a,voltage_v,torque_nm", "torque_nm", "1e3"),
+        (load_bench_csv, "throttle_pct,current_a,voltage_v,rpm", "rpm", "2e6"),
+        (load_bench_csv, "throttle_pct,current_a,voltage_v,frequency_hz", "frequency_hz", "1e4"),
+        (load_lift_csv, "power_w,ratio,lift_g", "power_w", "1e300"),
+        (load_lift_csv, "power_w,ratio,lift_g", "lift_g", "1e7"),
+    ],
+)
+def test_columns_have_physical_ranges(
+    tmp_path: Path, loader: Any, header: str, column: str, value: str
+) -> None:
+    """Item 11: every current at 1e300 A fitted a slope of 1.8e282 A/% (ranges: docs)."""
+    names = header.split(",")
+    good = {"throttle_pct": "10", "current_a": "1", "voltage_v": "3", "power_w": "10",
+            "ratio": "0.5", "lift_g": "40"}
+    cells = [value if n == column else good.get(n, "1") for n in names]
+    path = write(tmp_path / "d.csv", f"{header}\n{','.join(cells)}\n")
+    with pytest.raises(DataError, match=f"column {column}: .* is above") as err:
+        loader(path)
+    assert "must be in [0, " in one_line(err)
+
+
+def test_errors_name_the_position_not_the_text(tmp_path: Path) -> None:
+    """Item 16: an error quoted the file's text (a password file's first line)."""
+    path = write(tmp_path / "p.csv", "throttle_pct,current_a,voltage_v\n10,s3cr3t-token,1\n")
+    with pytest.raises(DataError) as err:
+        load_bench_csv(path)
+    text = one_line(err)
+    assert "row 1 (line 2), column current_a: not a number" in text and "s3cr3t" not in text
+    path = write(tmp_path / "h.csv", "throttle_pct,current_private-key,voltage_v\n10,1,1\n")
+    with pytest.raises(DataError) as err:
+        load_bench_csv(path)
+    assert "column 2" in one_line(err) and "private" not in one_line(err)
+
+
+def test_a_file_of_too_many_rows_is_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Item 14: the documented limit of data rows (10^6) is enforced."""
+    import hfwr.calibrate.tables as tables
+
+    monkeypatch.setattr(tables, "MAX_ROWS", 3)
+    rows = "".join(f"{t},1,1\n" for t in (10, 20, 30, 40))
+    path = write(tmp_path / "d.csv", "throttle_pct,current_a,voltage_v\n" + rows)
+    with pytest.raises(DataError, match="4 data rows, more than the 3"):
+        load_bench_csv(path)
+
+
+def test_reading_is_linear_in_the_rows(tmp_path: Path) -> None:
+    """Item 14: the reader's time per row does not grow with the file (linear time)."""
+    import time
+
+    def per_row(n: int) -> float:
+        rows = "".join(f"{10 + i % 80},{1 + i % 7},{3 + i % 5}\n" for i in range(n))
+        path = write(tmp_path / f"d{n}.csv", "throttle_pct,current_a,voltage_v\n" + rows)
+        best = float("inf")
+        for _ in range(3):
+            t = time.perf_counter()
+            assert load_bench_csv(path).n_rows == n
+            best = min(best, time.perf_counter() - t)
+        return best / n
+
+    assert per_row(80_000) < 3.0 * per_row(8_000)

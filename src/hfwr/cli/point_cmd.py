@@ -139,11 +139,15 @@ def point(
     from hfwr.point import operating_point
 
     cfg = with_motor_model(load_config(config), motor_model)
-    options = [values(power_w, "--power"), values(ratio, "--ratio")]
+    hint = "; pass --max-points N to allow more"
+    options = [
+        values(power_w, "--power", limit=max_points, hint=hint),
+        values(ratio, "--ratio", limit=max_points, hint=hint),
+    ]
     if mu is not None:
-        options.append(values(mu, "--mu"))
+        options.append(values(mu, "--mu", limit=max_points, hint=hint))
     if omega is not None:
-        options.append(values(omega, "--omega"))
+        options.append(values(omega, "--omega", limit=max_points, hint=hint))
     check_output(plot, "--plot", figure=True)
     check_powers(cfg, options[0].numbers)
     total = 1

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hfwr.errors import InputError
-from hfwr.ranges import parse_range
+from hfwr.ranges import MAX_VALUES, parse_range
 
 __all__ = ["Values", "combinations", "paired", "values"]
 
@@ -29,16 +29,23 @@ class Values:
     is_list: bool
 
 
-def values(text: str | None, option: str, default: float | None = None) -> Values:
+def values(
+    text: str | None,
+    option: str,
+    default: float | None = None,
+    limit: int = MAX_VALUES,
+    hint: str = "",
+) -> Values:
     """Parse ``text`` (a number, ``a,b,c`` or ``start:stop:step``); ``default`` when None.
 
-    A list of one (``10,``) still counts as a list: the command answers with a list.
+    A list of one (``10,``) still counts as a list: the command answers with a list. At most
+    ``limit`` values (``hint`` says how to allow more).
     """
     if text is None:
         if default is None:
             raise InputError(f"{option}: a value is required")
         return Values(option, [float(default)], False)
-    return Values(option, parse_range(text, option), "," in text or ":" in text)
+    return Values(option, parse_range(text, option, limit, hint), "," in text or ":" in text)
 
 
 def paired(a: Values, b: Values) -> tuple[FloatArray, FloatArray]:
