@@ -105,6 +105,36 @@ def startup_line(runs: int = 7) -> str:
     )
 
 
+def workers_line(runs: int = 3) -> str:
+    """`hfwr sweep` on the 26 x 21 grid (--power 5:30:1 --ratios 0:1:0.05, 546 points) in one
+    process against --workers 2, each into its own --out.
+
+    The two are run ``runs`` times, interleaved (so load on the machine hits both alike); the
+    line gives the median wall times and their ratio (issue 17: --workers 2 must be no slower
+    than one process; it once took 225-281 s against 31 s).
+    """
+    import tempfile
+
+    script = Path(sys.executable).with_name("hfwr")
+    hfwr = [str(script)] if script.exists() else [sys.executable, "-m", "hfwr.cli"]
+    grid = ["sweep", "--power", "5:30:1", "--ratios", "0:1:0.05", "--quiet"]
+    commands = {"one process": [], "--workers 2": ["--workers", "2"]}
+    times: dict[str, list[float]] = {name: [] for name in commands}
+    with tempfile.TemporaryDirectory(prefix="hfwr-bench-") as tmp:
+        for i in range(runs):
+            for name, extra in commands.items():
+                out = Path(tmp) / f"{len(times[name])}-{i}-{extra[-1] if extra else 1}"
+                cmd = [*hfwr, *grid, "--out", str(out), *extra]
+                t = time.perf_counter()
+                subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+                times[name].append(time.perf_counter() - t)
+    one, two = (statistics.median(times[name]) for name in commands)
+    return (
+        f"sweep 26x21 grid (median of {runs}, wall s incl. start-up): one process {one:.2f} s, "
+        f"--workers 2 {two:.2f} s, ratio {two / one:.2f}"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="smaller (c) and baseline samples")
@@ -223,6 +253,7 @@ def main() -> None:
         )
     print("loop s: per-point loop scaled from a timed sample; one core (no --workers).")
     print(startup_line(runs=5 if args.quick else 11))
+    print(workers_line(runs=1 if args.quick else 3))
 
 
 if __name__ == "__main__":

@@ -69,7 +69,7 @@ def parse_range(text: str, name: str, limit: int = MAX_VALUES, hint: str = "") -
             raise InputError(form + "; step > 0 and stop >= start")
         n = range_count(start, stop, step)
         if n > limit:
-            count = "too many" if math.isinf(n) else f"{int(n):,}"
+            count = "too many" if math.isinf(n) else f"{int(n):,}" if n < 1e15 else f"about {n:.3g}"
             raise InputError(
                 f"{name} = {text!r}: {count} values, more than the limit of {limit:,}{hint}"
             )

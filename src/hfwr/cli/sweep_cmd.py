@@ -120,14 +120,12 @@ def _view(data: dict[str, Any]) -> list[Any]:
 
 
 SUMMARY_COLUMNS = (
-    ("case", "case"),
-    ("lift_max_g", "lift max [g]"),
-    ("lift_power_w", "at P [W]"),
+    ("lift_max_g", "lift [g]"),
+    ("lift_power_w", "P [W]"),
     ("ratio_max_lift", "ϑ"),
     ("cz_max", "C_Z max"),
-    ("cz_power_w", "at P [W]"),
-    ("ratio_max_cz", "ϑ"),
 )
+"""The columns of the design-grid table after the case's values (the rest: --json)."""
 
 
 def _best(rows: list[dict[str, Any]], key: str) -> dict[str, Any] | None:
@@ -165,12 +163,17 @@ def _grid_view(data: dict[str, Any]) -> list[Any]:
     """The design-grid form: a summary row per case and the best case."""
     keys = sorted({k for c in data["cases"] for k in c})
     rows = [
-        [s["case"], *(s["updates"].get(k) for k in keys), *(s[c] for c, _ in SUMMARY_COLUMNS[1:])]
+        [s["case"], *(s["updates"].get(k) for k in keys), *(s[c] for c, _ in SUMMARY_COLUMNS)]
         for s in data["summary"]
     ]
-    headers = ["case", *keys, *(h for _, h in SUMMARY_COLUMNS[1:])]
+    headers = ["case", *(k.rsplit(".", 1)[-1] for k in keys), *(h for _, h in SUMMARY_COLUMNS)]
     blocks: list[Any] = [
-        table(f"Design grid: {len(rows)} cases (best ratio per case)", headers, rows, left=0)
+        table(
+            f"Design grid: {len(rows)} cases, the largest lift of each (at P, ϑ)",
+            headers,
+            rows,
+            left=0,
+        )
     ]
     best = data["best_case"]
     if best is None:
