@@ -199,3 +199,25 @@ def test_errors_about_a_file_never_quote_its_content(outcomes: list[dict[str, ob
     assert "root:x" not in by_name["bench is a password file"]
     assert "hunter2" not in by_name["bench text cell"]
     assert "row 2 (line 3), column current_a" in by_name["bench text cell"]
+
+
+def test_warnings_on_the_way_to_an_error_are_not_printed(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Item 15: numpy RuntimeWarnings came before the one error line."""
+    import warnings
+
+    from typer.testing import CliRunner
+
+    import hfwr.calibrate
+    from hfwr.cli import app
+    from hfwr.errors import DataError
+
+    def noisy(path: object) -> object:
+        warnings.warn("overflow encountered in matmul", RuntimeWarning, stacklevel=1)
+        raise DataError(f"{path}: row 1 (line 2), column current_a: not a number")
+
+    monkeypatch.setattr(hfwr.calibrate, "load_bench_csv", noisy)
+    res = CliRunner().invoke(app, ["calibrate", "motor", "--data", str(EXAMPLES / "x.csv")])
+    assert res.exit_code == 2
+    assert res.stderr.strip().splitlines() == [
+        f"error: {EXAMPLES / 'x.csv'}: row 1 (line 2), column current_a: not a number"
+    ]

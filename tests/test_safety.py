@@ -203,11 +203,8 @@ def test_a_write_that_runs_out_of_space_keeps_the_previous_result_set(tmp_path: 
     """Item 4: HDF5 failing to write crashed the process (SIGSEGV) and a result set could be
     left half replaced. Files over 30 kB fail here as on a full disk (RLIMIT_FSIZE)."""
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "hfwr.cli", "sweep", "--power", "10,20", "--ratios", "0,1"]
-    first = subprocess.run(
-        [*cmd, "--out", str(out), "-q"], env=_env(), capture_output=True, text=True, timeout=300
-    )
-    assert first.returncode == 0, first.stderr
+    first = _sweep("--power", "10,20", "--ratios", "0,1", "--out", str(out), "-q")
+    assert first.exit_code == 0, first.stderr
     before = _files(out)
     res = subprocess.run(
         [sys.executable, "-c", _FULL_DISK, "30000", "sweep", "--out", str(out), "-q"],
