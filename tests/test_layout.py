@@ -14,7 +14,7 @@ SRC = ROOT / "src" / "hfwr"
 
 
 def _top_level() -> set[str]:
-    names = {p.stem for p in SRC.glob("*.py") if p.stem != "__init__"}
+    names = {p.stem for p in SRC.glob("*.py") if not p.stem.startswith("_")}  # private: no room
     names |= {p.name for p in SRC.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
     return names
 
