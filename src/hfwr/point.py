@@ -27,6 +27,7 @@ from hfwr.readings import Model, build_model, resolve_readings
 from hfwr.status import Status, first_failure, reasons, where_failed
 
 __all__ = [
+    "EFFICIENCY_POWER",
     "G0",
     "OperatingPoint",
     "PointBatch",
@@ -38,6 +39,10 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 G0 = 9.80665  # standard gravity [m/s^2], for lift in grams-force
+EFFICIENCY_POWER = "electrical_drawn"
+"""Which power ε (Eq 26) divides by, as every JSON that reports ε names it
+(``efficiency_power``): the electrical power the motors actually draw under
+``readings.motor_model`` (``power_electrical_w``), P_total under the Eq 17 fits."""
 
 
 @dataclass(frozen=True)
@@ -104,9 +109,20 @@ class PointBatch:
         return self.lift_n / G0 * 1000.0
 
     @property
+    def power_electrical_w(self) -> FloatArray:
+        """Electrical power both motors draw [W] under ``readings.motor_model``: Eq 17's
+        P_rot + P_flap = P_total under the fits; the DC models' own draw under ``dc`` (and
+        under ``flap_frequency = "load"`` for the flap motor)."""
+        return np.asarray(self.power_rot_electrical_w + self.power_flap_electrical_w, float)
+
+    @property
     def efficiency_g_per_w(self) -> FloatArray:
-        """Eq 26: epsilon = L / P_total [g/W]."""
-        return self.lift_g / self.split.power_w
+        """Eq 26: epsilon = L / P [g/W], P the electrical power actually drawn
+        (:attr:`power_electrical_w`, :data:`EFFICIENCY_POWER`); the same definition in every
+        command, figure and claim. Undefined (NaN) where nothing is drawn."""
+        p = self.power_electrical_w
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(p > 0.0, self.lift_g / np.where(p > 0.0, p, 1.0), np.nan)
 
     @property
     def cf_up(self) -> FloatArray:
@@ -323,9 +339,20 @@ class OperatingPoint:
     c_z: FloatArray
     c_x: FloatArray
 
+    @property
+    def power_electrical_w(self) -> float:
+        """Electrical power both motors draw [W]: ε's denominator (:data:`EFFICIENCY_POWER`)."""
+        return self.power_rot_electrical_w + self.power_flap_electrical_w
+
+    @property
+    def efficiency_power(self) -> str:
+        """Which power ε divides by: :data:`EFFICIENCY_POWER`."""
+        return EFFICIENCY_POWER
+
     def summary(self) -> dict[str, object]:
         """The scalar results as a JSON-ready dict (issue contract keys first; ``status`` is the
-        :class:`hfwr.status.Status` code, ``reason`` its text)."""
+        :class:`hfwr.status.Status` code, ``reason`` its text; ``efficiency_power`` names ε's
+        denominator, ``power_electrical_w``)."""
         keys = [
             "power_w",
             "ratio",
@@ -360,6 +387,8 @@ class OperatingPoint:
             "power_flap_drive_w",
             "power_rot_electrical_w",
             "power_flap_electrical_w",
+            "power_electrical_w",
+            "efficiency_power",
             "iterations",
             "residual_nm",
             "status",

@@ -17,7 +17,7 @@ from hfwr.analysis.sweeps import solve_sweep
 from hfwr.config import Config
 from hfwr.errors import InputError
 from hfwr.physics.power import check_ratio, idle_power, total_power
-from hfwr.point import PointBatch, evaluate_points
+from hfwr.point import EFFICIENCY_POWER, PointBatch, evaluate_points
 from hfwr.readings import Model, build_model
 from hfwr.solvers import refine
 from hfwr.status import Status, first_failure, reasons, where_failed
@@ -176,6 +176,7 @@ def _targets(
                 "efficiency_opt_g_per_w": float(e[j]) if ok else None,
                 "efficiency_rotor_g_per_w": base,
                 "efficiency_ratio_vs_rotor": float(e[j] / base) if ok and base else None,
+                "efficiency_power": EFFICIENCY_POWER,
             }
         )
     return targets
@@ -232,6 +233,7 @@ def _dataset(
             "config_json": cfg.model_dump_json(),
             "readings_json": cfg.readings.model_dump_json(),
             "mu_rule": model.mu_coupling.efficiency_rule,
+            "efficiency_power": EFFICIENCY_POWER,
             "mu_residual": float(rule.residual),
             "mu_converged": int(rule.converged),
         }

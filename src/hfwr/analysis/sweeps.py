@@ -26,7 +26,7 @@ from hfwr.physics.cycle import (
     upstroke_force_coefficient,
     upstroke_fraction,
 )
-from hfwr.point import PointBatch, evaluate_points
+from hfwr.point import EFFICIENCY_POWER, PointBatch, evaluate_points
 from hfwr.readings import Model, build_model
 from hfwr.status import Status, first_failure, reasons, where_failed
 
@@ -124,6 +124,7 @@ def _point_arrays(sol: SweepSolution) -> dict[str, NDArray[Any]]:
         "power_rot_aero_w": b.power_rot_aero_w,
         "power_rot_electrical_w": b.power_rot_electrical_w,
         "power_flap_electrical_w": b.power_flap_electrical_w,
+        "power_electrical_w": b.power_electrical_w,
         "power_flap_aero_w": b.power_flap_aero_w,
         "power_flap_drive_w": b.equilibrium.loads.flap_drive_w,
         "iterations": b.equilibrium.iterations,
@@ -190,6 +191,7 @@ def sweep_dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
             "config_json": cfg.model_dump_json(),
             "readings_json": cfg.readings.model_dump_json(),
             "mu_coupling": cfg.readings.mu_coupling,
+            "efficiency_power": EFFICIENCY_POWER,
             "mu_converged": int(ms.converged if ms else True),
             "mu_residual": float(ms.residual if ms else 0.0),
             "mu_iterations": int(ms.iterations if ms else 0),

@@ -50,7 +50,10 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "alpha_down_mean_deg": ("deg", "downstroke mean alpha* at 75 % span"),
     "lift_n": ("N", "cycle-mean vertical force of all wings"),
     "lift_g": ("g", "cycle-mean lift in grams-force"),
-    "efficiency_g_per_w": ("g/W", "power efficiency epsilon = L / P_total (Eq 26)"),
+    "efficiency_g_per_w": (
+        "g/W",
+        "power efficiency epsilon = L / P (Eq 26), P = power_electrical_w (drawn)",
+    ),
     "torque_nm": ("N m", "cycle-mean aerodynamic torque about the rotation axis"),
     "motor_torque_nm": ("N m", "torque the rotation motor delivers"),
     "power_flap_w": ("W", "flap-motor electrical power (Eq 17)"),
@@ -60,6 +63,10 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "power_flap_electrical_w": (
         "W",
         "flap motor's electrical power (Eq 17, or DC with flap_frequency load)",
+    ),
+    "power_electrical_w": (
+        "W",
+        "electrical power both motors draw (epsilon's P; P_total under the Eq 17 fits)",
     ),
     "power_flap_aero_w": ("W", "mean flapping power put into the air"),
     "power_flap_drive_w": (

@@ -148,6 +148,7 @@ def efficiency(
         "mu_rule": sol.dataset.attrs["mu_rule"],
         "mu_converged": bool(sol.dataset.attrs["mu_converged"]),
         "motor_model": cfg.readings.motor_model,
+        "efficiency_power": sol.dataset.attrs["efficiency_power"],
     }
     if decomposition is not None:
         doc["decomposition"] = decomposition

@@ -42,6 +42,7 @@ SWEEP_POINT_KEYS = (
     "cz_mean",
     "lift_g",
     "efficiency_g_per_w",
+    "power_electrical_w",
     "frequency_hz",
     "omega_rad_s",
     "feasible",
@@ -183,6 +184,7 @@ def sweep(
         "points": sweep_points(ds),
         "optimum": optimum,
         "converged": bool(ds.attrs["converged"]),
+        "efficiency_power": ds.attrs["efficiency_power"],
     }
     render(Output(data, view=_view, written=written), json_out, quiet)
 
