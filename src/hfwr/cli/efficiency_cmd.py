@@ -9,18 +9,43 @@ import typer
 
 from hfwr.cli.options import (
     ConfigOpt,
+    CsvOpt,
     JsonOpt,
     MotorModelOpt,
+    PlotOpt,
     QuietOpt,
     RatiosOpt,
+    WideOpt,
+    check_output,
     with_motor_model,
 )
-from hfwr.cli.render import Output, delayed_status, fmt, render, table
+from hfwr.cli.render import (
+    Csv,
+    Output,
+    delayed_status,
+    fmt,
+    grid_tables,
+    notes_lines,
+    render,
+    table,
+    warning_lines,
+)
 
-__all__ = ["DEFAULT_LIFTS_TEXT", "efficiency"]
+__all__ = ["CSV_KEYS", "DEFAULT_LIFTS_TEXT", "best_ratio_blocks", "efficiency"]
 
 DEFAULT_LIFTS_TEXT = "30,35,40"
 """``--lift``'s default, :data:`hfwr.analysis.sweeps.DEFAULT_LIFTS` as text (a test pins it)."""
+
+CSV_KEYS = (
+    "lift_g",
+    "ratio",
+    "power_w",
+    "power_electrical_w",
+    "efficiency_g_per_w",
+    "feasible",
+    "reason",
+)
+"""The columns of ``--csv``: one row per (lift target, ratio)."""
 
 DECOMPOSITION_COLUMNS = (
     ("lift_g", "lift [g]"),
@@ -42,47 +67,75 @@ def _power_opt(target: dict[str, Any]) -> Any:
     return best[0]["power_electrical_w"] if best else None
 
 
-def _view(data: dict[str, Any]) -> list[Any]:
-    """The power each ratio needs, ε = L/P per lift target, and the decomposition if asked."""
-    targets = data["targets"]
-    ratios = [f"{p['ratio']:g}" for p in targets[0]["points"]] if targets else []
-    caption = "* infeasible: target not reachable inside the motors' range (see --json)"
-    power = table(
-        "Electrical power needed P [W] per lift target (rows) and hybrid ratio ϑ (columns)",
-        ["lift [g]", *ratios],
-        [
-            [t["lift_g"], *(_marked(p["power_electrical_w"], p["feasible"]) for p in t["points"])]
-            for t in targets
-        ],
-        left=0,
-        caption=caption,
+def _grid(targets: list[dict[str, Any]], key: str, title: str, wide: bool) -> list[Any]:
+    """One value per lift target and ratio: ratios down the rows, targets across."""
+    if not targets:
+        return []
+    ratios = [p["ratio"] for p in targets[0]["points"]]
+    rows = [
+        [f"{r:g}", *(_marked(t["points"][j][key], t["points"][j]["feasible"]) for t in targets)]
+        for j, r in enumerate(ratios)
+    ]
+    caption = (
+        None
+        if all(p["feasible"] for t in targets for p in t["points"])
+        else "* infeasible: not reachable in the motors' range (why: --json)"
     )
-    eps = table(
-        "Constant-lift efficiency ε = L/P [g/W] (Eq 26)",
-        ["lift [g]", *ratios, "ϑ opt", "P opt [W]", "gain vs ϑ=0"],
-        [
+    headers = [f"{t['lift_g']:g} g" for t in targets]
+    return grid_tables(title, "ϑ", headers, rows, caption=caption, wide=wide)
+
+
+def best_ratio_blocks(targets: list[dict[str, Any]]) -> list[Any]:
+    """The best ratio per lift target (``!``: see the warnings printed below it)."""
+    rows = []
+    items = []
+    for t in targets:
+        warned = bool(t.get("warnings"))
+        ratio = fmt(t["ratio_opt"]) + (" !" if warned else "")
+        rows.append(
             [
                 t["lift_g"],
-                *(_marked(p["efficiency_g_per_w"], p["feasible"]) for p in t["points"]),
-                t["ratio_opt"],
+                ratio,
+                t["efficiency_opt_g_per_w"],
                 _power_opt(t),
+                t["efficiency_rotor_g_per_w"],
                 t["efficiency_ratio_vs_rotor"],
             ]
-            for t in targets
-        ],
+        )
+        where = f"{t['lift_g']:g} g ϑ opt {fmt(t['ratio_opt'])}"
+        items += [(where, w) for w in t.get("warnings", [])]
+    best = table(
+        "Best ratio per lift target (Eq 26)",
+        ["lift [g]", "ϑ opt", "ε opt [g/W]", "P opt [W]", "ε(ϑ=0) [g/W]", "gain"],
+        rows,
         left=0,
-        caption=caption,
+        caption="P: electrical power drawn; gain = ε(ϑ opt) / ε(0)"
+        + ("; ! see below" if items else ""),
     )
-    blocks: list[Any] = [power, eps]
+    return [best, *warning_lines(items)]
+
+
+def _view(data: dict[str, Any], wide: bool = False, mu_note: str = "") -> list[Any]:
+    """The power each ratio needs, ε = L/P per lift target, the best ratio with its warnings,
+    and the decomposition if asked."""
+    targets = data["targets"]
+    blocks: list[Any] = [
+        *_grid(
+            targets, "power_electrical_w", "Electrical power needed P [W] per lift target", wide
+        ),
+        *_grid(targets, "efficiency_g_per_w", "Efficiency ε = L/P [g/W]", wide),
+        *best_ratio_blocks(targets),
+    ]
     if data.get("decomposition") is not None:
         blocks.append(
             table(
-                f"Gain over ratio 0 = load sharing × flapping ({data['motor_model']})",
+                f"Gain over ϑ = 0 = load sharing × flapping ({data['motor_model']})",
                 [h for _, h in DECOMPOSITION_COLUMNS],
                 [[d[k] for k, _ in DECOMPOSITION_COLUMNS] for d in data["decomposition"]],
                 left=0,
             )
         )
+    blocks.append(notes_lines(f"μ rule: {data['mu_rule']}{mu_note}"))
     return blocks
 
 
@@ -115,25 +168,37 @@ def efficiency(
         ),
     ] = False,
     motor_model: MotorModelOpt = None,
+    plot: PlotOpt = None,
+    csv_path: CsvOpt = None,
+    wide: WideOpt = False,
 ) -> None:
     """Constant-lift efficiency ε and power per ratio (Eq 26).
 
     The experiment of Fig 21.
-    The tables show the electrical power needed [W] and ε = L/P [g/W] per lift and ratio.
+    The tables show the electrical power needed [W] and ε = L/P [g/W] per lift and ratio,
+    P the electrical power drawn, and the best ratio per lift; a best ratio within a grid
+    step of a jump of the model (ϑ = 0 rest stop, ϑ = 1 motor off, the polar's C_L jump)
+    carries warnings. --plot: ε and power against ϑ per lift target.
     """
     from hfwr.analysis.constant_lift import efficiency as analysis_efficiency
     from hfwr.analysis.decomposition import decompose_gain
     from hfwr.config import load_config
+    from hfwr.output.caveats import efficiency_warnings
     from hfwr.ranges import parse_range
+    from hfwr.readings import build_model
 
     cfg = with_motor_model(load_config(config), motor_model)
     lifts = parse_range(lift, "--lift")
     ratio_values = parse_range(ratios, "--ratios")
+    check_output(plot, "--plot", figure=True)
+    check_output(csv_path, "--csv")
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     n = len(lifts) * len(ratio_values)
     with delayed_status(f"solving {n} constant-lift points…", enabled=not (quiet or json_out)):
-        sol = analysis_efficiency(cfg, lifts, ratio_values)
+        model = build_model(cfg)
+        sol = analysis_efficiency(cfg, lifts, ratio_values, model=model)
+        efficiency_warnings(model, sol.dataset, sol.targets)
         decomposition = decompose_gain(cfg, eff=sol) if decompose else None
     written: list[Path] = []
     if out is not None:
@@ -152,4 +217,16 @@ def efficiency(
     }
     if decomposition is not None:
         doc["decomposition"] = decomposition
-    render(Output(doc, view=_view, written=written), json_out, quiet)
+    if plot is not None:
+        from hfwr.output.plots import plot_efficiency
+
+        written.append(plot_efficiency(sol.dataset, sol.targets, plot))
+    csv_out = None
+    if csv_path is not None:
+        rows = [
+            [t["lift_g"], *(p[k] for k in CSV_KEYS[1:])] for t in sol.targets for p in t["points"]
+        ]
+        csv_out = Csv(csv_path, CSV_KEYS, rows)
+    mu_note = f" (cycle.mu_fixed = {cfg.cycle.mu_fixed:g})"
+    view = lambda d: _view(d, wide, mu_note)  # noqa: E731
+    render(Output(doc, view=view, written=written, csv=csv_out, wide=wide), json_out, quiet)

@@ -23,10 +23,13 @@ __all__ = [
     "FIGURE_FORMATS",
     "BaseConfigOpt",
     "ConfigOpt",
+    "CsvOpt",
     "JsonOpt",
     "MotorModelOpt",
+    "PlotOpt",
     "QuietOpt",
     "RatiosOpt",
+    "WideOpt",
     "check_output",
     "echo_error",
     "error_exit_code",
@@ -92,6 +95,35 @@ RatiosOpt = Annotated[
 ]
 """``--ratios`` (alias ``--ratio``) of the grid commands (sweep, efficiency)."""
 
+WideOpt = Annotated[
+    bool,
+    typer.Option(
+        "--wide",
+        help="Print every table at its full width (default: split to fit the terminal).",
+    ),
+]
+"""``--wide`` of the commands that print grids."""
+
+CsvOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--csv",
+        help="Write the table's records as CSV to FILE ('-': stdout, instead of the tables).",
+        dir_okay=False,
+    ),
+]
+"""``--csv`` of the commands whose output is a table."""
+
+PlotOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--plot",
+        help="Write the figure a user would draw next to FILE (.png, .pdf or .svg).",
+        dir_okay=False,
+    ),
+]
+"""``--plot`` of the grid commands (checked before anything is solved)."""
+
 MotorModelOpt = Annotated[
     str | None,
     typer.Option(
@@ -126,9 +158,10 @@ def echo_error(line: str) -> None:
 def check_output(path: Path | None, option: str, figure: bool = False) -> None:
     """Fail before any computation if an output file cannot be written where asked.
 
-    With ``figure``, the file must also end in one of :data:`FIGURE_FORMATS`.
+    With ``figure``, the file must also end in one of :data:`FIGURE_FORMATS`. ``-`` (stdout)
+    passes for a file that is not a figure.
     """
-    if path is None:
+    if path is None or (str(path) == "-" and not figure):
         return
     if path.is_dir():
         raise InputError(f"{option} = {path}: is a folder, give a file name")

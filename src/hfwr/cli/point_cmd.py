@@ -13,13 +13,14 @@ import typer
 
 from hfwr.cli.options import (
     ConfigOpt,
+    CsvOpt,
     JsonOpt,
     MotorModelOpt,
     QuietOpt,
     check_output,
     with_motor_model,
 )
-from hfwr.cli.render import Column, Output, render, table
+from hfwr.cli.render import Column, Csv, Output, notes_lines, render, table
 
 if TYPE_CHECKING:
     from hfwr.point import OperatingPoint
@@ -27,10 +28,14 @@ if TYPE_CHECKING:
 __all__ = ["POINTS_COLUMNS", "point"]
 
 _EXTRA_UNITS = {
-    "power_w": ("W", "total electrical power P_total"),
+    "power_w": ("W", "total electrical power P_total (sets the throttles)"),
     "ratio": ("1", "hybrid ratio ϑ"),
     "mechanical_power_w": ("W", "rotation shaft power plus flapping power into the air"),
+    "mu": ("1", "upstroke fraction: kinematics and Eq 23's weight (the μ rule below)"),
 }
+
+_TEXT_KEYS = ("reason", "mu_rule", "efficiency_power")
+"""Keys printed as lines under the table, not as table cells (long text)."""
 
 POINTS_COLUMNS = (
     ("power_w", "P [W]"),
@@ -52,6 +57,8 @@ def _one_view(summary: dict[str, Any]) -> list[Any]:
     units = {**VARIABLES, **_EXTRA_UNITS}
     rows = []
     for key, value in summary.items():
+        if key in _TEXT_KEYS:
+            continue
         unit, meaning = units.get(key, ("", ""))
         rows.append((key, value, "" if unit == "1" else unit, meaning))
     title = (
@@ -62,6 +69,8 @@ def _one_view(summary: dict[str, Any]) -> list[Any]:
     blocks: list[Any] = [table(title, columns, rows, left=4)]
     if not summary["feasible"]:
         blocks.append(f"infeasible: {summary['reason']}")
+    blocks.append(f"ε = lift_g / power_electrical_w ({summary['efficiency_power']})")
+    blocks.append(notes_lines(f"μ rule: {summary['mu_rule']}"))
     return blocks
 
 
@@ -75,6 +84,7 @@ def _many_view(data: dict[str, Any]) -> list[Any]:
         if not p["feasible"]:
             where = f"P = {p['power_w']:g} W, ϑ = {p['ratio']:g}"
             blocks.append(f"infeasible at {where}: {p['reason']}")
+    blocks += [notes_lines(f"μ rule: {r}") for r in dict.fromkeys(p["mu_rule"] for p in points)]
     return blocks
 
 
@@ -119,6 +129,7 @@ def point(
     ] = None,
     motor_model: MotorModelOpt = None,
     quiet: QuietOpt = False,
+    csv_path: CsvOpt = None,
 ) -> None:
     """Solve operating points: Ω, f, v_i, coefficients, lift, ε.
 
@@ -127,10 +138,13 @@ def point(
     Lists or ranges give one point per combination of the values. JSON: the point's object
     when one point is asked, else {"points": [one object per point]}, power varying
     slowest. An infeasible point is a valid answer (feasible: false, with a reason; exit 0).
+    ε divides by the electrical power drawn (power_electrical_w). A point runs at its own μ,
+    which is also Eq 23's weight; a sweep gets μ from Eq 25 instead (mu_rule says which).
     """
     from hfwr.cli.values import combinations, values
     from hfwr.config import load_config
     from hfwr.errors import InputError
+    from hfwr.output.caveats import point_mu_rule
     from hfwr.point import operating_point
 
     cfg = with_motor_model(load_config(config), motor_model)
@@ -139,7 +153,8 @@ def point(
         options.append(values(mu, "--mu"))
     if omega is not None:
         options.append(values(omega, "--omega"))
-    check_output(plot, "--plot")
+    check_output(plot, "--plot", figure=True)
+    check_output(csv_path, "--csv")
     combos = combinations(*options)
     several = any(o.is_list for o in options)
     if plot is not None and len(combos) > 1:
@@ -155,8 +170,16 @@ def point(
 
         plot_point(ops[0], plot)
         written.append(plot)
+    summaries = []
+    for op, combo in zip(ops, combos, strict=True):
+        given = dict(zip([o.option for o in options], combo, strict=True))
+        summaries.append({**op.summary(), "mu_rule": point_mu_rule(cfg, given.get("--mu"))})
+    csv_out = None
+    if csv_path is not None:
+        header = list(summaries[0])
+        csv_out = Csv(csv_path, header, [[s[k] for k in header] for s in summaries])
     if several:
-        out = Output({"points": [op.summary() for op in ops]}, view=_many_view, written=written)
+        out = Output({"points": summaries}, view=_many_view, written=written, csv=csv_out)
     else:
-        out = Output(ops[0].summary(), view=_one_view, written=written)
+        out = Output(summaries[0], view=_one_view, written=written, csv=csv_out)
     render(out, json_out, quiet)

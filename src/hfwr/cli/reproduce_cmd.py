@@ -8,9 +8,9 @@ from typing import Annotated, Any
 import typer
 
 from hfwr.cli.options import ConfigOpt, JsonOpt, QuietOpt
-from hfwr.cli.render import Output, progress_printer, render, table
+from hfwr.cli.render import Output, notes_lines, progress_printer, render, table
 
-__all__ = ["reproduce"]
+__all__ = ["claims_view", "reproduce"]
 
 
 def _mark(claim: dict[str, Any], key: str) -> str:
@@ -19,26 +19,30 @@ def _mark(claim: dict[str, Any], key: str) -> str:
     return "✓" if claim["holds"][key] else "✗"
 
 
-def _view(seconds: float, doc: dict[str, Any]) -> list[Any]:
-    """The claims grid: one row per claim, one column per reading, C_Z / lift criterion."""
+def claims_view(seconds: float | None, doc: dict[str, Any]) -> list[Any]:
+    """The claims grid (one row per claim id, one column per reading, C_Z / lift criterion)
+    and one line per claim naming it; fits 80 columns."""
+    from hfwr.output.claims import LABELS, READING_LABELS
+
     readings = list(dict.fromkeys(k.split(":")[0] for k in doc["readings"]))
-    columns: list[Any] = [{"header": "claim", "overflow": "fold", "max_width": 34}]
-    columns += [{"header": n, "justify": "center", "overflow": "fold"} for n in readings]
+    columns: list[Any] = ["claim"]
+    columns += [{"header": READING_LABELS.get(n, n), "justify": "center"} for n in readings]
     rows = [
-        [
-            f"{c['id']} {c['text']}",
-            *(f"{_mark(c, f'{n}:cz')} / {_mark(c, f'{n}:lift')}" for n in readings),
-        ]
+        [c["id"], *(f"{_mark(c, f'{n}:cz')} / {_mark(c, f'{n}:lift')}" for n in readings)]
         for c in doc["claims"]
     ]
-    return [
-        table(
-            f"Claims of the paper, per reading: C_Z criterion / lift criterion ({seconds:.0f} s)",
-            columns,
-            rows,
-            caption="✓ holds  ✗ fails  – not evaluable (no self-consistent μ); why: report.html",
-        )
-    ]
+    took = "" if seconds is None else f" ({seconds:.0f} s)"
+    grid = table(
+        f"Claims of the paper: C_Z criterion / lift criterion{took}",
+        columns,
+        rows,
+        caption="✓ holds  ✗ fails  – not evaluable; why: report.html",
+    )
+    lines = [f"{c['id']}  {LABELS.get(c['id'], c['text'])}" for c in doc["claims"]]
+    full = {n: READING_LABELS.get(n, n) for n in readings if READING_LABELS.get(n, n) != n}
+    if full:
+        lines.append(notes_lines("readings: " + "; ".join(f"{v} = {k}" for k, v in full.items())))
+    return [grid, *lines]
 
 
 def reproduce(
@@ -65,7 +69,7 @@ def reproduce(
     render(
         Output(
             result.claims,
-            view=lambda doc: _view(result.seconds, doc),
+            view=lambda doc: claims_view(result.seconds, doc),
             written=list(result.files),
             folder=result.out_dir,
             hint=" (open report.html)",

@@ -14,13 +14,28 @@ import typer
 
 from hfwr.cli.options import (
     ConfigOpt,
+    CsvOpt,
     JsonOpt,
     MotorModelOpt,
+    PlotOpt,
     QuietOpt,
     RatiosOpt,
+    WideOpt,
+    check_output,
     with_motor_model,
 )
-from hfwr.cli.render import Output, delayed_status, fmt, render, stderr_console, table
+from hfwr.cli.render import (
+    Csv,
+    Output,
+    delayed_status,
+    fmt,
+    grid_tables,
+    notes_lines,
+    render,
+    stderr_console,
+    table,
+    warning_lines,
+)
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -54,13 +69,17 @@ SWEEP_POINT_KEYS = (
 
 OPTIMUM_COLUMNS = (
     ("power_w", "P [W]"),
-    ("ratio_max_cz", "ϑ at max C_Z"),
+    ("ratio_max_cz", "ϑ max C_Z"),
     ("cz_max", "C_Z max"),
-    ("ratio_max_lift", "ϑ at max lift"),
-    ("lift_max_g", "lift max [g]"),
-    ("cz_gain_vs_rotor", "C_Z gain vs ϑ=0"),
-    ("lift_gain_vs_rotor", "lift gain vs ϑ=0"),
+    ("ratio_max_lift", "ϑ max lift"),
+    ("lift_max_g", "lift [g]"),
+    ("cz_gain_vs_rotor", "C_Z gain"),
+    ("lift_gain_vs_rotor", "lift gain"),
 )
+"""The optimum table's columns: (JSON key, header); gains are over ϑ = 0 (the caption)."""
+
+WARNED = " !"
+"""Appended to an optimum that carries a warning (the notes below the table say why)."""
 
 
 def sweep_points(ds: xr.Dataset) -> list[dict[str, Any]]:
@@ -76,31 +95,55 @@ def sweep_points(ds: xr.Dataset) -> list[dict[str, Any]]:
     return out
 
 
-def _view(data: dict[str, Any]) -> list[Any]:
-    """The lift grid (rows: power, columns: ratio) and the optimum per power."""
+def lift_grid(data: dict[str, Any], wide: bool = False) -> list[Any]:
+    """Lift [g] per power and ratio, the longer of the two axes down the rows; split into
+    tables that fit the terminal unless ``wide``."""
     points = data["points"]
     powers = list(dict.fromkeys(p["power_w"] for p in points))
     ratios = list(dict.fromkeys(p["ratio"] for p in points))
-    n = len(ratios)
-    rows = [
-        [f"{power:g}", *(_marked(p["lift_g"], p["feasible"]) for p in points[i * n : (i + 1) * n])]
-        for i, power in enumerate(powers)
-    ]
+    cell = {(p["power_w"], p["ratio"]): _marked(p["lift_g"], p["feasible"]) for p in points}
     all_feasible = all(p["feasible"] for p in points)
-    lift = table(
-        "Lift [g] over total power (rows) and hybrid ratio ϑ (columns)",
-        ["P [W]", *(f"{r:g}" for r in ratios)],
-        rows,
-        left=0,
-        caption=None if all_feasible else "* infeasible point (see --json for the reason)",
-    )
+    caption = None if all_feasible else "* infeasible (why: --json)"
+    if len(ratios) >= len(powers):
+        title = "Lift [g] per ϑ (rows) and P (columns)"
+        rows = [[f"{r:g}", *(cell[(p, r)] for p in powers)] for r in ratios]
+        return grid_tables(
+            title, "ϑ", [f"{p:g} W" for p in powers], rows, caption=caption, wide=wide
+        )
+    title = "Lift [g] per P [W] (rows) and ϑ (columns)"
+    rows = [[f"{p:g}", *(cell[(p, r)] for r in ratios)] for p in powers]
+    return grid_tables(title, "P [W]", [f"{r:g}" for r in ratios], rows, caption=caption, wide=wide)
+
+
+def optimum_blocks(optimum: list[dict[str, Any]]) -> list[Any]:
+    """The optimum per power (``!``: see the warnings printed below it)."""
+
+    def cell(row: dict[str, Any], key: str) -> Any:
+        warned = any(w["of"] == key for w in row.get("warnings", []))
+        return fmt(row.get(key)) + WARNED if warned else row.get(key)
+
     opt = table(
         "Optimum hybrid ratio per power",
         [h for _, h in OPTIMUM_COLUMNS],
-        [[row.get(key) for key, _ in OPTIMUM_COLUMNS] for row in data["optimum"]],
+        [[cell(row, key) for key, _ in OPTIMUM_COLUMNS] for row in optimum],
         left=0,
+        caption="gain: value at the optimum / value at ϑ = 0"
+        + ("; ! see below" if any(row.get("warnings") for row in optimum) else ""),
     )
-    blocks: list[Any] = [lift, opt]
+    names = {"ratio_max_cz": "ϑ max C_Z", "ratio_max_lift": "ϑ max lift"}
+    items = [
+        (f"{row['power_w']:g} W {names.get(w['of'], w['of'])} {fmt(row[w['of']])}", w)
+        for row in optimum
+        for w in row.get("warnings", [])
+    ]
+    return [opt, *warning_lines(items)]
+
+
+def _view(data: dict[str, Any], wide: bool = False) -> list[Any]:
+    """The lift grid, the optimum per power with its warnings, and the μ rule."""
+    blocks: list[Any] = [*lift_grid(data, wide), *optimum_blocks(data["optimum"])]
+    if "mu_rule" in data:
+        blocks.append(notes_lines(f"μ rule: {data['mu_rule']}"))
     if not data["converged"]:
         blocks.append("warning: not every point converged (see --json or the netCDF file)")
     return blocks
@@ -147,11 +190,16 @@ def sweep(
         typer.Option("--grid", help="Design-grid TOML ([grid], [montecarlo]): one sweep per case."),
     ] = None,
     motor_model: MotorModelOpt = None,
+    plot: PlotOpt = None,
+    csv_path: CsvOpt = None,
+    wide: WideOpt = False,
 ) -> None:
     """Sweep power × hybrid ratio (Eqs 17-25) for the best ratio.
 
     Lift [g] per total power [W] and ratio, and the ratio of largest C_Z and of largest lift
-    per power. More than 5000 points, --workers, --scheduler, --resume or --grid: the chunked
+    per power. Optima within a grid step of a jump of the model (ϑ = 0 rest stop, ϑ = 1
+    motor off, the polar's C_L jump) carry warnings. --plot: lift, ε and C_Z against ϑ per
+    power. More than 5000 points, --workers, --scheduler, --resume or --grid: the chunked
     path (files in --out).
     """
     from hfwr.config import load_config
@@ -160,33 +208,62 @@ def sweep(
     cfg = with_motor_model(load_config(config), motor_model)
     powers = parse_range(power_w, "--power")
     ratio_values = parse_range(ratios, "--ratios")
+    check_output(plot, "--plot", figure=True)
+    check_output(csv_path, "--csv")
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     n = len(powers) * len(ratio_values)
     silent = quiet or json_out
     if workers > 1 or scheduler is not None or resume or grid is not None or n > CHUNKED_ABOVE:
+        _no_figure_on_the_chunked_path(plot, csv_path)
         result = _chunked_sweep(
             cfg, powers, ratio_values, out, workers, scheduler, resume, grid, silent
         )
         render(result, json_out, quiet)
         return
     from hfwr.analysis.optimal_ratio import sweep_with_optimum
+    from hfwr.output.caveats import sweep_mu_rule, sweep_warnings
+    from hfwr.readings import build_model
 
     with delayed_status(f"solving {n} operating points…", enabled=not silent):
         ds, optimum = sweep_with_optimum(cfg, powers, ratio_values)
+        sweep_warnings(build_model(cfg), ds, optimum)
     written: list[Path] = []
     if out is not None:
         from hfwr.output.io import write_dataset, write_json
 
         written += write_dataset(ds, out, "sweep")
         written.append(write_json(out / "optimum.json", optimum))
+    if plot is not None:
+        from hfwr.output.plots import plot_sweep
+
+        written.append(plot_sweep(ds, optimum, plot))
     data = {
         "points": sweep_points(ds),
         "optimum": optimum,
         "converged": bool(ds.attrs["converged"]),
         "efficiency_power": ds.attrs["efficiency_power"],
+        "mu_rule": sweep_mu_rule(cfg),
     }
-    render(Output(data, view=_view, written=written), json_out, quiet)
+    csv_out = None
+    if csv_path is not None:
+        rows = [[p[k] for k in SWEEP_POINT_KEYS] for p in data["points"]]
+        csv_out = Csv(csv_path, SWEEP_POINT_KEYS, rows)
+    view = lambda d: _view(d, wide)  # noqa: E731
+    render(Output(data, view=view, written=written, csv=csv_out, wide=wide), json_out, quiet)
+
+
+def _no_figure_on_the_chunked_path(plot: Path | None, csv_path: Path | None) -> None:
+    """--plot and --csv draw from one in-process sweep; the chunked path writes its files to
+    --out (sweep.nc, sweep.csv) instead."""
+    from hfwr.errors import InputError
+
+    for value, option in ((plot, "--plot"), (csv_path, "--csv")):
+        if value is not None:
+            raise InputError(
+                f"{option}: not on the chunked path (--workers, --scheduler, --resume, --grid or "
+                f"more than {CHUNKED_ABOVE} points); use --out DIR for sweep.nc and sweep.csv"
+            )
 
 
 def _chunked_sweep(

@@ -26,6 +26,8 @@ if TYPE_CHECKING:
 __all__ = [
     "CLAIMS",
     "CRITERIA",
+    "LABELS",
+    "READING_LABELS",
     "Verdict",
     "claim_values",
     "claims_document",
@@ -99,6 +101,29 @@ CLAIMS: list[dict[str, Any]] = [
         "criterion": "at every lift target the flapping factor P_shared/P_opt carries more than half of log(gain); P_shared: both motors on a non-flapping rotor at the same lift",
     },
 ]
+
+
+LABELS = {
+    "C1": "C_Z optimum in 0.7–0.8 for 10–30 W (Fig 16)",
+    "C2": "at 15 W optimum 0.7 = minimum of μ (Fig 17)",
+    "C3": "upstroke α* integral smallest at the optimum (Fig 18b)",
+    "C4": "downstroke C_Z grows with ϑ (Fig 19)",
+    "C5": "upstroke lift negative for ϑ ≥ 0.8 (Fig 19)",
+    "C6": "efficiency optimum in 0.5–0.7 (Fig 21)",
+    "C7": "efficiency gain 1.743 (30 g), 2.148 (40 g) (Fig 21)",
+    "C8": "optimal-ratio gain over ϑ = 0 substantial (≥ 1.5)",
+    "C9": "the gain is flapping, not two motors sharing the load",
+}
+"""A one-line label per claim (tables and the report's summary; the full text is in CLAIMS)."""
+
+READING_LABELS = {
+    "one-pass": "one-pass",
+    "self-consistent": "self-consistent",
+    "self-consistent-printed": "…-printed",
+    "one-pass-rest-max": "rest-max",
+    "one-pass-dc": "dc",
+}
+"""Short column headers of the readings (README's table uses the same)."""
 
 
 Verdict = tuple[Any, bool | None, str]

@@ -22,6 +22,11 @@ class WeightCoupling:
     self_consistent: ClassVar[bool] = False
     #: how the constant-lift analysis (Eq 26) gets mu at (P, ratio)
     efficiency_rule: ClassVar[str] = "kinematics at cycle.mu_fixed"
+    #: how a power x ratio sweep gets mu (``{mu_fixed}``: cycle.mu_fixed), as printed
+    sweep_rule: ClassVar[str] = (
+        "Eq 25 over the swept ratios, as Eq 23's weight only; kinematic μ = "
+        "cycle.mu_fixed = {mu_fixed:g}"
+    )
     #: the [cycle] parameter lift data cannot identify under this reading, and why
     unfittable_parameter: ClassVar[str] = "mu_factor"
     unfittable_reason: ClassVar[str] = (
@@ -47,6 +52,10 @@ class KinematicCoupling:
     self_consistent: ClassVar[bool] = True
     efficiency_rule: ClassVar[str] = (
         "self-consistent mu of the full ratio sweep at P, on a 25-power grid, linear in P"
+    )
+    sweep_rule: ClassVar[str] = (
+        "Eq 25 over the swept ratios, self-consistent: the fixed point of Eqs 3-25 sets both "
+        "the stroke timing and Eq 23's weight (start cycle.mu_fixed = {mu_fixed:g})"
     )
     unfittable_parameter: ClassVar[str] = "mu_fixed"
     unfittable_reason: ClassVar[str] = (
