@@ -21,6 +21,7 @@ FIGURES = [
     "fig18_inflow_angle",
     "fig19_coefficients",
     "fig21_efficiency",
+    "lift_vs_ratio",
     "lift_vs_power",
     "gain_decomposition",
 ]

@@ -58,10 +58,12 @@ def gapped(
     **line: Any,
 ) -> dict[str, int]:
     """Draw ``y(x)``: feasible and converged points joined, the others as markers of the
-    line's colour, not joined (``at_bottom``: along the bottom of the axes, in row ``slot``
-    so that curves do not hide each other's markers, for values that mean nothing where
-    infeasible, e.g. ε of a target never reached). Returns how many points were drawn as
-    infeasible / unconverged markers."""
+    line's colour (a cross: infeasible; an open circle: not converged), not joined.
+
+    ``at_bottom``: the markers go along the bottom of the axes, in row ``slot`` so that curves
+    do not hide each other's, for values that mean nothing where infeasible (ε of a target
+    never reached). Returns how many points were drawn as infeasible / unconverged markers.
+    """
     xs = np.asarray(x, float)
     ys = np.asarray(y, float)
     ok = np.asarray(feasible, bool)
@@ -72,9 +74,10 @@ def gapped(
     (drawn,) = ax.plot(xs, np.where(good, ys, np.nan), **line)
     color = drawn.get_color()
     counts = {"infeasible": 0, "unconverged": 0}
+    # an unconverged point is marked as such, whatever else its status says
     for kind, mask, style in (
-        ("infeasible", ~ok, INFEASIBLE),
-        ("unconverged", ok & ~conv, UNCONVERGED),
+        ("infeasible", ~ok & conv, INFEASIBLE),
+        ("unconverged", ~conv, UNCONVERGED),
     ):
         if at_bottom:
             sel = mask
@@ -100,7 +103,7 @@ def marker_legend(counts: Sequence[Mapping[str, int]], at_bottom: bool = False) 
     where = "not reachable: along the bottom" if at_bottom else "at its computed value"
     handles = []
     if any(c.get("infeasible") for c in counts):
-        label = f"infeasible point of that curve ({where}, not joined)"
+        label = f"infeasible point ({where}, not joined)"
         handles.append(Line2D([], [], color="0.25", label=label, **INFEASIBLE))
     if any(c.get("unconverged") for c in counts):
         label = "not converged (not joined)"

@@ -117,7 +117,8 @@ def _not_evaluable_note(doc: dict[str, Any], readings: list[str]) -> str:
 
 FIGURES = [
     ("fig16_cz_vs_ratio", "Fig 16: C̄_Z vs ϑ at constant power, each reading."),
-    ("lift_vs_power", "Physical counterpart of Fig 16: mean lift [g] vs ϑ."),
+    ("lift_vs_ratio", "Physical counterpart of Fig 16: mean lift [g] vs ϑ at constant power."),
+    ("lift_vs_power", "Mean lift [g] vs total power [W], a curve per ϑ."),
     ("fig17_15W", "Fig 17: μ, C̄_L, C̄_D, C̄_Z at 15 W."),
     ("fig18_inflow_angle", "Fig 18: inflow angle vs pitch, integrated upstroke α* (one-pass)."),
     ("fig19_coefficients", "Fig 19: stroke-mean coefficients at 15 W (one-pass)."),

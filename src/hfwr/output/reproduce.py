@@ -1,7 +1,8 @@
 """`hfwr reproduce`: the paper's analysis in one pass, its claims checked under each reading.
 
 Solves every reading of :data:`hfwr.output.runs.READINGS`, then writes the data (netCDF and
-CSV per reading), the figures (14, 16-19, 21, lift vs ϑ, the gain decomposition), claims.json
+CSV per reading), the figures (14, 16-19, 21, lift vs ϑ and vs power, the gain
+decomposition), claims.json
 (:mod:`hfwr.output.claims`) and report.html (:mod:`hfwr.output.report_html`).
 """
 
@@ -107,6 +108,7 @@ def _fig18(base: ReadingResult, files: _Files) -> None:
         list(f18["ratios"]),
         list(f18["alpha_integral_deg"]),
         FIG_POWER,
+        {float(f18["ratios"][i]): float(f18["mu_weight"][i]) for i in idx},
     )
     files.figure(fig, "fig18_inflow_angle")
     f18ds = xr.Dataset(
@@ -133,6 +135,7 @@ def _figures(cfg: Config, results: dict[str, ReadingResult], files: _Files) -> N
     files.figure(figures.fig19_coefficients(base.sweep, FIG_POWER), "fig19_coefficients")
     effs = {n: r.efficiency for n, r in results.items() if r.converged and r.efficiency is not None}
     files.figure(figures.fig21_efficiency(effs), "fig21_efficiency")
+    files.figure(figures.lift_vs_ratio(sweeps), "lift_vs_ratio")
     files.figure(figures.lift_vs_power(sweeps), "lift_vs_power")
     decs = {n: r.decomposition for n, r in results.items() if r.decomposition}
     files.figure(figures.gain_decomposition(decs), "gain_decomposition")

@@ -93,6 +93,7 @@ def _fig18_data(res: ReadingResult) -> dict[str, Any]:
         "beta_star_deg": np.degrees(d.beta_star),
         "phi_deg": np.degrees(d.phi),
         "mu": mu_k,
+        "mu_weight": ds["mu"].values,
         "alpha_integral_deg": ds["alpha_up_integral_deg"].values,
     }
 
