@@ -12,19 +12,21 @@ The names of the reproduction in one place; the code lives by job:
 
 from __future__ import annotations
 
+from hfwr.output.assumptions import assumption_texts, assumptions
 from hfwr.output.claims import CLAIMS, CRITERIA, claim_values, claims_document
-from hfwr.output.report_html import ASSUMPTIONS, decomposition_sentences, render_html
+from hfwr.output.report_html import decomposition_sentences, render_html
 from hfwr.output.reproduce import ReproduceOutput, reproduce
 from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult, run_reading
 
 __all__ = [
-    "ASSUMPTIONS",
     "CLAIMS",
     "CRITERIA",
     "FIG_POWER",
     "READINGS",
     "ReadingResult",
     "ReproduceOutput",
+    "assumption_texts",
+    "assumptions",
     "claim_values",
     "claims_document",
     "decomposition_sentences",
@@ -32,3 +34,12 @@ __all__ = [
     "reproduce",
     "run_reading",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """``ASSUMPTIONS``: the shipped prototype's assumptions (a report states its own run's)."""
+    if name == "ASSUMPTIONS":
+        from hfwr.config import load_config
+
+        return assumption_texts(load_config())
+    raise AttributeError(name)

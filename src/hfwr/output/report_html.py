@@ -1,30 +1,87 @@
-"""report.html: a self-contained page of the claims, the figures, the assumptions and the
-configuration of an `hfwr reproduce` run."""
+"""report.html: a self-contained page of an `hfwr reproduce` run.
+
+The page leads with a summary (the claims grid with ✓/✗ and one line per claim, the key
+numbers with units, the optima that sit on a jump of the model), then folds the details:
+every claim's values and reasons (each reason once, with the readings it applies to), the
+figures, the assumptions (written from the configuration the run used,
+:mod:`hfwr.output.assumptions`) and the configuration itself.
+"""
 
 from __future__ import annotations
 
 import base64
+import copy
 import html
 import json
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from hfwr.output.claims import compact, fmt_value
-from hfwr.output.runs import ReadingResult
-from hfwr.readings import resolve_readings
+from hfwr.config import Config
+from hfwr.output.assumptions import assumption_texts
+from hfwr.output.caveats import WARNING_KINDS, efficiency_warnings, sweep_warnings
+from hfwr.output.claims import LABELS, READING_LABELS
+from hfwr.output.runs import READINGS, ReadingResult
+from hfwr.readings import build_model, resolve_readings
 
-__all__ = ["ASSUMPTIONS", "FIGURES", "decomposition_sentences", "render_html"]
-
-ASSUMPTIONS = [
-    "Wing geometry (the paper gives none): 2 wings, span 0.15 m, chord 0.055 m, flap-hinge offset 0.03 m, the group's test platform.",
-    "C_L, C_D: Dickinson, Lehmann & Sane (1999) quasi-steady fit, extended odd in α (the paper's digital-twin polar [39] is not published).",
-    "Rotation speed: torque balance of the Eq 18 torque against the cycle-mean aerodynamic torque, capped so that shaft power ≤ η·P_rot (η = 1).",
-    "Induced velocity: uniform momentum theory over the disc π(e + span)² (the paper does not say how v_i is obtained).",
-    "A static wing (ϑ = 0) sits at the stroke bottom β(0) and on the φ_min stop; every 'gain over ϑ = 0' is measured against it.",
-    "Kinematics: the periodic reading of Eqs 3–4 (the printed form is not periodic unless μ = 0.5); Eq 10 uses ΔT_down.",
-    "Wing inertia enters only the flap drive's load (a 0.8 g wing, assumption; its negative work is not returned, readings.flap_inertia); its effect on the passive pitch, wing flexibility and unsteady effects are not modelled (as in the paper's model).",
-    "Reading one-pass-dc: both motors as first-order DC models (docs/motor.md), the rotor speed where the rotation motor's torque line meets the rotor's torque, the flapping frequency where the flap motor through its 8:1 crank meets the flapping load.",
+__all__ = [
+    "CSS",
+    "FIGURES",
+    "assumptions_html",
+    "claim_value_text",
+    "decomposition_sentences",
+    "esc",
+    "figure_html",
+    "num",
+    "render_html",
+    "warnings_html",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """``ASSUMPTIONS``: the assumptions of the shipped prototype (kept for old imports; a
+    report states those of the configuration it ran, :func:`assumption_texts`)."""
+    if name == "ASSUMPTIONS":
+        from hfwr.config import load_config
+
+        return assumption_texts(load_config())
+    raise AttributeError(name)
+
+
+CSS = """
+body{font-family:system-ui,sans-serif;max-width:1180px;margin:1.5em auto;padding:0 1em;color:#222;
+ line-height:1.4}
+h1{font-size:1.6em;margin-bottom:.2em} h2{margin-top:1.4em;border-bottom:1px solid #ddd}
+.meta{color:#555;font-size:13px}
+table{border-collapse:collapse;font-size:13px;margin:.4em 0} td,th{border:1px solid #ccc;
+ padding:3px 7px;vertical-align:top} th{background:#f4f4f4}
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+td.ok{background:#e3f3e3;text-align:center} td.no{background:#fbe4e1;text-align:center}
+td.mixed{background:#fff4d6;text-align:center} td.na{background:#eee;text-align:center;color:#666}
+.small{font-size:12px;color:#555} .warn{background:#fff8e6;border-left:4px solid #e0a000;
+ padding:.4em .8em;font-size:13px} .warn li{margin:.2em 0}
+details{margin:.35em 0;border:1px solid #e2e2e2;border-radius:4px;padding:.3em .7em}
+summary{cursor:pointer;font-weight:600} details[open] summary{margin-bottom:.4em}
+figure{margin:.5em 0} img{max-width:100%;border:1px solid #ddd}
+figcaption{font-size:13px;color:#444}
+pre{background:#f6f6f6;padding:1em;font-size:11px;max-height:30em;overflow:auto}
+"""
+"""The page's style (shared with the design report)."""
+
+
+def esc(text: Any) -> str:
+    """HTML-escaped text."""
+    return html.escape(str(text))
+
+
+def num(value: Any, unit: str = "", digits: int = 3) -> str:
+    """A number to ``digits`` significant figures with its unit; '—' when undefined."""
+    if value is None or (isinstance(value, float) and value != value):
+        return "—"
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return esc(value)
+    text = f"{value:.{digits}g}"
+    return f"{text} {unit}" if unit else text
 
 
 def _span(values: list[float], pct: bool = False) -> str:
@@ -69,51 +126,203 @@ def decomposition_sentences(results: dict[str, ReadingResult]) -> list[str]:
     return out
 
 
-def _img(path: Path) -> str:
-    data = base64.b64encode(path.read_bytes()).decode("ascii")
-    return f'<img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
+# --------------------------------------------------------------------------- claims
+
+_KEY_UNIT = {"C1": "W", "C6": "g", "C7": "g", "C9": "g"}
+_KEY_NAMES = {
+    "optimum": "optimum ϑ",
+    "mu_min_at": "μ smallest at ϑ",
+    "smallest_positive_at": "smallest positive α* at ϑ",
+    "min_gain": "smallest gain",
+    "gain_15w": "gain at 15 W",
+    "load_sharing_share_of_log_gain": "load-sharing share of the log-gain",
+    "factors": "factors",
+    "load_sharing": "load sharing",
+    "flapping": "flapping",
+}
 
 
-def _claim_cell(c: dict[str, Any], n: str) -> str:
-    """The cell of claim ``c`` under reading ``n``: both criteria's marks and values, the why."""
+def claim_value_text(cid: str, value: Any) -> str:
+    """A claim's model value in words and units (not JSON), e.g. '10 W: 0.989 · 15 W: 0.985'."""
+    unit = _KEY_UNIT.get(cid, "")
+    if value is None:
+        return "—"
+    if cid == "C4" and isinstance(value, float):
+        return f"C_Z,down rises on {value:.0%} of the grid steps"
+    if cid == "C5":
+        return f"negative from ϑ = {num(value)} on"
+
+    def part(key: str, v: Any) -> str:
+        numeric = key.replace(".", "").isdigit()
+        name = f"{key} {unit}".strip() if numeric else _KEY_NAMES.get(key, key)
+        if isinstance(v, dict):
+            return f"{name} (" + ", ".join(part(k, x) for k, x in v.items()) + ")"
+        return f"{name}: {num(v)}"
+
+    if isinstance(value, dict):
+        return " · ".join(part(k, v) for k, v in value.items())
+    if isinstance(value, list):
+        return "–".join(num(v) for v in value)
+    return num(value)
+
+
+def _mark(c: dict[str, Any], key: str) -> str:
+    if not c["evaluable"][key]:
+        return "–"
+    return "✓" if c["holds"][key] else "✗"
+
+
+def _cell_class(c: dict[str, Any], n: str) -> str:
     if not c["evaluable"][f"{n}:cz"]:
-        return '<td class="na"><b>n/a</b> (see note)</td>'
-    parts, whys = [], []
-    for crit, label in (("cz", "C̄_Z"), ("lift", "lift")):
-        k = f"{n}:{crit}"
-        mark = "✓" if c["holds"][k] else "✗"
-        parts.append(
-            f"<div><b>{label} {mark}</b> <code>{html.escape(compact(c['model'][k]))}</code></div>"
+        return "na"
+    cz, lift = c["holds"][f"{n}:cz"], c["holds"][f"{n}:lift"]
+    return "ok" if cz and lift else ("mixed" if cz or lift else "no")
+
+
+def _summary_grid(doc: dict[str, Any], readings: list[str]) -> str:
+    head = "".join(f"<th>{esc(READING_LABELS.get(n, n))}</th>" for n in readings)
+    rows = []
+    for c in doc["claims"]:
+        cells = "".join(
+            f'<td class="{_cell_class(c, n)}">{_mark(c, f"{n}:cz")} / {_mark(c, f"{n}:lift")}</td>'
+            for n in readings
         )
-        why = c["why_not"].get(k, "")
-        if why and why not in whys:
-            whys.append(why)
-    both = c["holds"][f"{n}:cz"] and c["holds"][f"{n}:lift"]
-    either = c["holds"][f"{n}:cz"] or c["holds"][f"{n}:lift"]
-    cls = "ok" if both else ("mixed" if either else "no")
-    why_html = "".join(f'<div class="why">{html.escape(w)}</div>' for w in whys)
-    return f'<td class="{cls}">{"".join(parts)}{why_html}</td>'
-
-
-def _claim_rows(doc: dict[str, Any], readings: list[str]) -> list[str]:
-    return [
-        f"<tr><td><b>{c['id']}</b> ({html.escape(c['figure'])})<br>{html.escape(c['text'])}"
-        f"<div class='crit'>paper: {html.escape(compact(c['paper']))}<br>criterion: "
-        f"{html.escape(c['criterion'])}</div></td>{''.join(_claim_cell(c, n) for n in readings)}</tr>"
-        for c in doc["claims"]
-    ]
-
-
-def _not_evaluable_note(doc: dict[str, Any], readings: list[str]) -> str:
-    not_eval = [n for n in readings if not doc["readings"][f"{n}:cz"]["mu_converged"]]
-    if not not_eval:
-        return ""
-    first = next(c for c in doc["claims"] if not c["evaluable"][f"{not_eval[0]}:cz"])
+        label = LABELS.get(c["id"], c["text"])
+        rows.append(f"<tr><td><b>{esc(c['id'])}</b> {esc(label)}</td>{cells}</tr>")
+    legend = ", ".join(
+        f"{esc(READING_LABELS[n])} = {esc(n)}" for n in readings if READING_LABELS.get(n, n) != n
+    )
     return (
-        f"<p class='note'><b>Note — not evaluable: {html.escape(', '.join(not_eval))}.</b> "
-        f"{html.escape(first['why_not'][f'{not_eval[0]}:cz'])}.</p>"
+        f'<table class="claims"><tr><th>claim (paper)</th>{head}</tr>{"".join(rows)}</table>'
+        f'<p class="small">Each cell: the verdict by the paper\'s coefficient criterion (max C̄_Z, '
+        "Eq 23) / by physical lift. ✓ holds, ✗ fails, – cannot be evaluated. Green: holds under "
+        f"both; yellow: under one; red: under neither. Readings: {legend}.</p>"
     )
 
+
+def _claim_details(c: dict[str, Any], readings: list[str]) -> str:
+    rows = []
+    for n in readings:
+        cells = "".join(
+            f"<td>{_mark(c, f'{n}:{crit}')}</td>"
+            f"<td>{esc(claim_value_text(c['id'], c['model'][f'{n}:{crit}']))}</td>"
+            for crit in ("cz", "lift")
+        )
+        rows.append(f"<tr><td>{esc(n)}</td>{cells}</tr>")
+    reasons: dict[str, list[str]] = {}
+    for k, why in c["why_not"].items():
+        if why:
+            n, crit = k.split(":")
+            reasons.setdefault(why, []).append(f"{n} ({'C̄_Z' if crit == 'cz' else 'lift'})")
+    why_html = "".join(
+        f"<li><i>{esc(', '.join(where))}</i>: {esc(why)}</li>" for why, where in reasons.items()
+    )
+    return (
+        f"<details><summary><b>{esc(c['id'])}</b> ({esc(c['figure'])}) {esc(c['text'])}</summary>"
+        f"<p class='small'>Paper: {esc(claim_value_text(c['id'], c['paper']))}. Criterion: "
+        f"{esc(c['criterion'])}.</p>"
+        "<table><tr><th>reading</th><th colspan=2>by C̄_Z (Eq 23)</th>"
+        f"<th colspan=2>by lift</th></tr>{''.join(rows)}</table>"
+        + (f"<p class='small'>Why not:</p><ul class='small'>{why_html}</ul>" if why_html else "")
+        + "</details>"
+    )
+
+
+# --------------------------------------------------------------------------- numbers
+
+
+def _key_numbers(results: dict[str, ReadingResult]) -> str:
+    runs = [(n, r) for n, r in results.items() if r.converged]
+    head = "".join(f"<th>{esc(READING_LABELS.get(n, n))}</th>" for n, _ in runs)
+    powers = [o["power_w"] for o in runs[0][1].optimum] if runs else []
+    opt_rows = []
+    for i, p in enumerate(powers):
+        cells = "".join(
+            f"<td class='num'>{num(r.optimum[i]['ratio_max_cz'])} / "
+            f"{num(r.optimum[i]['ratio_max_lift'])}</td>"
+            for _, r in runs
+        )
+        opt_rows.append(f"<tr><td class='num'>{num(p, 'W')}</td>{cells}</tr>")
+    eff_runs = [(n, r) for n, r in runs if r.targets]
+    lifts = [t["lift_g"] for t in eff_runs[0][1].targets or []] if eff_runs else []
+    eff_rows = []
+    for i, lift in enumerate(lifts):
+        eff_cells = []
+        for _, r in eff_runs:
+            t = (r.targets or [])[i]
+            eff_cells.append(
+                f"<td class='num'>ϑ {num(t['ratio_opt'])} · "
+                f"{num(t['efficiency_opt_g_per_w'], 'g/W')} · "
+                f"×{num(t['efficiency_ratio_vs_rotor'])}</td>"
+            )
+        eff_rows.append(f"<tr><td class='num'>{num(lift, 'g')}</td>{''.join(eff_cells)}</tr>")
+    eff_head = "".join(f"<th>{esc(READING_LABELS.get(n, n))}</th>" for n, _ in eff_runs)
+    return (
+        "<h3>Optimal ratio per power: ϑ of max C̄_Z / ϑ of max lift</h3>"
+        f"<table><tr><th>P</th>{head}</tr>{''.join(opt_rows)}</table>"
+        "<h3>Constant-lift efficiency (Eq 26): best ϑ · ε there · gain over ϑ = 0</h3>"
+        f"<table><tr><th>lift</th>{eff_head}</tr>{''.join(eff_rows)}</table>"
+        "<p class='small'>ε = lift / electrical power drawn (efficiency_power = electrical_drawn). "
+        "Readings whose μ did not converge are left out.</p>"
+    )
+
+
+def warnings_html(items: Sequence[tuple[str, Mapping[str, Any]]]) -> str:
+    """Optimum warnings (:mod:`hfwr.output.caveats`): a table of the kinds with the places
+    each applies to, and every message in full, each once, folded below it."""
+    if not items:
+        return ""
+    kinds: dict[str, list[str]] = {}
+    messages: dict[str, list[str]] = {}
+    for where, w in items:
+        kinds.setdefault(str(w["kind"]), []).append(where)
+        messages.setdefault(str(w["message"]), []).append(where)
+    rows = "".join(
+        f"<tr><td>{esc(WARNING_KINDS.get(k, k))}</td>"
+        f"<td>{esc('; '.join(dict.fromkeys(where)))}</td></tr>"
+        for k, where in kinds.items()
+    )
+    full = "".join(
+        f"<li><b>{esc('; '.join(dict.fromkeys(where)))}</b>: {esc(msg)}</li>"
+        for msg, where in messages.items()
+    )
+    return (
+        f"<div class='warn'><table><tr><th>where the optimum sits</th><th>optima</th></tr>{rows}"
+        f"</table><details><summary>every warning in full</summary><ul>{full}</ul></details>"
+        "</div>"
+    )
+
+
+def _optimum_warnings(results: dict[str, ReadingResult]) -> str:
+    """Where the optima of every converged reading sit on a jump of the model."""
+    names = {"ratio_max_cz": "C̄_Z", "ratio_max_lift": "lift", "ratio_opt": "ε"}
+    items: list[tuple[str, Mapping[str, Any]]] = []
+    for n, res in results.items():
+        if not res.converged:
+            continue
+        label = READING_LABELS.get(n, n)
+        model = build_model(res.cfg)
+        optimum = copy.deepcopy(res.optimum)
+        sweep_warnings(model, res.sweep, optimum)
+        for o in optimum:
+            for w in o["warnings"]:
+                at = f"{label} {o['power_w']:g} W {names[w['of']]} ϑ {num(o[w['of']])}"
+                items.append((at, w))
+        if res.efficiency is not None and res.targets:
+            targets = copy.deepcopy(res.targets)
+            efficiency_warnings(model, res.efficiency, targets)
+            for t in targets:
+                for w in t["warnings"]:
+                    items.append((f"{label} {t['lift_g']:g} g ε ϑ {num(t['ratio_opt'])}", w))
+    body = warnings_html(items)
+    return (
+        "<h3>Optima that sit on a jump of the model or on an assumption</h3>" + body
+        if body
+        else "<p class='small'>No optimum sits within a grid step of a jump of the model.</p>"
+    )
+
+
+# --------------------------------------------------------------------------- page parts
 
 FIGURES = [
     ("fig16_cz_vs_ratio", "Fig 16: C̄_Z vs ϑ at constant power, each reading."),
@@ -126,85 +335,77 @@ FIGURES = [
     ("fig14_kinematics", "Fig 14: wing kinematics, f = 4 Hz, μ = 0.3, k = 0.9."),
     (
         "gain_decomposition",
-        "C9: the efficiency gain over ϑ = 0 split into load sharing (both motors on a non-flapping rotor at the same lift) and the flapping rest; the gain is their product.",
+        "C9: the efficiency gain over ϑ = 0 split into load sharing (both motors on a "
+        "non-flapping rotor at the same lift) and the flapping rest; the gain is their product.",
     ),
 ]
 """The figures of the page, in order: (file stem, caption)."""
 
+OPEN_FIGURES = ("fig21_efficiency", "fig16_cz_vs_ratio")
+"""The figures shown unfolded."""
 
-def _figures_html(out: Path) -> str:
-    return "".join(
-        f"<figure>{_img(out / (s + '.png'))}<figcaption>{html.escape(cap)}</figcaption></figure>"
-        for s, cap in FIGURES
+
+def figure_html(path: Path, caption: str, open_: bool = False) -> str:
+    """A folded figure: the caption as its summary, the PNG embedded (base64)."""
+    data = base64.b64encode(path.read_bytes()).decode("ascii")
+    img = f'<img alt="{esc(path.stem)}" src="data:image/png;base64,{data}">'
+    return (
+        f"<details{' open' if open_ else ''}><summary>{esc(caption)}</summary>"
+        f"<figure>{img}</figure></details>"
     )
 
 
-def _row(cells: tuple[Any, ...]) -> str:
-    return "<tr>" + "".join(f"<td>{html.escape(fmt_value(x))}</td>" for x in cells) + "</tr>"
+def assumptions_html(cfg: Config, extra: Sequence[str] = ()) -> str:
+    """The assumptions of ``cfg`` (and ``extra`` lines) as a list."""
+    items = [*assumption_texts(cfg), *extra]
+    return "<ul>" + "".join(f"<li>{esc(a)}</li>" for a in items) + "</ul>"
 
 
-def _optimum_rows(results: dict[str, ReadingResult]) -> list[str]:
-    keys = ("power_w", "ratio_max_cz", "cz_gain_vs_rotor", "ratio_max_lift", "lift_gain_vs_rotor")
-    return [
-        _row((name, *(o[k] for k in keys))) for name, res in results.items() for o in res.optimum
-    ]
+def _readings_compared() -> list[str]:
+    parts = []
+    for name, upd in READINGS.items():
+        what = ", ".join(f"{k} = {v}" for k, v in upd.items())
+        parts.append(f"{name}: {what}")
+    return ["Readings compared, each on top of the configuration above: " + "; ".join(parts) + "."]
 
 
-def _efficiency_rows(results: dict[str, ReadingResult]) -> list[str]:
-    keys = (
-        "lift_g",
-        "ratio_opt",
-        "efficiency_opt_g_per_w",
-        "efficiency_rotor_g_per_w",
-        "efficiency_ratio_vs_rotor",
-    )
-    return [
-        _row((name, *(t[k] for k in keys)))
-        for name, res in results.items()
-        for t in res.targets or []
-    ]
-
-
-def render_html(doc: dict[str, Any], results: dict[str, ReadingResult], out: Path) -> str:
-    """A self-contained page: figures embedded, configuration, claims, assumptions."""
+def render_html(
+    doc: dict[str, Any], results: dict[str, ReadingResult], out: Path, cfg: Config | None = None
+) -> str:
+    """A self-contained page: summary, key numbers, folded details, figures, assumptions (of
+    ``cfg``, default the configuration recorded in ``doc``) and the configuration."""
+    cfg = cfg or Config.model_validate(doc["config"])
     readings = list(dict.fromkeys(k.split(":")[0] for k in doc["readings"]))
-    head = "".join(f"<th>{html.escape(n)}</th>" for n in readings)
-    rows = _claim_rows(doc, readings)
-    note = _not_evaluable_note(doc, readings)
-    fig_html = _figures_html(out)
     timing = ", ".join(f"{n}: {r.seconds:.1f} s" for n, r in results.items())
-    opt_rows = _optimum_rows(results)
-    eff_rows = _efficiency_rows(results)
-    cfg_json = html.escape(json.dumps(doc["config"], indent=2))
+    holds = sum(all(c["holds"][f"{n}:cz"] for n in readings[:1]) for c in doc["claims"])
+    figs = "".join(
+        figure_html(out / f"{s}.png", cap, s in OPEN_FIGURES)
+        for s, cap in FIGURES
+        if (out / f"{s}.png").exists()
+    )
+    claims = "".join(_claim_details(c, readings) for c in doc["claims"])
+    cfg_json = esc(json.dumps(doc["config"], indent=2))
+    decomposition = "".join(f"<p>{esc(t)}</p>" for t in decomposition_sentences(results))
     return f"""<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>hfwr reproduce — Hybrid FWR</title>
-<style>
-body{{font-family:system-ui,sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}}
-table{{border-collapse:collapse;font-size:12px}} td,th{{border:1px solid #ccc;padding:4px;vertical-align:top}}
-td.ok{{background:#e6f4e6}} td.no{{background:#fbe9e7}} td.na{{background:#eee}} td.mixed{{background:#fff6dd}}
-table.claims td{{width:17%}} table.claims td:first-child{{width:15%}}
-.note{{background:#f3f3f3;padding:.6em;font-size:13px}}
-table.claims td{{width:17%}} table.claims td:first-child{{width:15%}} .note{{background:#f3f3f3;padding:.6em;font-size:13px}}
-.why{{color:#555;font-size:11px;margin-top:3px}} .crit{{color:#555;font-size:11px}}
-figure{{margin:1.5em 0}} img{{max-width:100%;border:1px solid #ddd}} code{{font-size:11px}}
-pre{{background:#f6f6f6;padding:1em;font-size:11px;max-height:30em;overflow:auto}}
-</style></head><body>
+<html lang="en"><head><meta charset="utf-8"><title>hfwr reproduce — {esc(cfg.name)}</title>
+<style>{CSS}</style></head><body>
 <h1>Hybrid Flapping Wing Rotor — reproduction of the paper's analysis</h1>
-<p>hfwr {html.escape(doc["version"])}. Every claim of the paper is evaluated under each reading of the
-model ({len(results)} readings), each by the paper's coefficient criterion (C̄_Z, Eq 23) and by physical
-lift. ✓: the claim holds by the stated criterion, computed from the model's own numbers; ✗: it does not,
-and the cell says why. Green: holds under both criteria; yellow: under one; red: under neither.
-Compute time per reading: {html.escape(timing)}.</p>
-<h2>Claims</h2>
-{note}<table class="claims"><tr><th>claim</th>{head}</tr>{"".join(rows)}</table>
-<h2>Optimal ratio per power</h2>
-<table><tr><th>reading</th><th>P [W]</th><th>ϑ max C̄_Z</th><th>C̄_Z gain vs ϑ=0</th><th>ϑ max lift</th><th>lift gain vs ϑ=0</th></tr>{"".join(opt_rows)}</table>
-<h2>Constant-lift efficiency (Eq 26)</h2>
-<table><tr><th>reading</th><th>lift [g]</th><th>ϑ opt</th><th>ε opt [g/W]</th><th>ε(ϑ=0) [g/W]</th><th>gain</th></tr>{"".join(eff_rows)}</table>
-<h2>Where the gain comes from (C9)</h2>{"".join(f"<p>{html.escape(t)}</p>" for t in decomposition_sentences(results))}
-<h2>Figures</h2>{fig_html}
-<h2>Model assumptions</h2><ul>{"".join(f"<li>{html.escape(a)}</li>" for a in ASSUMPTIONS)}</ul>
-<p>Every equation, misprint and choice: <code>docs/model.md</code>.</p>
-<h2>Configuration used</h2><pre>{cfg_json}</pre>
+<p class="meta">hfwr {esc(doc["version"])} · configuration “{esc(cfg.name)}” · {len(results)}
+readings · compute time {esc(timing)}</p>
+<p>Each claim of the paper is evaluated under each reading of the model, by the paper's coefficient
+criterion and by physical lift, from the model's own numbers. Under the default reading
+(one-pass) {holds} of {len(doc["claims"])} claims hold by the C̄_Z criterion.</p>
+<h2>Summary: the paper's claims</h2>
+{_summary_grid(doc, readings)}
+<h2>Key numbers</h2>
+{_key_numbers(results)}
+{_optimum_warnings(results)}
+<h2>Where the gain comes from (C9)</h2>{decomposition}
+<h2>Figures</h2>{figs}
+<h2>Claims in detail</h2>{claims}
+<h2>Model assumptions</h2>{assumptions_html(cfg, _readings_compared())}
+<p class="small">Every equation, misprint and choice: <code>docs/model.md</code>.</p>
+<h2>Configuration used</h2>
+<details><summary>the configuration of this run (JSON)</summary><pre>{cfg_json}</pre></details>
 </body></html>
 """

@@ -167,6 +167,6 @@ def reproduce(
     doc["timing_s"] = {n: round(r.seconds, 2) for n, r in results.items()}
     files.json("claims.json", doc)
     p = out / "report.html"
-    io.atomic_write_text(p, render_html(doc, results, out))
+    io.atomic_write_text(p, render_html(doc, results, out, cfg))
     files.paths.append(p)
     return ReproduceOutput(out, files.paths, doc, time.perf_counter() - t0)
