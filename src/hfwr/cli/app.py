@@ -16,11 +16,13 @@ import typer
 from typer.core import TyperGroup
 
 from hfwr.cli import (
+    compare_cmd,
     efficiency_cmd,
     kinematics_cmd,
     motor_cmd,
     point_cmd,
     power_cmd,
+    report_cmd,
     reproduce_cmd,
     sweep_cmd,
 )
@@ -152,6 +154,8 @@ for _command in (
     motor_cmd.motor,
     efficiency_cmd.efficiency,
     reproduce_cmd.reproduce,
+    report_cmd.report,
+    compare_cmd.compare,
 ):
     app.command()(_command)
 app.add_typer(config_app, name="config")

@@ -248,7 +248,7 @@ def table(
 ) -> Table:
     """A rich table; the first ``left`` columns are left-aligned, the rest right-aligned.
 
-    Cells that are not strings go through :func:`fmt`.
+    Cells that are not strings go through :func:`fmt`; rich renderables are kept.
     """
     from rich.table import Table
 
@@ -262,7 +262,8 @@ def table(
         spec.setdefault("overflow", "fold")
         out.add_column(**spec)
     for row in rows:
-        out.add_row(*(fmt(cell) for cell in row))
+        # rich renderables (a styled Text) are kept as they are
+        out.add_row(*(cell if hasattr(cell, "__rich_console__") else fmt(cell) for cell in row))
     return out
 
 
@@ -275,11 +276,12 @@ def grid_tables(
     caption: str | None = None,
     width: int | None = None,
     wide: bool = False,
+    left: int = 0,
 ) -> list[Table]:
     """A grid (a label per row, then one column per ``headers``) as tables that each fit
     ``width`` (default: the terminal's): the columns split into consecutive blocks, the row
     labels repeated in each; one table when it fits or ``wide``. ``caption`` goes under the
-    last block."""
+    last block; the first ``left`` columns are left-aligned."""
     width = width or plain_console().width or DEFAULT_WIDTH
 
     def build(cols: range, part: str, last: bool) -> Table:
@@ -287,7 +289,7 @@ def grid_tables(
             title + part,
             [corner, *(headers[j] for j in cols)],
             [[r[0], *(r[1 + j] for j in cols)] for r in rows],
-            left=0,
+            left=left,
             caption=caption if last else None,
         )
 

@@ -62,7 +62,7 @@ td.mixed{background:#fff4d6;text-align:center} td.na{background:#eee;text-align:
  padding:.4em .8em;font-size:13px} .warn li{margin:.2em 0}
 details{margin:.35em 0;border:1px solid #e2e2e2;border-radius:4px;padding:.3em .7em}
 summary{cursor:pointer;font-weight:600} details[open] summary{margin-bottom:.4em}
-figure{margin:.5em 0} img{max-width:100%;border:1px solid #ddd}
+figure{margin:.5em 0} img{max-width:100%;max-height:88vh;border:1px solid #ddd}
 figcaption{font-size:13px;color:#444}
 pre{background:#f6f6f6;padding:1em;font-size:11px;max-height:30em;overflow:auto}
 """
