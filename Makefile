@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 TEST_STAMP := $(VENV)/.installed-test
 
-.PHONY: reproduce test lint bench clean
+.PHONY: reproduce figures test lint bench clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -21,6 +21,10 @@ $(TEST_STAMP): pyproject.toml | $(BIN)/python
 
 reproduce: $(STAMP)
 	$(BIN)/hfwr reproduce
+
+# docs/figures (embedded in the README) and docs/report_screenshot.png from a fresh reproduction
+figures: $(STAMP)
+	$(BIN)/python tools/docs_figures.py
 
 lint: $(TEST_STAMP)
 	$(BIN)/ruff check src tests benchmarks

@@ -26,6 +26,13 @@ FIGURES = [
     "gain_decomposition",
 ]
 CLAIM_IDS = [f"C{i}" for i in range(1, 10)]
+READING_NAMES = [
+    "one-pass",
+    "self-consistent",
+    "self-consistent-printed",
+    "one-pass-rest-max",
+    "one-pass-dc",
+]
 
 
 @pytest.fixture(scope="module")
@@ -133,3 +140,157 @@ def test_claims_are_unchanged_from_the_stored_fixture(run: tuple[Path, dict]) ->
     doc = json.loads((out / "claims.json").read_text())
     doc.pop("timing_s", None)
     assert_same(doc, json.loads((HERE / "claims.json").read_text()), "claims")
+
+
+# --------------------------------------------------------------------------- issue 18
+
+
+def _png_size(path: Path) -> tuple[int, int]:
+    data = path.read_bytes()
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+def test_figures_are_grids_of_readable_panels(run: tuple[Path, dict]) -> None:
+    """Fig 16 is no longer five panels in a row at 3150 × 570 px (item 11)."""
+    out, _ = run
+    for stem in ("fig16_cz_vs_ratio", "lift_vs_ratio", "lift_vs_power", "fig21_efficiency"):
+        w, h = _png_size(out / f"{stem}.png")
+        assert w / h < 2.0 and w <= 2000, (stem, w, h)
+
+
+def test_fig17_names_the_readings_that_coincide(run: tuple[Path, dict]) -> None:
+    from hfwr.output import figures
+
+    out, _ = run
+    sweeps = {n: xr.load_dataset(out / f"sweep_{n}.nc", engine="h5netcdf") for n in READING_NAMES}
+    fig = figures.fig17_15w(sweeps)
+    labels = [t.get_text() for leg in fig.legends for t in leg.get_texts()]
+    same = "equal to one-pass except at ϑ = 0"
+    assert any(t.startswith("one-pass-rest-max") and same in t for t in labels)
+    # the reading underneath is drawn wide so that it shows
+    widths = {ln.get_label(): ln.get_linewidth() for ln in fig.axes[0].lines if ln.get_label()}
+    one_pass = next(v for k, v in widths.items() if k.startswith("one-pass ("))
+    rest_max = next(v for k, v in widths.items() if k.startswith("one-pass-rest-max"))
+    assert one_pass > rest_max
+
+
+def test_fig18_marks_the_upstroke_end_at_the_kinematic_mu(run: tuple[Path, dict]) -> None:
+    from hfwr.output import figures
+
+    out, _ = run
+    f18 = xr.load_dataset(out / "fig18_inflow_angle.nc", engine="h5netcdf")
+    d15 = xr.load_dataset(out / "sweep_one-pass.nc", engine="h5netcdf").sel(power=15.0)
+    r = [0.3, 0.7]
+    idx = [int(abs(f18["ratio"].values - x).argmin()) for x in r]
+    kin = {x: float(d15["mu_kinematic"].values[i]) for x, i in zip(r, idx, strict=True)}
+    w = {x: float(d15["mu"].values[i]) for x, i in zip(r, idx, strict=True)}
+    fig = figures.fig18_inflow(
+        {x: f18["phase"].values[i] for x, i in zip(r, idx, strict=True)},
+        {x: f18["beta_star_deg"].values[i] for x, i in zip(r, idx, strict=True)},
+        {x: f18["phi_deg"].values[i] for x, i in zip(r, idx, strict=True)},
+        kin,
+        list(f18["ratio"].values),
+        list(f18["alpha_up_integral_deg"].values),
+        15.0,
+        w,
+    )
+    a = fig.axes[0]
+    marks = {round(float(ln.get_xdata()[0]), 9) for ln in a.lines if ln.get_linestyle() == ":"}
+    assert marks == {round(v, 9) for v in kin.values()} == {0.5}  # not Eq 25's 0.29
+    labels = [t.get_text() for t in a.get_legend().get_texts()]
+    assert any("ϑ = 0.7, Eq 25 μ = 0.29" in t for t in labels)
+
+
+def test_report_is_summary_first_with_details_folded(run: tuple[Path, dict]) -> None:
+    out, doc = run
+    page = (out / "report.html").read_text("utf-8")
+    order = [
+        "Summary: the paper's claims",
+        "Key numbers",
+        "Figures",
+        "Claims in detail",
+        "Model assumptions",
+    ]
+    at = [page.index(f"<h2>{h}") for h in order]
+    assert at == sorted(at)
+    summary = page[at[0] : at[1]]
+    for c in doc["claims"]:
+        assert f"<b>{c['id']}</b>" in summary
+    assert page.count("<details") >= len(doc["claims"]) + 8  # claims, figures, configuration
+    body = re.sub(r"<pre>.*?</pre>", "", page, flags=re.S)
+    assert "{&quot;" not in body and '{"' not in body  # no raw JSON dicts in cells
+    # numbers with units; ε as in the efficiency data
+    eff = xr.load_dataset(out / "efficiency_one-pass.nc", engine="h5netcdf")
+    e30 = eff["efficiency_g_per_w"].sel(lift=30.0).where(eff["feasible"].sel(lift=30.0))
+    assert f"{float(e30.max()):.3g} g/W" in summary + page[at[1] : at[2]]
+    # the assumptions are the run's (the prototype): its geometry
+    assert "span 0.15 m, chord 0.055 m" in page
+
+
+def test_report_states_the_configuration_it_was_given(run: tuple[Path, dict]) -> None:
+    """report.html's assumptions come from the run's configuration (item 2): a modified
+    configuration, given or recorded in the document, is what the page states."""
+    from hfwr.config import load_config
+    from hfwr.output.report_html import render_html
+
+    out, doc = run
+    mine = load_config().with_updates({"geometry.span_m": 0.12, "geometry.chord_m": 0.045})
+    page = render_html(doc, {}, out, cfg=mine)
+    section = page.split("<h2>Model assumptions</h2>")[1].split("<h2>")[0]
+    assert "span 0.12 m, chord 0.045 m" in section and "0.15 m" not in section
+    recorded = json.loads(json.dumps(doc))
+    recorded["config"]["geometry"]["span_m"] = 0.2
+    recorded["config"]["pitch"]["rest_stop"] = "max"
+    section = render_html(recorded, {}, out).split("<h2>Model assumptions</h2>")[1]
+    assert "span 0.2 m" in section and "φ_max = 25° stop" in section
+
+
+def test_docs_figures_match_reproduce(run: tuple[Path, dict]) -> None:
+    """docs/figures (README) are what reproduce draws (item 12): the same numbers
+    (docs/figures/figures.json) and images of the same size that look the same
+    (block-averaged grey levels, robust to matplotlib's anti-aliasing). `make figures`."""
+    import numpy as np
+    from PIL import Image
+
+    from hfwr.output.reproduce import DOC_FIGURES, docs_figure_data
+
+    out, _ = run
+    docs = Path(__file__).resolve().parents[1] / "docs" / "figures"
+    stored = json.loads((docs / "figures.json").read_text("utf-8"))
+    assert stored == json.loads(json.dumps(docs_figure_data(out))), "run `make figures`"
+    for stem in DOC_FIGURES:
+        a, b = Image.open(docs / f"{stem}.png"), Image.open(out / f"{stem}.png")
+        assert a.size == b.size, (stem, a.size, b.size)
+        small = (a.size[0] // 8, a.size[1] // 8)
+        ga = np.asarray(a.convert("L").resize(small, Image.Resampling.BOX), float)
+        gb = np.asarray(b.convert("L").resize(small, Image.Resampling.BOX), float)
+        assert np.mean(np.abs(ga - gb)) < 2.0, stem
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text("utf-8")
+    for stem in re.findall(r"docs/figures/(\w+)\.png", readme):
+        assert stem in DOC_FIGURES, stem
+
+
+def test_report_screenshot_in_a_headless_browser(run: tuple[Path, dict], tmp_path: Path) -> None:
+    """report.html renders in Chromium, summary on the first screen, about 5,000 px long
+    (it was 8,400). Skipped where Debian's chromium is not installed."""
+    import shutil
+    import subprocess
+
+    import numpy as np
+    from PIL import Image
+
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    if exe is None:
+        pytest.skip("chromium not installed")
+    out, _ = run
+    png = tmp_path / "page.png"
+    subprocess.run(
+        [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         f"--user-data-dir={tmp_path / 'profile'}", f"--screenshot={png}",
+         "--window-size=1280,9000", (out / "report.html").as_uri()],
+        check=True, capture_output=True, timeout=120,
+    )  # fmt: skip
+    grey = np.asarray(Image.open(png).convert("L"))
+    used = np.flatnonzero((grey < 250).any(axis=1))
+    assert 1500 < used.max() < 7000, used.max()

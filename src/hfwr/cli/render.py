@@ -304,10 +304,10 @@ def grid_tables(
             stop += 1
         blocks.append(range(start, stop))
         start = stop
-    return [
-        build(b, f" ({headers[b[0]]} … {headers[b[-1]]})", i == len(blocks) - 1)
-        for i, b in enumerate(blocks)
-    ]
+    def part(b: range) -> str:
+        return f" ({headers[b[0]]})" if len(b) == 1 else f" ({headers[b[0]]} to {headers[b[-1]]})"
+
+    return [build(b, part(b), i == len(blocks) - 1) for i, b in enumerate(blocks)]
 
 
 def notes_lines(text: str, width: int | None = None, indent: str = "  ") -> str:
@@ -315,7 +315,9 @@ def notes_lines(text: str, width: int | None = None, indent: str = "  ") -> str:
     import textwrap
 
     width = width or plain_console().width or DEFAULT_WIDTH
-    return textwrap.fill(text, width=width, subsequent_indent=indent, break_long_words=False)
+    return textwrap.fill(
+        text, width=width, subsequent_indent=indent, break_long_words=False, break_on_hyphens=False
+    )
 
 
 def warning_lines(items: Sequence[tuple[str, Mapping[str, Any]]]) -> list[str]:

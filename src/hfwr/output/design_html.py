@@ -103,11 +103,16 @@ def _answers(doc: dict[str, Any]) -> str:
                 num(t["efficiency_ratio_vs_rotor"]),
             ]
         )
+    what = {"ratio_max_lift": "lift optimum", "ratio_max_cz": "C̄_Z optimum"}
     items = [
-        (f"{o['power_w']:g} W {'lift' if w['of'] == 'ratio_max_lift' else 'C̄_Z'} optimum", w)
+        (("", what.get(w["of"], w["of"]), f"{o['power_w']:g} W"), w)
         for o in doc["at_power"]
         for w in o.get("warnings", [])
-    ] + [(f"{t['lift_g']:g} g ε optimum", w) for t in doc["at_lift"] for w in t.get("warnings", [])]
+    ] + [
+        (("", "ε optimum", f"{t['lift_g']:g} g"), w)
+        for t in doc["at_lift"]
+        for w in t.get("warnings", [])
+    ]
     return (
         "<h3>At your powers: the ratio of most lift (and of the paper's C̄_Z criterion)</h3>"
         "<table><tr><th>P</th><th>ϑ of max lift</th><th>lift there</th><th>gain over ϑ = 0</th>"

@@ -27,6 +27,7 @@ from hfwr.readings import build_model, resolve_readings
 __all__ = [
     "CSS",
     "FIGURES",
+    "Place",
     "assumptions_html",
     "claim_value_text",
     "decomposition_sentences",
@@ -267,24 +268,49 @@ def _key_numbers(results: dict[str, ReadingResult]) -> str:
     )
 
 
-def warnings_html(items: Sequence[tuple[str, Mapping[str, Any]]]) -> str:
-    """Optimum warnings (:mod:`hfwr.output.caveats`): a table of the kinds with the places
+Place = tuple[str, str, str]
+"""Where an optimum is: (reading, which optimum, at which power or lift), e.g.
+("one-pass", "C̄_Z", "15 W")."""
+
+
+def _places(places: Sequence[Place]) -> str:
+    """Places grouped: 'one-pass: C̄_Z at 10, 15 W, lift at 10 W; dc: ε at 30 g'."""
+    groups: dict[str, dict[str, list[str]]] = {}
+    for reading, what, at in places:
+        groups.setdefault(reading, {}).setdefault(what, [])
+        if at not in groups[reading][what]:
+            groups[reading][what].append(at)
+    parts = []
+    for reading, whats in groups.items():
+        inner = ", ".join(f"{w} at {_ats(ats)}" for w, ats in whats.items())
+        parts.append(f"{reading}: {inner}" if reading else inner)
+    return "; ".join(parts)
+
+
+def _ats(ats: list[str]) -> str:
+    """'10 W', '15 W' -> '10, 15 W' (one unit at the end when they share it)."""
+    units = {a.split(" ")[-1] for a in ats}
+    if len(units) == 1 and all(" " in a for a in ats):
+        return ", ".join(a.rsplit(" ", 1)[0] for a in ats) + " " + units.pop()
+    return ", ".join(ats)
+
+
+def warnings_html(items: Sequence[tuple[Place, Mapping[str, Any]]]) -> str:
+    """Optimum warnings (:mod:`hfwr.output.caveats`): a table of the kinds with the optima
     each applies to, and every message in full, each once, folded below it."""
     if not items:
         return ""
-    kinds: dict[str, list[str]] = {}
-    messages: dict[str, list[str]] = {}
-    for where, w in items:
-        kinds.setdefault(str(w["kind"]), []).append(where)
-        messages.setdefault(str(w["message"]), []).append(where)
+    kinds: dict[str, list[Place]] = {}
+    messages: dict[str, list[Place]] = {}
+    for place, w in items:
+        kinds.setdefault(str(w["kind"]), []).append(place)
+        messages.setdefault(str(w["message"]), []).append(place)
     rows = "".join(
-        f"<tr><td>{esc(WARNING_KINDS.get(k, k))}</td>"
-        f"<td>{esc('; '.join(dict.fromkeys(where)))}</td></tr>"
+        f"<tr><td>{esc(WARNING_KINDS.get(k, k))}</td><td>{esc(_places(where))}</td></tr>"
         for k, where in kinds.items()
     )
     full = "".join(
-        f"<li><b>{esc('; '.join(dict.fromkeys(where)))}</b>: {esc(msg)}</li>"
-        for msg, where in messages.items()
+        f"<li><b>{esc(_places(where))}</b>: {esc(msg)}</li>" for msg, where in messages.items()
     )
     return (
         f"<div class='warn'><table><tr><th>where the optimum sits</th><th>optima</th></tr>{rows}"
@@ -296,7 +322,7 @@ def warnings_html(items: Sequence[tuple[str, Mapping[str, Any]]]) -> str:
 def _optimum_warnings(results: dict[str, ReadingResult]) -> str:
     """Where the optima of every converged reading sit on a jump of the model."""
     names = {"ratio_max_cz": "C̄_Z", "ratio_max_lift": "lift", "ratio_opt": "ε"}
-    items: list[tuple[str, Mapping[str, Any]]] = []
+    items: list[tuple[Place, Mapping[str, Any]]] = []
     for n, res in results.items():
         if not res.converged:
             continue
@@ -306,14 +332,13 @@ def _optimum_warnings(results: dict[str, ReadingResult]) -> str:
         sweep_warnings(model, res.sweep, optimum)
         for o in optimum:
             for w in o["warnings"]:
-                at = f"{label} {o['power_w']:g} W {names[w['of']]} ϑ {num(o[w['of']])}"
-                items.append((at, w))
+                items.append(((label, names[w["of"]], f"{o['power_w']:g} W"), w))
         if res.efficiency is not None and res.targets:
             targets = copy.deepcopy(res.targets)
             efficiency_warnings(model, res.efficiency, targets)
             for t in targets:
                 for w in t["warnings"]:
-                    items.append((f"{label} {t['lift_g']:g} g ε ϑ {num(t['ratio_opt'])}", w))
+                    items.append(((label, "ε", f"{t['lift_g']:g} g"), w))
     body = warnings_html(items)
     return (
         "<h3>Optima that sit on a jump of the model or on an assumption</h3>" + body

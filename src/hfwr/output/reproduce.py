@@ -24,13 +24,49 @@ from hfwr.output.report_html import render_html
 from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult, nearest, run_reading
 from hfwr.readings import wing_motion
 
-__all__ = ["FIG14", "FIG18_RATIOS", "ReproduceOutput", "reproduce"]
+__all__ = [
+    "DOC_FIGURES",
+    "FIG14",
+    "FIG18_RATIOS",
+    "ReproduceOutput",
+    "docs_figure_data",
+    "reproduce",
+]
 
 FIG14 = {"frequency_hz": 4.0, "mu": 0.3, "k": 0.9}
 """The operating point of Fig 14 (wing kinematics)."""
 
 FIG18_RATIOS = (0.3, 0.5, 0.6, 0.7, 0.8, 0.9)
 """The hybrid ratios whose inflow angles Fig 18a shows."""
+
+DOC_FIGURES = ("fig21_efficiency", "fig16_cz_vs_ratio", "lift_vs_power")
+"""The figures ``make figures`` copies from a reproduction into docs/figures (the README
+embeds them); docs/figures/figures.json holds :func:`docs_figure_data` of the same run."""
+
+
+def docs_figure_data(out: str | Path) -> dict[str, Any]:
+    """The numbers the docs figures draw, read back from a reproduction's data files, to 4
+    significant figures: ε per lift and ratio (Fig 21), C_Z and lift per power and ratio
+    (Fig 16, lift vs power), per reading. A test compares it with a fresh run."""
+    out = Path(out)
+
+    def r4(a: Any) -> list[float | None]:
+        return [None if not np.isfinite(x) else float(f"{x:.4g}") for x in np.ravel(a)]
+
+    doc: dict[str, Any] = {"fig21_efficiency": {}, "fig16_cz_vs_ratio": {}, "lift_vs_power": {}}
+    for name in READINGS:
+        sweep = out / f"sweep_{name}.nc"
+        if sweep.exists():
+            ds = io.read_dataset(sweep)
+            doc["fig16_cz_vs_ratio"][name] = r4(ds["cz_mean"].values)
+            doc["lift_vs_power"][name] = r4(ds["lift_g"].values)
+        eff = out / f"efficiency_{name}.nc"
+        if eff.exists():
+            ds = io.read_dataset(eff)
+            ok = ds["feasible"].values.astype(bool)
+            eps = np.where(ok, ds["efficiency_g_per_w"].values, np.nan)
+            doc["fig21_efficiency"][name] = r4(eps)
+    return doc
 
 
 @dataclass
