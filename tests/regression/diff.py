@@ -21,24 +21,30 @@ HERE = Path(__file__).resolve().parent
 REL = 1e-12
 
 
+def _pattern(path: str) -> str:
+    """A key path with its list indices collapsed: ``.points[3].x`` -> ``.points[*].x``."""
+    return re.sub(r"\[\d+\]", "[*]", path)
+
+
+def _is_number(x: Any) -> bool:
+    return isinstance(x, float | int) and not isinstance(x, bool)
+
+
 def walk(old: Any, new: Any, path: str, out: dict[str, dict[str, Any]]) -> None:
     """Record differences between ``old`` and ``new`` under ``path``."""
-    key = re.sub(r"\[\d+\]", "[*]", path)
+    key = _pattern(path)
     if isinstance(old, dict) and isinstance(new, dict):
         for k in old.keys() | new.keys():
             sub = f"{path}.{k}"
-            if k not in new:
-                out["removed"].setdefault(re.sub(r"\[\d+\]", "[*]", sub), 0)
-                out["removed"][re.sub(r"\[\d+\]", "[*]", sub)] += 1
-            elif k not in old:
-                out["added"].setdefault(re.sub(r"\[\d+\]", "[*]", sub), 0)
-                out["added"][re.sub(r"\[\d+\]", "[*]", sub)] += 1
+            if k not in new or k not in old:
+                kind = "removed" if k not in new else "added"
+                out[kind][_pattern(sub)] = out[kind].get(_pattern(sub), 0) + 1
             else:
                 walk(old[k], new[k], sub, out)
     elif isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
         for i, (a, b) in enumerate(zip(old, new, strict=True)):
             walk(a, b, f"{path}[{i}]", out)
-    elif isinstance(old, float | int) and isinstance(new, float | int) and not isinstance(old, bool):
+    elif _is_number(old) and _is_number(new):
         if not math.isclose(old, new, rel_tol=REL, abs_tol=1e-13):
             rel = abs(new - old) / max(abs(old), abs(new), 1e-300)
             rec = out["changed"].setdefault(key, {"n": 0, "max_rel": 0.0})
