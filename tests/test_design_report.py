@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from rich.console import Console
 from typer.testing import CliRunner
 
 from hfwr import cli
@@ -112,16 +113,19 @@ def test_report_page_states_your_geometry(design: tuple[Path, dict]) -> None:
     assert len(re.findall(r'<img alt="design_', page)) == 3
 
 
-def test_report_help_and_text(my_rotor: Path, tmp_path: Path) -> None:
-    res = runner.invoke(
-        cli.app,
-        ["report", "--config", str(my_rotor), "--power", "10", "--lift", "30", *GRID,
-         "--no-sensitivity", "--out", str(tmp_path)],
-    )  # fmt: skip
-    assert res.exit_code == 0, res.stderr
-    flat = " ".join(res.stdout.split())
+def test_report_text_view(design: tuple[Path, dict]) -> None:
+    from hfwr.cli.report_cmd import _view
+
+    _, doc = design
+    console = Console(width=80, record=True, highlight=False, markup=False, emoji=False)
+    for block in _view(doc):
+        console.print(block)
+    text = console.export_text()
+    flat = " ".join(text.split())
     assert "Design report — my rotor" in flat and "Best ratio per lift target" in flat
-    assert f"files to {tmp_path} (open design_report.html)" in flat
+    assert "Feasible envelope" in flat and "Ω set by passive" in flat
+    assert "if pitch.rest_stop = max:" in flat
+    assert all(len(line) <= 80 for line in text.splitlines())
 
 
 # --------------------------------------------------------------------------- hfwr compare

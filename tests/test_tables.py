@@ -69,9 +69,12 @@ def test_the_sweep_tables_fit_80_columns_and_keep_every_cell(
         assert fmt(o["lift_max_g"]) in text
 
 
-def test_wide_prints_one_table() -> None:
-    args = ("sweep", "--power", "10:30:2.5", "--ratios", "0:1:0.1", "--quiet", "--wide")
-    text = invoke(*args).stdout
+def test_wide_prints_one_table(wide_sweep: tuple[str, dict[str, Any]]) -> None:
+    from hfwr.cli.sweep_cmd import _view
+
+    _, data = wide_sweep
+    blocks = _view(data, wide=True)
+    text = rendered(blocks, width=render.table_width(blocks[0]))
     assert text.count("Lift [g] per ϑ") == 1
     assert max(len(line) for line in text.splitlines()) > WIDTH
 
@@ -126,3 +129,9 @@ def test_csv_to_stdout_and_to_a_file(tmp_path: Path) -> None:
     lines = f.read_text().splitlines()
     assert lines[0].startswith("lift_g,ratio,power_w,power_electrical_w,efficiency_g_per_w")
     assert len(lines) == 1 + 2
+
+
+def test_wide_is_an_option_of_the_grid_commands() -> None:
+    for args in (["sweep", "--power", "10"], ["efficiency", "--lift", "30"]):
+        res = invoke(*args, "--ratios", "0,1", "--wide", "--quiet")
+        assert "[g]" in res.stdout

@@ -29,7 +29,7 @@ from hfwr.output import io
 from hfwr.output.assumptions import assumptions
 from hfwr.output.caveats import efficiency_warnings, sweep_mu_rule, sweep_warnings
 from hfwr.point import EFFICIENCY_POWER
-from hfwr.readings import build_model
+from hfwr.readings import ROTATION_DRIVES, build_model, resolve_readings
 from hfwr.status import MESSAGES, Status
 
 __all__ = [
@@ -54,22 +54,33 @@ CLOSURES = {
 }
 """What each closure (what set Ω) means."""
 
-SENSITIVITIES: dict[str, Callable[[Config], tuple[str, dict[str, Any]] | None]] = {
-    "rest stop": lambda c: (
-        f"pitch.rest_stop = {'max' if c.pitch.rest_stop == 'min' else 'min'}",
-        {"pitch.rest_stop": "max" if c.pitch.rest_stop == "min" else "min"},
-    ),
-    "motor model": lambda c: (
-        f"readings.motor_model = {'dc' if c.readings.motor_model == 'fit' else 'fit'}",
-        {"readings.motor_model": "dc" if c.readings.motor_model == "fit" else "fit"},
-    ),
-    "polar": lambda c: (
-        ("aero.polar = sinusoidal", {"aero.polar": "sinusoidal"})
-        if c.aero.polar != "sinusoidal"
-        else ("aero.polar = dickinson", {"aero.polar": "dickinson"})
-    ),
+def _other_rest_stop(c: Config) -> list[tuple[str, dict[str, Any]]]:
+    other = {"min": "max", "max": "min"}[c.pitch.rest_stop]
+    return [(f"pitch.rest_stop = {other}", {"pitch.rest_stop": other})]
+
+
+def _other_motor_models(c: Config) -> list[tuple[str, dict[str, Any]]]:
+    """Every other registered rotation drive (compared by strategy class, not by name)."""
+    current = type(resolve_readings(c).rotation_drive)
+    return [
+        (f"readings.motor_model = {name}", {"readings.motor_model": name})
+        for name in ROTATION_DRIVES.names
+        if ROTATION_DRIVES.get(name) is not current
+    ]
+
+
+def _other_polar(c: Config) -> list[tuple[str, dict[str, Any]]]:
+    other = "dickinson" if c.aero.polar == "sinusoidal" else "sinusoidal"
+    return [(f"aero.polar = {other}", {"aero.polar": other})]
+
+
+SENSITIVITIES: dict[str, Callable[[Config], list[tuple[str, dict[str, Any]]]]] = {
+    "rest stop": _other_rest_stop,
+    "motor model": _other_motor_models,
+    "polar": _other_polar,
 }
-"""The assumptions whose change the report measures: name -> (what changes, the updates)."""
+"""The assumptions whose change the report measures: name -> the alternatives to the
+configured one, each (what changes, the configuration updates)."""
 
 
 @dataclass
@@ -179,14 +190,10 @@ def sensitivity(
     """The best ratio and its ε at each lift target when one assumption changes
     (:data:`SENSITIVITIES`), next to the configuration's own."""
     out = [{"assumption": "as configured", "change": "", "at_lift": _best(base)}]
-    for name, make in SENSITIVITIES.items():
-        made = make(cfg)
-        if made is None:
-            continue
-        change, updates = made
-        alt = cfg.with_updates(updates)
-        sol = efficiency(alt, lifts, ratios)
-        out.append({"assumption": name, "change": change, "at_lift": _best(sol.targets)})
+    for name, alternatives in SENSITIVITIES.items():
+        for change, updates in alternatives(cfg):
+            sol = efficiency(cfg.with_updates(updates), lifts, ratios)
+            out.append({"assumption": name, "change": change, "at_lift": _best(sol.targets)})
     return out
 
 
