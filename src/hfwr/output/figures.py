@@ -116,7 +116,7 @@ def _infeasible_note(ds: xr.Dataset) -> str:
     import textwrap
 
     if not int(ds.attrs.get("mu_converged", 1)):
-        return "μ did not converge: no point of this reading stands (open circles)"
+        return "no point of this reading stands (open circles)"
     parts = []
     for p in ds["power"].values:
         d = ds.sel(power=p)
@@ -125,21 +125,6 @@ def _infeasible_note(ds: xr.Dataset) -> str:
             at = ", ".join(f"{r:g}" for r in d["ratio"].values[bad])
             parts.append(f"{p:g} W at ϑ = {at}")
     return textwrap.fill("infeasible: " + "; ".join(parts), 55) if parts else ""
-
-
-def _note(ax: Axes, text: str) -> None:
-    """A small grey note in the panel's top left corner, outside the layout's bookkeeping."""
-    if text:
-        ax.text(
-            0.02,
-            0.97,
-            text,
-            transform=ax.transAxes,
-            fontsize=6.5,
-            va="top",
-            color="0.3",
-            in_layout=False,
-        )
 
 
 def _per_power_panels(
@@ -165,10 +150,10 @@ def _per_power_panels(
                     )
                 )
             _band(ax, *PAPER_BAND["fig16"], band_label)
-            ax.set_title(_title(name, ds), fontsize=8)
+            note = _infeasible_note(ds)  # under the title, clear of the curves and markers
+            ax.set_title(_title(name, ds) + (f"\n{note}" if note else ""), fontsize=8)
             ax.set_xlabel("hybrid ratio ϑ [-]")
             ax.set_ylabel(ylabel)
-            _note(ax, _infeasible_note(ds))
         handles, _ = axes[0].get_legend_handles_labels()
         _legend(fig, spare, handles + marker_legend(counts), ncols=4)
         fig.suptitle(title, fontsize=10)
