@@ -1,4 +1,4 @@
-"""``hfwr report``: a design report for your own rotor (hfwr.output.design)."""
+"""``hfwr report``: a design report for your own rotor (hfwr.output.rotor_report)."""
 
 from __future__ import annotations
 
@@ -93,7 +93,7 @@ def report(
     each changes). Writes design_report.html and design.json; --json prints design.json.
     """
     from hfwr.config import load_config
-    from hfwr.output.design import design_report, write_design_report
+    from hfwr.output.rotor_report import design_report, write_design_report
     from hfwr.ranges import parse_range
 
     cfg = load_config(config)

@@ -50,7 +50,10 @@ def _polar(cfg: Config) -> str:
             f"C_L, C_D: linear lift slope {a.lift_slope_per_rad:.3g} /rad, C_D = {a.cd0_linear:g} "
             "(validation only: no stall)."
         )
-    return f"C_L, C_D: the tabulated polar {a.table_file}, linearly interpolated."
+    if a.polar == "table":
+        return f"C_L, C_D: the tabulated polar {a.table_file}, linearly interpolated."
+    source = f" ({a.table_file})" if getattr(a, "table_file", None) else ""
+    return f"C_L, C_D: the '{a.polar}' polar{source} (aero.polar)."
 
 
 def _drive(cfg: Config) -> str:

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hfwr.config import Config
+from hfwr.errors import HfwrError
 from hfwr.readings import resolve_readings
 
 if TYPE_CHECKING:
@@ -87,10 +88,17 @@ class Jump:
 
 def polar_jumps(model: Model, threshold: float = 0.01) -> list[Jump]:
     """The C_L jumps of ``model.polar`` over -180…180°: steps larger than ``threshold``
-    between samples 0.01° apart (a slope of 57 per radian, far above any smooth polar)."""
+    between samples 0.01° apart (a slope of 57 per radian, far above any smooth polar).
+
+    A polar that is not one curve C_L(α) (one that needs more than α, e.g. a Reynolds
+    number) is not checked: no jumps are reported for it.
+    """
     step = 0.01
     a_deg = np.arange(-180.0 + step / 2, 180.0, step)
-    cl, _ = model.polar(np.radians(a_deg))
+    try:
+        cl, _ = model.polar(np.radians(a_deg))
+    except (HfwrError, TypeError):
+        return []
     d = np.diff(np.asarray(cl, float))
     at = np.flatnonzero(np.abs(d) > threshold)
     return [Jump(round(float(a_deg[i] + step / 2), 2), float(d[i])) for i in at]

@@ -7,7 +7,7 @@ points (the closure), and the assumptions that drive the answer, each with how m
 ratio and its ε move when that assumption is changed (the sensitivity runs).
 
 :func:`design_report` computes the document (JSON-ready); :func:`write_design_report` writes
-it with its figures and design_report.html (:mod:`hfwr.output.design_html`).
+it with its figures and design_report.html (:mod:`hfwr.output.rotor_report_html`).
 """
 
 from __future__ import annotations
@@ -243,8 +243,8 @@ def design_report(
 
 def write_design_report(run: DesignRun, out_dir: str | Path) -> list[Path]:
     """Write design.json, the data (netCDF, CSV), the figures and design_report.html."""
-    from hfwr.output.design_html import envelope_figure, render_design_html
     from hfwr.output.plots import efficiency_figure, sweep_figure
+    from hfwr.output.rotor_report_html import envelope_figure, render_design_html
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

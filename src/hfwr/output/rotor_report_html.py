@@ -1,4 +1,5 @@
-"""design_report.html and the envelope figure of `hfwr report` (:mod:`hfwr.output.design`).
+"""design_report.html and the envelope figure of `hfwr report`
+(:mod:`hfwr.output.rotor_report`).
 
 The page answers first (best ratio per power and per lift target, with warnings), then shows
 where the rotor can run and what sets Ω, the assumptions that drive the answer with how far
@@ -22,7 +23,7 @@ from hfwr.status import Status
 if TYPE_CHECKING:
     import xarray as xr
 
-    from hfwr.output.design import DesignRun
+    from hfwr.output.rotor_report import DesignRun
 
 __all__ = ["envelope_figure", "render_design_html"]
 
