@@ -17,6 +17,7 @@ import typer
 from typer.core import TyperGroup
 
 from hfwr.cli import (
+    compare_cmd,
     efficiency_cmd,
     explore_cmd,
     kinematics_cmd,
@@ -24,6 +25,7 @@ from hfwr.cli import (
     optimize_cmd,
     point_cmd,
     power_cmd,
+    report_cmd,
     reproduce_cmd,
     sensitivity_cmd,
     sweep_cmd,
@@ -169,6 +171,8 @@ for _command in (
     optimize_cmd.optimize,
     sensitivity_cmd.sensitivity,
     explore_cmd.explore,
+    report_cmd.report,
+    compare_cmd.compare,
 ):
     app.command()(_command)
 app.add_typer(config_app, name="config")

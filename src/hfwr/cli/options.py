@@ -27,11 +27,14 @@ __all__ = [
     "MAX_POINTS",
     "BaseConfigOpt",
     "ConfigOpt",
+    "CsvOpt",
     "JsonOpt",
     "MaxPointsOpt",
     "MotorModelOpt",
+    "PlotOpt",
     "QuietOpt",
     "RatiosOpt",
+    "WideOpt",
     "check_count",
     "check_out_folder",
     "check_output",
@@ -106,6 +109,35 @@ RatiosOpt = Annotated[
     ),
 ]
 """``--ratios`` (alias ``--ratio``) of the grid commands (sweep, efficiency)."""
+
+WideOpt = Annotated[
+    bool,
+    typer.Option(
+        "--wide",
+        help="Print every table at its full width (default: split to fit the terminal).",
+    ),
+]
+"""``--wide`` of the commands that print grids."""
+
+CsvOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--csv",
+        help="Write the table's records as CSV to FILE ('-': stdout, instead of the tables).",
+        dir_okay=False,
+    ),
+]
+"""``--csv`` of the commands whose output is a table."""
+
+PlotOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--plot",
+        help="Write the figure a user would draw next to FILE (.png, .pdf or .svg).",
+        dir_okay=False,
+    ),
+]
+"""``--plot`` of the grid commands (checked before anything is solved)."""
 
 MotorModelOpt = Annotated[
     str | None,
@@ -210,9 +242,9 @@ def check_output(path: Path | None, option: str, figure: bool = False) -> None:
 
     The path must be missing or a regular file: a symlink, a device node (``/dev/null``), a
     pipe or a folder is refused, never replaced. With ``figure``, the file must also end in one
-    of :data:`FIGURE_FORMATS`.
+    of :data:`FIGURE_FORMATS`. ``-`` (stdout) passes for a file that is not a figure.
     """
-    if path is None:
+    if path is None or (str(path) == "-" and not figure):
         return
     from hfwr.output.results import check_output_file
 

@@ -1,7 +1,8 @@
 """`hfwr reproduce`: the paper's analysis in one pass, its claims checked under each reading.
 
 Solves every reading of :data:`hfwr.output.runs.READINGS`, then writes the data (netCDF and
-CSV per reading), the figures (14, 16-19, 21, lift vs ϑ, the gain decomposition), claims.json
+CSV per reading), the figures (14, 16-19, 21, lift vs ϑ and vs power, the gain
+decomposition), claims.json
 (:mod:`hfwr.output.claims`) and report.html (:mod:`hfwr.output.report_html`).
 """
 
@@ -23,13 +24,49 @@ from hfwr.output.report_html import render_html
 from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult, nearest, run_reading
 from hfwr.readings import wing_motion
 
-__all__ = ["FIG14", "FIG18_RATIOS", "ReproduceOutput", "reproduce"]
+__all__ = [
+    "DOC_FIGURES",
+    "FIG14",
+    "FIG18_RATIOS",
+    "ReproduceOutput",
+    "docs_figure_data",
+    "reproduce",
+]
 
 FIG14 = {"frequency_hz": 4.0, "mu": 0.3, "k": 0.9}
 """The operating point of Fig 14 (wing kinematics)."""
 
 FIG18_RATIOS = (0.3, 0.5, 0.6, 0.7, 0.8, 0.9)
 """The hybrid ratios whose inflow angles Fig 18a shows."""
+
+DOC_FIGURES = ("fig21_efficiency", "fig16_cz_vs_ratio", "lift_vs_power")
+"""The figures ``make figures`` copies from a reproduction into docs/figures (the README
+embeds them); docs/figures/figures.json holds :func:`docs_figure_data` of the same run."""
+
+
+def docs_figure_data(out: str | Path) -> dict[str, Any]:
+    """The numbers the docs figures draw, read back from a reproduction's data files, to 4
+    significant figures: ε per lift and ratio (Fig 21), C_Z and lift per power and ratio
+    (Fig 16, lift vs power), per reading. A test compares it with a fresh run."""
+    out = Path(out)
+
+    def r4(a: Any) -> list[float | None]:
+        return [None if not np.isfinite(x) else float(f"{x:.4g}") for x in np.ravel(a)]
+
+    doc: dict[str, Any] = {"fig21_efficiency": {}, "fig16_cz_vs_ratio": {}, "lift_vs_power": {}}
+    for name in READINGS:
+        sweep = out / f"sweep_{name}.nc"
+        if sweep.exists():
+            ds = io.read_dataset(sweep)
+            doc["fig16_cz_vs_ratio"][name] = r4(ds["cz_mean"].values)
+            doc["lift_vs_power"][name] = r4(ds["lift_g"].values)
+        eff = out / f"efficiency_{name}.nc"
+        if eff.exists():
+            ds = io.read_dataset(eff)
+            ok = ds["feasible"].values.astype(bool)
+            eps = np.where(ok, ds["efficiency_g_per_w"].values, np.nan)
+            doc["fig21_efficiency"][name] = r4(eps)
+    return doc
 
 
 @dataclass
@@ -107,6 +144,7 @@ def _fig18(base: ReadingResult, files: _Files) -> None:
         list(f18["ratios"]),
         list(f18["alpha_integral_deg"]),
         FIG_POWER,
+        {float(f18["ratios"][i]): float(f18["mu_weight"][i]) for i in idx},
     )
     files.figure(fig, "fig18_inflow_angle")
     f18ds = xr.Dataset(
@@ -133,6 +171,7 @@ def _figures(cfg: Config, results: dict[str, ReadingResult], files: _Files) -> N
     files.figure(figures.fig19_coefficients(base.sweep, FIG_POWER), "fig19_coefficients")
     effs = {n: r.efficiency for n, r in results.items() if r.converged and r.efficiency is not None}
     files.figure(figures.fig21_efficiency(effs), "fig21_efficiency")
+    files.figure(figures.lift_vs_ratio(sweeps), "lift_vs_ratio")
     files.figure(figures.lift_vs_power(sweeps), "lift_vs_power")
     decs = {n: r.decomposition for n, r in results.items() if r.decomposition}
     files.figure(figures.gain_decomposition(decs), "gain_decomposition")
@@ -164,6 +203,6 @@ def reproduce(
     doc["timing_s"] = {n: round(r.seconds, 2) for n, r in results.items()}
     files.json("claims.json", doc)
     p = out / "report.html"
-    io.atomic_write_text(p, render_html(doc, results, out))
+    io.atomic_write_text(p, render_html(doc, results, out, cfg))
     files.paths.append(p)
     return ReproduceOutput(out, files.paths, doc, time.perf_counter() - t0)
