@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Config
-from hfwr.equilibrium import Drive, Equilibrium, solve_equilibrium
+from hfwr.equilibrium import Drive, Equilibrium, WarmStart, solve_equilibrium
 from hfwr.errors import InputError
 from hfwr.loads import CycleDetail, cycle_detail
 from hfwr.physics.cycle import cycle_lift_coefficient, upstroke_force_coefficient
@@ -65,6 +65,10 @@ class PointBatch:
     rotation_motor: Any = None  # hfwr.physics.motor.MotorState under readings.motor_model = "dc"
     # per-point energy flow of the DC motors (keys in LOSS_PARTS), None without them
     motor_losses: dict[str, FloatArray] | None = None
+
+    def warm_start(self) -> WarmStart:
+        """The solved points as the start of their neighbours (continuation)."""
+        return self.equilibrium.warm_start()
 
     @property
     def feasible(self) -> NDArray[np.bool_]:
@@ -182,10 +186,11 @@ def evaluate_points(
     ratio: ArrayLike,
     mu: ArrayLike,
     omega: ArrayLike | None = None,
-    guess: tuple[FloatArray, ...] | None = None,
+    guess: tuple[FloatArray, ...] | WarmStart | None = None,
 ) -> PointBatch:
     """Solve each (P_total [W], ratio, mu) point; ``omega`` [rad/s] prescribes Omega (NaN: solve);
-    ``guess`` = (Omega, v_i) or (Omega, v_i, f) warm-starts the equilibrium solver.
+    ``guess`` = (Omega, v_i), (Omega, v_i, f) or a :class:`hfwr.equilibrium.WarmStart` (a
+    solved neighbour's: :meth:`PointBatch.warm_start`) warm-starts the equilibrium solver.
 
     Raises InputError for a power at or below the idle draw, a ratio outside [0, 1] or mu
     outside (0, 1). Infeasible points (throttle past its range, no equilibrium, energy above
@@ -204,7 +209,7 @@ def evaluate_points(
             r[s : s + chunk],
             m[s : s + chunk],
             om[s : s + chunk],
-            None if guess is None else tuple(g[s : s + chunk] for g in guess),
+            None if guess is None else WarmStart.of(guess).sub(slice(s, s + chunk)),
         )
         for s in range(0, p.size, chunk)
     ]
@@ -217,7 +222,7 @@ def _evaluate_chunk(
     r: FloatArray,
     m: FloatArray,
     om: FloatArray,
-    guess: tuple[FloatArray, ...] | None,
+    guess: tuple[FloatArray, ...] | WarmStart | None,
 ) -> PointBatch:
     """:func:`evaluate_points` on one batch of checked points."""
     cfg = model.cfg
@@ -235,12 +240,15 @@ def _evaluate_chunk(
         flap_torque_nm=crank.torque_nm,  # type: ignore[arg-type]  # None: f is given
         flap_slope_nm_s=crank.slope_nm_s,  # type: ignore[arg-type]
     )
-    eq = solve_equilibrium(model, drive, guess=guess)
+    eq = solve_equilibrium(model, drive, guess=guess, detail=True)
     flap_supply = flap.supply(split, eq.f)
     rot_supply = rot.supply(split, eq.omega, eq.closure, torque, slope)
     split = flap_supply.split
     eq = dataclasses.replace(eq, closure=rot_supply.closure)
-    detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
+    # the equilibrium's final evaluation holds the histories (at the same f, mu, Omega, v_i)
+    detail = eq.detail
+    if detail is None or not np.array_equal(eq.f, split.frequency_hz):
+        detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
     p_rot_aero = eq.omega * (eq.loads.torque_nm + cfg.motors.friction_torque_nm)
     # the flap drive must deliver the aerodynamic and (readings.flap_inertia) inertial load
     status = first_failure(

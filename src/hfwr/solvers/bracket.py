@@ -126,20 +126,24 @@ def first_crossing(
 ) -> Crossing:
     """The smallest x in [0, grid[-1]] where ``fun`` falls from positive to <= 0.
 
-    ``fun`` is evaluated at 0 and at every point of the increasing ``grid`` (two batches), the
-    first grid interval whose right end is <= 0 is refined, and the estimate kept on the
-    bracket's non-negative end (a function that jumps across zero has no exact root; the
-    non-negative end is the last point before the crossing). ``iterations`` counts the
-    refinement's iterations plus the scan's points.
+    ``fun`` is evaluated at 0 and, where it is positive there, at every point of the
+    increasing ``grid`` (two batches), the first grid interval whose right end is <= 0 is
+    refined, and the estimate kept on the bracket's non-negative end (a function that jumps
+    across zero has no exact root; the non-negative end is the last point before the
+    crossing). ``iterations`` counts the refinement's iterations plus the scan's points.
     """
     m = args[0].size
     f0 = np.asarray(fun(np.zeros(m), *args))
-    rep = tuple(np.repeat(a, grid.size) for a in args)
-    fs = np.asarray(fun(np.tile(grid, m), *rep)).reshape(m, grid.size)
     x = np.zeros(m)
     conv = np.ones(m, bool)
     it = np.zeros(m, int)
     at_start = f0 <= 0.0
+    # a problem already <= 0 at the start needs no scan (its answer is 0)
+    scan = np.flatnonzero(~at_start)
+    fs = np.full((m, grid.size), np.inf)
+    if scan.size:
+        rep = tuple(np.repeat(a[scan], grid.size) for a in args)
+        fs[scan] = np.asarray(fun(np.tile(grid, scan.size), *rep)).reshape(scan.size, grid.size)
     neg = fs <= 0.0
     first = np.argmax(neg, axis=1)
     crossed = neg.any(axis=1)

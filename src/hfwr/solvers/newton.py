@@ -1,9 +1,10 @@
 """Batched Newton-Broyden for a small system of k unknowns at each of n points.
 
 The points advance together, one batch of residual evaluations per iteration, and each point
-stops on its own. The Jacobian is taken by forward differences at the first iterate and then
-carried by Broyden's rank-one update; it is refreshed by differences where a step stopped
-reducing the (scaled) residual or the carried Jacobian is singular. Steps are limited to a
+stops on its own. The Jacobian is taken by forward differences at the first iterate (or given,
+e.g. a solved neighbour's, for a continuation) and then carried by Broyden's rank-one update;
+it is refreshed by differences where a step stopped reducing the (scaled) residual or the
+carried Jacobian is singular. Steps are limited to a
 fraction of each unknown and the iterates kept inside bounds. Nothing here knows what the
 unknowns are.
 """
@@ -29,13 +30,16 @@ Residual = Callable[[FloatArray, IntArray], tuple[FloatArray, FloatArray]]
 
 @dataclass(frozen=True)
 class NewtonResult:
-    """Roots ``x`` (k, n), per-point convergence and iterations, and the residual (k, n) at
-    each point's last evaluated iterate."""
+    """Roots ``x`` (k, n), per-point convergence and iterations, the residual (k, n) at each
+    point's last evaluated iterate, the Jacobian (k, k, n) its last step used (a start for a
+    neighbouring problem) and the residual evaluations each point cost (``evaluations``)."""
 
     x: FloatArray
     converged: BoolArray
     iterations: IntArray
     residual: FloatArray
+    jacobian: FloatArray
+    evaluations: IntArray
 
 
 @dataclass
@@ -50,6 +54,8 @@ class _State:
     conv: BoolArray
     nit: IntArray
     act: BoolArray
+    started: BoolArray  # last_r / last_dx hold a previous iterate (Broyden may update)
+    nev: IntArray
 
 
 def newton_broyden(
@@ -66,6 +72,7 @@ def newton_broyden(
     step_floor: ArrayLike,
     interior_rows: Sequence[int] = (),
     maxiter: int = 30,
+    jac0: FloatArray | None = None,
 ) -> NewtonResult:
     """Solve r(x) = 0 at every point from ``x0`` (k, n).
 
@@ -89,6 +96,10 @@ def newton_broyden(
         and one that stays on that bound for two iterates has failed.
     maxiter : int
         Iterations (each one batch of evaluations).
+    jac0 : (k, k, n), optional
+        A starting Jacobian (e.g. a solved neighbour's): points where it is finite skip the
+        finite differences of the first iterate (one evaluation instead of 1 + live unknowns);
+        it is corrected by Broyden's update and refreshed by differences like any other.
 
     Returns
     -------
@@ -105,22 +116,30 @@ def newton_broyden(
         "fd_floor": np.asarray(fd_floor, float)[:, None],
         "step_floor": np.asarray(step_floor, float)[:, None],
     }
+    jac = np.zeros((k, k, n))  # per-point Jacobian d r_i / d x_j (Broyden state)
+    fresh = np.ones(n, bool)  # take a finite-difference Jacobian at this iterate
+    if jac0 is not None:
+        given = np.all(np.isfinite(jac0), axis=(0, 1))
+        jac[:, :, given] = jac0[:, :, given]
+        fresh &= ~given
     st = _State(
         x=x,
-        jac=np.zeros((k, k, n)),  # per-point Jacobian d r_i / d x_j (Broyden state)
-        fresh=np.ones(n, bool),  # take a finite-difference Jacobian at this iterate
+        jac=jac,
+        fresh=fresh,
         last_dx=np.zeros((k, n)),
         last_r=np.zeros((k, n)),
         conv=np.zeros(n, bool),
         nit=np.zeros(n, int),
         act=np.ones(n, bool),
+        started=np.zeros(n, bool),
+        nev=np.zeros(n, int),
     )
     rows = list(interior_rows)
     for _ in range(maxiter):
         if not np.any(st.act):
             break
         _iterate(fun, st, live_, lo, hi, opts, step_frac, rows)
-    return NewtonResult(st.x, st.conv, st.nit, st.last_r)
+    return NewtonResult(st.x, st.conv, st.nit, st.last_r, st.jac, st.nev)
 
 
 def _iterate(
@@ -150,11 +169,13 @@ def _iterate(
         xs.append(xp)
     sel = np.concatenate([np.arange(a.size), *cols])
     r_all, scale = fun(np.concatenate(xs, axis=1), a[sel])
+    np.add.at(st.nev, a[sel], 1)
     na = a.size
     r = r_all[:, :na]
     j_a = st.jac[:, :, a]
-    # Broyden's rank-one update where the Jacobian is carried over
-    b_idx = np.flatnonzero(~fd)
+    started = st.started[a]
+    # Broyden's rank-one update where the Jacobian is carried over from a previous iterate
+    b_idx = np.flatnonzero(~fd & started)
     if b_idx.size:
         dx = st.last_dx[:, a[b_idx]]
         dr = r[:, b_idx] - st.last_r[:, a[b_idx]]
@@ -191,12 +212,13 @@ def _iterate(
     norm = scale[:, :na]
     r_norm = np.sqrt(np.sum(np.square(r / norm), axis=0))
     prev_norm = np.sqrt(np.sum(np.square(st.last_r[:, a] / norm), axis=0))
-    worse = ~fd & (r_norm > prev_norm)
+    worse = ~fd & started & (r_norm > prev_norm)
     failed = (~ok & fd) | on_bound
     st.jac[:, :, a] = j_a
     st.fresh[a] = worse | ~ok
     st.last_dx[:, a] = x_new - xa
     st.last_r[:, a] = r
+    st.started[a] = True
     st.x[:, a] = x_new
     st.conv[a[done]] = True
     st.act[a[done | failed]] = False

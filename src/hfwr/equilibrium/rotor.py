@@ -1,0 +1,443 @@
+"""Induced velocity and rotation speed at a given flapping frequency, for many points.
+
+Closures (docs/model.md, "Rotation speed" and "Induced velocity"):
+
+- induced velocity (``model.inflow``): uniform momentum theory, T = 2 rho A v_i |v_i| with T
+  the cycle-mean vertical force of all wings, solved together with the thrust it produces; or
+  none.
+- rotation speed: the rotation motor delivers the Eq 18 torque M unless M Omega would exceed
+  eta P_rot (Eq 17); then it delivers eta P_rot / Omega ("power" closure). Omega is where this
+  equals the cycle-mean aerodynamic torque plus friction. At Thr_rot = 0 the motor is off and
+  the rotor turns passively: the aerodynamic torque alone must vanish ("passive").
+
+Paths: a warm- or cold-started Newton (:func:`hfwr.solvers.newton_broyden`) whose root is
+kept where the spin-up screen allows (:mod:`hfwr.equilibrium.screen`); a local bracket where
+Newton stops near a balance it cannot settle; the spin-up scan (first crossing from rest)
+everywhere else.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hfwr.equilibrium.screen import needs_screen, spin_up_screen
+from hfwr.equilibrium.state import N_UNKNOWNS, Drive, Equilibrium, SolveRecord, WarmStart
+from hfwr.loads import CycleDetail, cycle_detail, evaluate_cycle
+from hfwr.physics.balance import torque_residual
+from hfwr.readings import Model
+from hfwr.solvers import (
+    NewtonResult,
+    bracket_and_refine,
+    first_crossing,
+    local_root,
+    newton_broyden,
+)
+from hfwr.status import STATUS_DTYPE, Status, first_failure, where_failed
+
+__all__ = [
+    "InflowSolution",
+    "initial_guess",
+    "newton_equilibrium",
+    "solve_given_f",
+    "solve_inflow",
+]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int_]
+StatusArray = NDArray[np.int8]
+
+
+def _f64(a: Any) -> FloatArray:
+    return np.atleast_1d(np.asarray(a, dtype=float))
+
+
+# --------------------------------------------------------------------------- induced velocity
+
+
+@dataclass(frozen=True)
+class InflowSolution:
+    """Induced velocity per point and the solver's diagnostics."""
+
+    v_i: FloatArray
+    converged: BoolArray
+    iterations: IntArray
+
+
+def solve_inflow(model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray) -> InflowSolution:
+    """Uniform momentum inflow: v_i with 2 rho A v_i |v_i| = T(v_i) for each point.
+
+    T is the cycle-mean vertical force the wings produce at that inflow; negative thrust gives
+    an upward (negative) v_i. Where the inflow is not solved (readings.inflow = "none"),
+    v_i = 0.
+    """
+    f, mu, omega = map(_f64, (f, mu, omega))
+    zero = np.zeros_like(omega)
+    if not model.inflow.solved:
+        return InflowSolution(zero, np.ones(omega.shape, bool), np.zeros(omega.shape, int))
+
+    def residual(v: FloatArray, f_: FloatArray, mu_: FloatArray, om: FloatArray) -> FloatArray:
+        return model.inflow.residual(evaluate_cycle(model, f_, mu_, om, v)[0].thrust_n, v)
+
+    t0 = evaluate_cycle(model, f, mu, omega, zero)[0].thrust_n
+    v_est = model.inflow.velocity(t0)
+    v = zero.copy()
+    conv = np.ones(omega.shape, bool)
+    nit = np.zeros(omega.shape, int)
+    act = np.abs(t0) > 0.0
+    if np.any(act):
+        lo = np.where(v_est[act] > 0, 0.0, 1.2 * v_est[act])
+        hi = np.where(v_est[act] > 0, 1.2 * v_est[act], 0.0)
+        root = bracket_and_refine(
+            residual,
+            lo,
+            hi,
+            (f[act], mu[act], omega[act]),
+            xatol=model.cfg.numerics.inflow_xtol_m_s,
+        )
+        v[act] = root.x
+        conv[act] = root.converged
+        nit[act] = root.iterations
+    return InflowSolution(v, conv, nit)
+
+
+# --------------------------------------------------------------------------- Newton
+
+
+def _inert_identity(jac: FloatArray, live: BoolArray) -> FloatArray:
+    """A carried Jacobian with an identity row and column for every unknown that is not live
+    here (a neighbour may have solved for it)."""
+    j = jac.copy()
+    for u in range(N_UNKNOWNS):
+        dead = ~live[u]
+        j[u, :, dead] = 0.0
+        j[:, u, dead] = 0.0
+        j[u, u, dead] = 1.0
+    return j
+
+
+def newton_equilibrium(
+    model: Model,
+    drive: Drive,
+    omega0: FloatArray,
+    v0: FloatArray,
+    f0: FloatArray | None = None,
+    jac0: FloatArray | None = None,
+    maxiter: int = 30,
+) -> NewtonResult:
+    """Warm-started Newton on (Omega, v_i, f): torque balance, momentum inflow and, where the
+    flapping frequency follows from the flap motor's load (drive.flap_torque_nm > 0), the
+    crank's torque balance, all together (:func:`hfwr.solvers.newton_broyden`). Elsewhere f
+    stays drive.f, and v_i stays 0 where the inflow is not solved (inert unknowns).
+
+    Steps are limited to 30 %, Omega kept in [0, omega_max] (a root at Omega = 0 is not
+    accepted) and f inside the crank's speed range. ``jac0`` (3, 3, n): a neighbour's
+    Jacobian to start from (no finite differences where it is finite). Returns the
+    :class:`hfwr.solvers.NewtonResult` with rows (Omega, v_i, f); points that fail go back to
+    the bracketing solvers.
+    """
+    cfg = model.cfg
+    nm = cfg.numerics
+    friction = cfg.motors.friction_torque_nm
+    solved_v = model.inflow.solved
+    n = omega0.size
+    load = drive.flap_from_load
+    f_hi = np.where(load, drive.flap_max_hz * (1.0 - 1e-9), np.inf)
+    f_lo = np.where(load, drive.flap_max_hz * 1e-4, 0.0)
+    x0 = np.stack(
+        [
+            omega0.astype(float),
+            (v0 if solved_v else np.zeros_like(v0)).astype(float),
+            np.clip(drive.f if f0 is None else np.where(load, f0, drive.f), f_lo, f_hi),
+        ]
+    )
+    live = np.stack([np.ones(n, bool), np.full(n, solved_v), load])
+
+    def fun(x: FloatArray, idx: IntArray) -> tuple[FloatArray, FloatArray]:
+        d = drive.sub(idx)
+        loads = evaluate_cycle(model, x[2], d.mu, x[0], x[1])[0]
+        q, t = loads.torque_nm, loads.thrust_n
+        r_torque = d.balance(x[0], friction, q)
+        r = np.stack([r_torque, model.inflow.residual(t, x[1]), d.crank(x[2], loads.flap_drive_w)])
+        scale = np.stack(
+            [
+                np.maximum(np.abs(r_torque + q) + np.abs(q), 1e-12),
+                np.maximum(np.abs(t), 1e-12),
+                np.abs(d.flap_torque_nm) + 1e-12,
+            ]
+        )
+        return r, scale
+
+    return newton_broyden(
+        fun,
+        x0,
+        live=live,
+        lower=np.stack([np.zeros(n), np.full(n, -np.inf), f_lo]),
+        upper=np.stack([np.full(n, nm.omega_max_rad_s), np.full(n, np.inf), f_hi]),
+        xtol=[nm.omega_xtol_rad_s, nm.inflow_xtol_m_s, nm.flap_xtol_hz],
+        fd_rel=[1e-6, 1e-6, 1e-7],
+        fd_floor=[1.0, 0.1, 1.0],
+        step_frac=0.3,
+        step_floor=[1.0, 0.1, 0.5],
+        interior_rows=(0,),
+        maxiter=maxiter,
+        jac0=None if jac0 is None else _inert_identity(jac0, live),
+    )
+
+
+def initial_guess(model: Model, drive: Drive) -> tuple[FloatArray, FloatArray]:
+    """A cold-start (Omega, v_i) for Newton from one evaluation at a reference speed.
+
+    Aerodynamic torque and thrust scale roughly with Omega^2, so with Q_ref, T_ref at
+    Omega_ref: Omega = Omega_ref sqrt(M / Q_ref) under the torque fit, or
+    Omega_ref (P / (Q_ref Omega_ref))^(1/3) under the power cap, whichever is smaller;
+    v_i from momentum theory at the scaled thrust. Passive points start at a tenth of the
+    reference speed.
+    """
+    cfg = model.cfg
+    om_ref = min(100.0, 0.5 * cfg.numerics.omega_max_rad_s)
+    n = drive.f.size
+    loads = evaluate_cycle(model, drive.f, drive.mu, np.full(n, om_ref), np.zeros(n))[0]
+    q = np.maximum(loads.torque_nm, 1e-12)
+    m = np.maximum(drive.torque_fit_nm - cfg.motors.friction_torque_nm, 0.0)
+    om_t = om_ref * np.sqrt(m / q)
+    om_p = om_ref * np.cbrt(np.maximum(drive.power_limit_w, 0.0) / (q * om_ref))
+    om = np.where(drive.torque_fit_nm > 0, np.minimum(om_t, om_p), 0.1 * om_ref)
+    passive = np.flatnonzero(drive.torque_fit_nm <= 0)
+    if passive.size:
+        # a passive rotor turns where Q(Omega) = -friction; with Q = Q_0 + (Q_ref - Q_0)
+        # (Omega / Omega_ref)^2 from one more evaluation at rest
+        zero = np.zeros(passive.size)
+        q_0 = evaluate_cycle(model, drive.f[passive], drive.mu[passive], zero, zero)[0].torque_nm
+        gap = loads.torque_nm[passive] - q_0
+        frac = (-cfg.motors.friction_torque_nm - q_0) / np.where(gap > 0, gap, 1.0)
+        om[passive] = np.where(
+            (gap > 0) & (frac > 0), om_ref * np.sqrt(np.maximum(frac, 0.0)), 0.1 * om_ref
+        )
+    om = np.clip(om, 1e-3 * om_ref, cfg.numerics.omega_max_rad_s)
+    v = model.inflow.velocity(loads.thrust_n * (om / om_ref) ** 2)
+    return om, v
+
+
+# --------------------------------------------------------------------------- rotation speed
+
+
+@dataclass
+class _Solve:
+    """The state of a given-f solve, per point (filled by its paths)."""
+
+    omega: FloatArray
+    conv: BoolArray
+    nit: IntArray
+    status: StatusArray
+    free: BoolArray  # Omega still to be solved
+    record: SolveRecord
+    v_newton: FloatArray | None = None  # v_i where Newton converged (NaN elsewhere)
+
+
+def _torque_balance(model: Model, friction: float) -> Any:
+    """h(Omega, f, mu, M, P_limit, slope) = M_avail - Q at the momentum v_i of that Omega."""
+
+    def h(
+        om: FloatArray,
+        f_: FloatArray,
+        mu_: FloatArray,
+        m_: FloatArray,
+        p_: FloatArray,
+        s_: FloatArray,
+    ) -> FloatArray:
+        inflow = solve_inflow(model, f_, mu_, om)
+        q = evaluate_cycle(model, f_, mu_, om, inflow.v_i)[0].torque_nm
+        return torque_residual(m_, s_, p_, om, friction, q)
+
+    return h
+
+
+def _balance_args(d: Drive) -> tuple[FloatArray, ...]:
+    return (d.f, d.mu, d.torque_fit_nm, d.power_limit_w, d.torque_slope_nm_s)
+
+
+def _run_newton(
+    model: Model, d_n: Drive, w: WarmStart
+) -> tuple[FloatArray, FloatArray, BoolArray, IntArray, FloatArray]:
+    """Newton from ``w`` (its record's Jacobians where finite): (Omega, v_i, converged,
+    iterations, Jacobian (3, 3, m)) of every point."""
+    jac0 = None if w.record is None else w.record.newton_jacobian()
+    res = newton_equilibrium(model, d_n, w.omega, w.v_i, jac0=jac0)
+    return res.x[0], res.x[1], res.converged.copy(), res.iterations, res.jacobian.copy()
+
+
+def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> None:
+    """Newton from the warm start; a root it settles is kept if no earlier crossing shows (the
+    spin-up screen, where :func:`hfwr.equilibrium.screen.needs_screen` asks for it).
+
+    Where Newton stopped near a balance it cannot settle (a polar whose C_L jumps leaves no
+    exact root), bracket locally around its last Omega where no earlier crossing shows and h
+    changes sign within +-2 %, instead of the full scan.
+    """
+    friction = model.cfg.motors.friction_torque_nm
+    fi = np.flatnonzero(st.free)
+    d_n = drive.sub(st.free)
+    w = warm.sub(fi)
+    o_n, v_n, c_n, it_n, jac = _run_newton(model, d_n, w)
+    m = fi.size
+    screen = needs_screen(d_n, w.omega, w.record) | ~c_n
+    screened = np.ones(m, bool)
+    drag = np.zeros(m, bool) if w.record is None else w.record.drag_like.copy()
+    age = np.zeros(m, int) if w.record is None else w.record.screen_age + 1
+    if np.any(screen):
+        screened[screen], drag[screen] = spin_up_screen(
+            model, d_n.sub(screen), o_n[screen], v_n[screen], friction
+        )
+        age[screen] = 0
+    c_n &= screened
+    jac[:, :, ~c_n] = np.nan
+    st.record.jacobian[fi] = np.moveaxis(jac, -1, 0)
+    st.record.drag_like[fi] = drag & c_n
+    st.record.screen_age[fi] = age
+    st.omega[fi[c_n]] = o_n[c_n]
+    st.nit[fi] = it_n
+    st.v_newton = np.full(st.omega.size, np.nan)
+    st.v_newton[fi[c_n]] = v_n[c_n]
+    st.free = st.free.copy()
+    st.free[fi[c_n]] = False
+    near = np.flatnonzero(~c_n & screened & (o_n > 0.0) & np.isfinite(o_n))
+    if near.size:
+        root, found, it = local_root(
+            _torque_balance(model, friction),
+            o_n[near],
+            _balance_args(d_n.sub(near)),
+            lo_factor=0.98,
+            hi_factor=1.02,
+            xatol=model.cfg.numerics.omega_xtol_rad_s,
+        )
+        took = fi[near[found]]
+        st.omega[took] = root[found]
+        st.nit[took] += it[found]
+        st.free[took] = False
+
+
+def _scan_path(model: Model, drive: Drive, st: _Solve) -> None:
+    """Spin-up rule: the rotor starts from rest and settles at the FIRST crossing of
+    h = M_avail - Q (the lowest stable equilibrium; flapping-driven rotors can have several),
+    by a geometric scan from near zero (:func:`hfwr.solvers.first_crossing`)."""
+    nm = model.cfg.numerics
+    free = st.free
+    om_max = nm.omega_max_rad_s
+    grid = om_max * nm.omega_scan_ratio ** -np.arange(nm.omega_scan_points - 1, -1, -1, dtype=float)
+    cr = first_crossing(
+        _torque_balance(model, model.cfg.motors.friction_torque_nm),
+        grid,
+        _balance_args(drive.sub(free)),
+        xatol=nm.omega_xtol_rad_s,
+    )
+    # stalled (h <= 0 at rest): Omega = 0; no crossing: reported at omega_max, failed
+    st.omega[free] = cr.x
+    st.conv[free] = cr.converged
+    st.nit[free] = cr.iterations
+    st.status[free] = first_failure(
+        where_failed(cr.no_crossing, Status.NO_TORQUE_BALANCE),
+        where_failed(~cr.converged & ~cr.no_crossing, Status.TORQUE_BALANCE_DIVERGED),
+    )
+
+
+def _final_inflow(model: Model, drive: Drive, st: _Solve) -> InflowSolution:
+    """v_i at the solved Omega: Newton's where it converged (already consistent), solved
+    elsewhere."""
+    f, mu, omega = drive.f, drive.mu, st.omega
+    if st.v_newton is None:
+        return solve_inflow(model, f, mu, omega)
+    need = ~np.isfinite(st.v_newton)
+    v_all = np.where(need, 0.0, st.v_newton)
+    conv_in = np.ones(omega.size, bool)
+    if np.any(need):
+        part = solve_inflow(model, f[need], mu[need], omega[need])
+        v_all[need] = part.v_i
+        conv_in[need] = part.converged
+    return InflowSolution(v_all, conv_in, np.zeros(omega.size, int))
+
+
+def _settle(
+    model: Model, drive: Drive, st: _Solve, prescribed: BoolArray, detail: bool
+) -> Equilibrium:
+    """Loads (with ``detail`` their histories too, in the same evaluation), motor torque,
+    closure and the balance residual at the solved (Omega, v_i)."""
+    friction = model.cfg.motors.friction_torque_nm
+    omega, conv = st.omega, st.conv
+    inflow = _final_inflow(model, drive, st)
+    hist: CycleDetail | None = None
+    if detail:
+        hist = cycle_detail(model, drive.f, drive.mu, omega, inflow.v_i)
+        loads = hist.loads
+    else:
+        loads = evaluate_cycle(model, drive.f, drive.mu, omega, inflow.v_i)[0]
+    passive = drive.torque_fit_nm <= 0.0
+    m_fit = drive.torque_fit_nm
+    m_motor = np.where(passive, 0.0, np.minimum(m_fit, drive.available(omega, 0.0)))
+    line = m_fit - drive.torque_slope_nm_s * omega
+    power_bound = (line * omega > drive.power_limit_w) & ~passive
+    closure = np.full(omega.size, "", dtype=object)
+    closure[:] = np.where(passive, "passive", np.where(power_bound, "power", "torque"))
+    closure[(drive.torque_slope_nm_s > 0) & ~passive & ~power_bound] = "dc"
+    closure[(omega == 0.0) & ~prescribed & conv] = "stalled"
+    closure[prescribed] = "prescribed"
+    balance = np.where(prescribed, 0.0, drive.balance(omega, friction, loads.torque_nm))
+    balance = np.where(closure == "stalled", 0.0, balance)
+    conv &= inflow.converged
+    status = first_failure(st.status, where_failed(~inflow.converged, Status.INFLOW_DIVERGED))
+    return Equilibrium(
+        omega=omega,
+        v_i=inflow.v_i,
+        loads=loads,
+        motor_torque_nm=m_motor,
+        closure=closure.astype(str),
+        converged=conv,
+        iterations=st.nit,
+        residual_nm=np.abs(balance),
+        status=status,
+        f=drive.f,
+        detail=hist,
+        record=st.record,
+    )
+
+
+def solve_given_f(
+    model: Model, drive: Drive, warm: WarmStart | None = None, detail: bool = False
+) -> Equilibrium:
+    """Rotation speed and inflow for each point at its given f (torque balance with the
+    energy cap).
+
+    Omega solves M_avail(Omega) = Q_aero(Omega, v_i(Omega)) on [0, omega_max]. Where flapping
+    drives the rotor the balance can have several roots; the rotor spins up from rest, so
+    Omega is the first crossing (lowest stable equilibrium), found by a geometric scan and a
+    bracketed refinement. If the motor cannot overcome the aerodynamic and friction torque at
+    rest, Omega = 0 ("stalled"); if no balance exists below omega_max, the point is reported
+    as failed with its status. ``warm`` (or ``numerics.cold_start = "newton"``) tries a
+    warm-started Newton first and keeps its root only if no earlier crossing shows.
+    ``detail``: the loads' histories too (:class:`hfwr.loads.CycleDetail`, same evaluation).
+    """
+    npts = drive.f.shape[0]
+    prescribed = np.isfinite(drive.omega_prescribed)
+    st = _Solve(
+        omega=np.zeros(npts),
+        conv=np.ones(npts, bool),
+        nit=np.zeros(npts, int),
+        status=np.zeros(npts, STATUS_DTYPE),
+        free=~prescribed,
+        record=SolveRecord.empty(npts),
+    )
+    st.omega[prescribed] = drive.omega_prescribed[prescribed]
+    if warm is None and np.any(st.free) and model.cfg.numerics.cold_start == "newton":
+        cold = (np.zeros(npts), np.zeros(npts))
+        fi0 = np.flatnonzero(st.free)
+        cold[0][fi0], cold[1][fi0] = initial_guess(model, drive.sub(st.free))
+        warm = WarmStart(*cold)
+    if warm is not None and np.any(st.free):
+        _newton_path(model, drive, warm, st)
+    if np.any(st.free):
+        _scan_path(model, drive, st)
+    return _settle(model, drive, st, prescribed, detail)

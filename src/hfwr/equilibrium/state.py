@@ -1,0 +1,202 @@
+"""What the equilibrium solver is given and gives back, per point: the motors' drive, the
+solved equilibrium, and the solver state a neighbouring point can start from (continuation)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hfwr.loads import CycleDetail, CycleLoads
+from hfwr.physics.balance import available_torque, crank_residual, torque_residual
+from hfwr.status import reasons
+
+__all__ = ["Drive", "Equilibrium", "Guess", "SolveRecord", "WarmStart"]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int_]
+StatusArray = NDArray[np.int8]
+
+Guess = tuple[FloatArray, ...]  # (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])
+
+#: unknowns of the equilibrium Newton, in the order of its rows: Omega, v_i, f
+N_UNKNOWNS = 3
+
+
+@dataclass(frozen=True)
+class Drive:
+    """What the motors give each point: f [Hz], mu, torque at rest [N m] (0: motor off), the
+    rotation motor's shaft-power limit [W], a prescribed Omega (NaN: solve), and the fall of
+    the torque with speed [N m s/rad] (0 for the Eq 18 fit; the DC model's N^2 eta / (Kv^2 R)).
+    The motor's torque at speed Omega is torque_fit - torque_slope * Omega.
+
+    Where ``flap_torque_nm`` > 0 the flapping frequency is an unknown: the flap motor's torque
+    at the crank, flap_torque - flap_slope * 2 pi f (the DC line; the crank turns once per
+    cycle), meets the cycle-mean load torque P_drive / (2 pi f); ``f`` is then only a
+    starting value. Elsewhere f is given."""
+
+    f: FloatArray
+    mu: FloatArray
+    torque_fit_nm: FloatArray
+    power_limit_w: FloatArray
+    omega_prescribed: FloatArray
+    torque_slope_nm_s: FloatArray = None  # type: ignore[assignment]
+    flap_torque_nm: FloatArray = None  # type: ignore[assignment]
+    flap_slope_nm_s: FloatArray = None  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        for name in ("torque_slope_nm_s", "flap_torque_nm", "flap_slope_nm_s"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros_like(self.f))
+
+    @property
+    def flap_from_load(self) -> BoolArray:
+        """Points whose flapping frequency follows from the flap motor's load."""
+        return np.asarray(self.flap_torque_nm > 0.0)
+
+    @property
+    def flap_max_hz(self) -> FloatArray:
+        """The crank's no-load frequency T0 / (2 pi slope) [Hz] (0 where f is given)."""
+        load = self.flap_from_load
+        return np.asarray(
+            np.where(
+                load,
+                self.flap_torque_nm / (2.0 * np.pi * np.where(load, self.flap_slope_nm_s, 1.0)),
+                0.0,
+            )
+        )
+
+    def sub(self, m: NDArray[Any]) -> Drive:
+        """The points ``m`` (a mask or indices)."""
+        return Drive(*(getattr(self, k)[m] for k in self.__dataclass_fields__))
+
+    def repeat(self, k: int) -> Drive:
+        """Every point ``k`` times in a row."""
+        return Drive(*(np.repeat(getattr(self, n), k) for n in self.__dataclass_fields__))
+
+    def given_f(self, f: FloatArray) -> Drive:
+        """The same motors with f [Hz] given (the flap motor's load no longer sets it)."""
+        zero = np.zeros(f.shape)
+        return dataclasses.replace(self, f=f, flap_torque_nm=zero, flap_slope_nm_s=zero)
+
+    def available(self, omega: FloatArray, friction: float) -> FloatArray:
+        """Net driving torque at Omega [N m] (:func:`hfwr.physics.balance.available_torque`)."""
+        return available_torque(
+            self.torque_fit_nm, self.torque_slope_nm_s, self.power_limit_w, omega, friction
+        )
+
+    def balance(self, omega: FloatArray, friction: float, aero_torque_nm: FloatArray) -> FloatArray:
+        """Rotor torque balance M_avail - Q [N m] (:func:`hfwr.physics.balance.torque_residual`)."""
+        return torque_residual(
+            self.torque_fit_nm,
+            self.torque_slope_nm_s,
+            self.power_limit_w,
+            omega,
+            friction,
+            aero_torque_nm,
+        )
+
+    def crank(self, f: FloatArray, drive_power_w: FloatArray) -> FloatArray:
+        """Crank balance [N m] where f follows from the load, 0 elsewhere
+        (:func:`hfwr.physics.balance.crank_residual`)."""
+        load = self.flap_from_load
+        r = crank_residual(
+            self.flap_torque_nm, self.flap_slope_nm_s, np.where(load, f, 1.0), drive_power_w
+        )
+        return np.asarray(np.where(load, r, 0.0))
+
+
+@dataclass(frozen=True)
+class SolveRecord:
+    """How each point was solved, for a neighbour to start from (continuation).
+
+    ``jacobian`` (n, 3, 3): the Jacobian of the (torque, momentum, crank) residuals in
+    (Omega, v_i, f) that Newton's last step used, NaN where Newton did not settle the point;
+    ``drag_like``: the spin-up screen found the aerodynamic torque below the root positive,
+    increasing and convex in Omega (:mod:`hfwr.equilibrium.screen`), measured at this point or
+    carried from a neighbour; ``screen_age``: continuation steps since that screen was
+    measured (0: here).
+    """
+
+    jacobian: FloatArray
+    drag_like: BoolArray
+    screen_age: IntArray
+
+    @classmethod
+    def empty(cls, n: int) -> SolveRecord:
+        """n points that nothing is known of."""
+        return cls(
+            np.full((n, N_UNKNOWNS, N_UNKNOWNS), np.nan), np.zeros(n, bool), np.zeros(n, int)
+        )
+
+    def sub(self, m: NDArray[Any] | slice) -> SolveRecord:
+        """The points ``m`` (a mask, indices or a slice)."""
+        return SolveRecord(self.jacobian[m], self.drag_like[m], self.screen_age[m])
+
+    def newton_jacobian(self) -> FloatArray:
+        """The Jacobians as Newton holds them, (3, 3, n)."""
+        return np.moveaxis(self.jacobian, 0, -1)
+
+
+@dataclass(frozen=True)
+class WarmStart:
+    """A start for each point of :func:`hfwr.equilibrium.solve_equilibrium`: (Omega [rad/s],
+    v_i [m/s], f [Hz] or None) and, from a solved neighbour, its :class:`SolveRecord` (its
+    Jacobian starts Newton without finite differences; its screen decides whether this point
+    needs the spin-up screen)."""
+
+    omega: FloatArray
+    v_i: FloatArray
+    f: FloatArray | None = None
+    record: SolveRecord | None = None
+
+    @classmethod
+    def of(cls, guess: Guess | WarmStart) -> WarmStart:
+        """A tuple (Omega, v_i[, f]) as a WarmStart (a WarmStart as it is)."""
+        if isinstance(guess, WarmStart):
+            return guess
+        f = guess[2] if len(guess) > 2 else None
+        return cls(np.asarray(guess[0], float), np.asarray(guess[1], float), f)
+
+    def sub(self, m: NDArray[Any] | slice) -> WarmStart:
+        """The points ``m`` (a mask, indices or a slice)."""
+        return WarmStart(
+            self.omega[m],
+            self.v_i[m],
+            None if self.f is None else self.f[m],
+            None if self.record is None else self.record.sub(m),
+        )
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """Omega [rad/s], v_i [m/s], loads, the closure that governed, and solver diagnostics;
+    ``status`` a :class:`hfwr.status.Status` per point (``reason`` its text). ``detail``: the
+    loads' histories and stroke means (when asked for); ``record``: how each point was solved
+    (:class:`SolveRecord`)."""
+
+    omega: FloatArray
+    v_i: FloatArray
+    loads: CycleLoads
+    motor_torque_nm: FloatArray
+    closure: NDArray[np.str_]
+    converged: BoolArray
+    iterations: IntArray
+    residual_nm: FloatArray
+    status: StatusArray
+    f: FloatArray = None  # type: ignore[assignment]  # flapping frequency solved with it [Hz]
+    detail: CycleDetail | None = None
+    record: SolveRecord | None = None
+
+    @property
+    def reason(self) -> NDArray[np.str_]:
+        """Why a point failed (``""`` where it did not)."""
+        return reasons(self.status, omega=self.omega)
+
+    def warm_start(self) -> WarmStart:
+        """This solution as the start of a neighbouring point, point by point."""
+        return WarmStart(self.omega.copy(), self.v_i.copy(), self.f.copy(), self.record)
