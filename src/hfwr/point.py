@@ -32,6 +32,7 @@ __all__ = [
     "PointBatch",
     "evaluate_points",
     "flap_from_load",
+    "merge_batches",
     "operating_point",
     "rotation_drive",
 ]
@@ -142,6 +143,29 @@ def _concat(parts: list[Any]) -> Any:
     if isinstance(first, dict):
         return {k: _concat([p[k] for p in parts]) for k in first}
     return np.concatenate([np.atleast_1d(p) for p in parts], axis=0)
+
+
+def _take(obj: Any, idx: NDArray[np.int_]) -> Any:
+    """The points ``idx`` of a dataclass of 1-D (or (P, ...)) arrays, dicts of arrays,
+    recursively; scalars and strings are kept."""
+    if obj is None or isinstance(obj, (str, int, float)):
+        return obj
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return type(obj)(
+            **{f.name: _take(getattr(obj, f.name), idx) for f in dataclasses.fields(obj)}
+        )
+    if isinstance(obj, dict):
+        return {k: _take(v, idx) for k, v in obj.items()}
+    a = np.asarray(obj)
+    return a[idx] if a.ndim else obj
+
+
+def merge_batches(parts: list[PointBatch], index: list[NDArray[np.int_]]) -> PointBatch:
+    """One batch of the points of ``parts``, point ``index[i][k]`` of the result being point k
+    of ``parts[i]`` (the indices together a permutation of 0 .. n - 1): how a continuation's
+    waves are put back in grid order."""
+    order = np.argsort(np.concatenate(index), kind="stable")
+    return _take(_concat(parts), order)
 
 
 def rotation_drive(

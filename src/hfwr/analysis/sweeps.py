@@ -19,6 +19,7 @@ from hfwr import __version__
 from hfwr.analysis.grid import DEFAULT_POWERS, DEFAULT_RATIOS, check_grid
 from hfwr.analysis.variables import VARIABLES
 from hfwr.config import Config
+from hfwr.equilibrium import WarmStart, WarmStarts
 from hfwr.physics.cycle import (
     MuSolution,
     cycle_lift_coefficient,
@@ -26,11 +27,19 @@ from hfwr.physics.cycle import (
     upstroke_force_coefficient,
     upstroke_fraction,
 )
-from hfwr.point import PointBatch, evaluate_points
+from hfwr.point import PointBatch, evaluate_points, merge_batches
 from hfwr.readings import Model, build_model
+from hfwr.solvers import waves
 from hfwr.status import Status, first_failure, reasons, where_failed
 
-__all__ = ["SweepSolution", "config_from_attrs", "solve_sweep", "sweep", "sweep_dataset"]
+__all__ = [
+    "SweepSolution",
+    "config_from_attrs",
+    "solve_grid",
+    "solve_sweep",
+    "sweep",
+    "sweep_dataset",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -47,32 +56,93 @@ class SweepSolution:
     mu_solution: MuSolution | None
 
 
+def solve_grid(
+    model: Model,
+    power: ArrayLike,
+    ratio: ArrayLike,
+    mu: ArrayLike,
+    axis: int,
+    order: ArrayLike | None = None,
+) -> PointBatch:
+    """Every point of a grid (``power`` [W], ``ratio``, ``mu`` broadcast to one shape), solved
+    by continuation along ``axis``: the slices along it in ``order`` (default: by increasing
+    ``ratio``, else index order), the first cold, each next one from the solved points at the
+    same place in the previous slice (:class:`hfwr.equilibrium.WarmStart`: their (Omega, v_i,
+    f), Newton's Jacobian and the spin-up screen's verdict; :func:`hfwr.solvers.waves`). The
+    points of a slice are solved together. Returns the points in flat (C) order of the grid.
+    Under ``numerics.cold_start = "bracket"`` (the reference path) every point is solved from
+    rest, without continuation.
+    """
+    p, r, m = np.broadcast_arrays(*(np.asarray(a, float) for a in (power, ratio, mu)))
+    shape = p.shape
+    if order is None:
+        along = np.moveaxis(r, axis, 0).reshape(shape[axis], -1)[:, 0]
+        order = np.argsort(along, kind="stable")
+    order = [int(i) for i in np.asarray(order)]
+    pf, rf, mf = p.ravel(), r.ravel(), m.ravel()
+    if model.cfg.numerics.cold_start == "bracket":
+        return evaluate_points(model, pf, rf, mf)  # the reference path: every point from rest
+    # each point's distance from its predecessor, in power / max power, ratio and mu
+    coords = np.stack([pf / max(float(np.max(np.abs(pf))), 1e-300), rf, mf])
+    parts: list[PointBatch] = []
+    index: list[NDArray[np.int_]] = []
+    starts: list[WarmStart] = []
+    steps: list[FloatArray] = []
+    for cur, before in waves(shape, axis if axis >= 0 else len(shape) + axis, list(order)):
+        step = np.zeros(cur.size) if before is None else _distance(coords, cur, before)
+        guess = starts[-1] if starts else None
+        if len(starts) > 1 and guess is not None:
+            guess = guess.extrapolated(
+                starts[-2], step / np.where(steps[-1] > 0, steps[-1], np.nan)
+            )
+        b = evaluate_points(model, pf[cur], rf[cur], mf[cur], guess=guess)
+        starts.append(b.warm_start())
+        steps.append(step)
+        parts.append(b)
+        index.append(cur)
+    return merge_batches(parts, index)
+
+
+def _distance(coords: FloatArray, a: NDArray[np.int_], b: NDArray[np.int_]) -> FloatArray:
+    """Euclidean distance between the points ``a`` and ``b`` of ``coords`` (3, n)."""
+    return np.asarray(np.sqrt(np.sum(np.square(coords[:, a] - coords[:, b]), axis=0)))
+
+
 def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSolution:
     """Solve a (power, ratio) grid under the model's mu coupling (Eqs 3-25): one pass at
     ``cycle.mu_fixed`` with Eq 25's mu as Eq 23's weight, or the self-consistent mu
-    (:func:`hfwr.physics.cycle.solve_mu_fixed_point`, warm-started point by point)."""
+    (:func:`hfwr.physics.cycle.solve_mu_fixed_point`). The grid is solved by continuation
+    along the ratio (:func:`solve_grid`); every solve of the fixed point then starts each point
+    from its own previous solution (continuation in mu)."""
     cfg = model.cfg
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     shape = pp.shape
     c = cfg.cycle
     if not model.mu_coupling.self_consistent:
         mu_k = np.full(shape, c.mu_fixed)
-        batch = evaluate_points(model, pp.ravel(), rr.ravel(), mu_k.ravel())
+        batch = solve_grid(model, pp, rr, mu_k, axis=1)
         mu_w = upstroke_fraction(batch.cf_up.reshape(shape), c.mu_factor)
         return SweepSolution(powers, ratios, batch, mu_w, mu_k, None)
 
     p_flat, r_flat = pp.ravel(), rr.ravel()
-    warm: dict[str, FloatArray] = {}
+    warm = WarmStarts(p_flat.size)
+
+    last: dict[str, NDArray[Any]] = {}
 
     def cf_at(mu: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
-        guess = (warm["omega"][idx], warm["v_i"][idx]) if warm else None
-        b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=guess)
-        if not warm:
-            warm["omega"], warm["v_i"] = b.equilibrium.omega.copy(), b.equilibrium.v_i.copy()
+        # the fixed point's solver asks for the Jacobian at the mu it has just mapped: reuse
+        if last and np.array_equal(last["mu"], mu) and np.array_equal(last["idx"], idx):
+            return last["cf"]
+        start = warm.get(idx)
+        if start is None and idx.size == p_flat.size:
+            b = solve_grid(model, pp, rr, mu.reshape(shape), axis=1)
         else:
-            warm["omega"][idx], warm["v_i"][idx] = b.equilibrium.omega, b.equilibrium.v_i
+            b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=start)
+        warm.put(idx, b.warm_start())
+        last.update(mu=mu.copy(), idx=idx.copy(), cf=b.cf_up)
         return b.cf_up
 
+    idx_all = np.arange(p_flat.size)
     sol = solve_mu_fixed_point(
         cf_at,
         shape,
@@ -83,9 +153,7 @@ def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSo
         damped_steps=cfg.numerics.mu_damped_steps,
         mu0=c.mu_fixed,
     )
-    batch = evaluate_points(
-        model, p_flat, r_flat, sol.mu.ravel(), guess=(warm["omega"], warm["v_i"])
-    )
+    batch = evaluate_points(model, p_flat, r_flat, sol.mu.ravel(), guess=warm.get(idx_all))
     return SweepSolution(powers, ratios, batch, sol.mu, sol.mu, sol)
 
 

@@ -17,7 +17,14 @@ evaluation :func:`hfwr.loads.evaluate_cycle`:
 
 from hfwr.equilibrium.flapping import solve_equilibrium
 from hfwr.equilibrium.rotor import InflowSolution, initial_guess, solve_given_f, solve_inflow
-from hfwr.equilibrium.state import Drive, Equilibrium, Guess, SolveRecord, WarmStart
+from hfwr.equilibrium.state import (
+    Drive,
+    Equilibrium,
+    Guess,
+    SolveRecord,
+    WarmStart,
+    WarmStarts,
+)
 
 __all__ = [
     "Drive",
@@ -26,6 +33,7 @@ __all__ = [
     "InflowSolution",
     "SolveRecord",
     "WarmStart",
+    "WarmStarts",
     "initial_guess",
     "solve_equilibrium",
     "solve_given_f",

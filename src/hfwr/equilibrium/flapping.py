@@ -168,9 +168,14 @@ def solve_equilibrium(
     cand = load & ~np.isfinite(drive.omega_prescribed)
     if newton and np.any(cand):
         idx = np.flatnonzero(cand)
-        o_n, v_n, f_n, c_n, j_n = _newton_with_f(
-            model, drive.sub(idx), None if warm is None else warm.sub(idx)
-        )
+        w_idx = None if warm is None else warm.sub(idx)
+        o_n, v_n, f_n, c_n, j_n = _newton_with_f(model, drive.sub(idx), w_idx)
+        bad = np.flatnonzero(~c_n)
+        if bad.size and w_idx is not None and w_idx.record is not None:
+            # as without continuation: from the start the point would have had, or cold
+            retry = None if w_idx.retry is None else w_idx.retry.sub(bad)
+            o_b, v_b, f_b, c_b, j_b = _newton_with_f(model, drive.sub(idx[bad]), retry)
+            o_n[bad], v_n[bad], f_n[bad], c_n[bad], j_n[:, :, bad] = o_b, v_b, f_b, c_b, j_b
         om_w[idx], v_w[idx] = o_n, v_n
         f[idx[c_n]] = f_n[c_n]
         solved[idx[c_n]] = True
@@ -202,7 +207,8 @@ def _final_start(
     """The start of the final given-f solve: the load-driven points at their (Omega, v_i),
     with the Jacobian of Newton on three unknowns where it converged (the final Newton then
     polishes (Omega, v_i) at that f in one evaluation); the others at the warm start, or cold
-    (:func:`initial_guess`). The screen's record stays the neighbour's."""
+    (:func:`initial_guess`). The screen's record stays the neighbour's; where the polish
+    fails, Newton starts again from the same point without the carried Jacobian."""
     n = given.f.size
     if warm is not None:
         g_o, g_v = warm.omega.astype(float).copy(), warm.v_i.astype(float).copy()
@@ -216,4 +222,4 @@ def _final_start(
     jac = base.jacobian.copy()
     jac[solved] = np.moveaxis(jac_f, -1, 0)[solved]
     record = SolveRecord(jac, base.drag_like, base.screen_age)
-    return WarmStart(g_o, g_v, None, record)
+    return WarmStart(g_o, g_v, None, record, WarmStart(g_o.copy(), g_v.copy()))

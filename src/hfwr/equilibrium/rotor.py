@@ -18,7 +18,7 @@ everywhere else.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -237,10 +237,16 @@ class _Solve:
     free: BoolArray  # Omega still to be solved
     record: SolveRecord
     v_newton: FloatArray | None = None  # v_i where Newton converged (NaN elsewhere)
+    # (v_i, converged) of every inflow the bracketing paths solved, by (Omega, f, mu)
+    inflows: dict[tuple[float, float, float], tuple[float, bool]] = field(default_factory=dict)
+    hint: FloatArray | None = None  # Newton's last Omega, where the scan looks first
 
 
-def _torque_balance(model: Model, friction: float) -> Any:
-    """h(Omega, f, mu, M, P_limit, slope) = M_avail - Q at the momentum v_i of that Omega."""
+def _torque_balance(
+    model: Model, friction: float, inflows: dict[tuple[float, float, float], tuple[float, bool]]
+) -> Any:
+    """h(Omega, f, mu, M, P_limit, slope) = M_avail - Q at the momentum v_i of that Omega;
+    every v_i it solves is kept in ``inflows`` (the final loads need the one at the root)."""
 
     def h(
         om: FloatArray,
@@ -251,6 +257,10 @@ def _torque_balance(model: Model, friction: float) -> Any:
         s_: FloatArray,
     ) -> FloatArray:
         inflow = solve_inflow(model, f_, mu_, om)
+        for key, v, c in zip(
+            zip(om, f_, mu_, strict=True), inflow.v_i, inflow.converged, strict=True
+        ):
+            inflows[(float(key[0]), float(key[1]), float(key[2]))] = (float(v), bool(c))
         q = evaluate_cycle(model, f_, mu_, om, inflow.v_i)[0].torque_nm
         return torque_residual(m_, s_, p_, om, friction, q)
 
@@ -261,14 +271,36 @@ def _balance_args(d: Drive) -> tuple[FloatArray, ...]:
     return (d.f, d.mu, d.torque_fit_nm, d.power_limit_w, d.torque_slope_nm_s)
 
 
+#: Newton iterations from a solved neighbour (a cold start has 30): a warm start converges in
+#: under ten, so one still going after 15 is stuck on a balance it cannot settle (a C_L jump)
+WARM_MAXITER = 15
+
+
 def _run_newton(
     model: Model, d_n: Drive, w: WarmStart
-) -> tuple[FloatArray, FloatArray, BoolArray, IntArray, FloatArray]:
-    """Newton from ``w`` (its record's Jacobians where finite): (Omega, v_i, converged,
-    iterations, Jacobian (3, 3, m)) of every point."""
-    jac0 = None if w.record is None else w.record.newton_jacobian()
-    res = newton_equilibrium(model, d_n, w.omega, w.v_i, jac0=jac0)
-    return res.x[0], res.x[1], res.converged.copy(), res.iterations, res.jacobian.copy()
+) -> tuple[FloatArray, FloatArray, BoolArray, IntArray, FloatArray, BoolArray]:
+    """Newton from ``w`` (its record's Jacobians where finite; :data:`WARM_MAXITER`
+    iterations from a neighbour's record), and again from ``w.retry`` (or cold) where that
+    fails: (Omega, v_i, converged, iterations, Jacobian (3, 3, m), retried) of every point."""
+    m = w.omega.size
+    if w.record is None:
+        res = newton_equilibrium(model, d_n, w.omega, w.v_i)
+        return res.x[0], res.x[1], res.converged, res.iterations, res.jacobian, np.zeros(m, bool)
+    jac0 = w.record.newton_jacobian()
+    res = newton_equilibrium(model, d_n, w.omega, w.v_i, jac0=jac0, maxiter=WARM_MAXITER)
+    o_n, v_n, c_n = res.x[0].copy(), res.x[1].copy(), res.converged.copy()
+    it_n, jac = res.iterations.copy(), res.jacobian.copy()
+    bad = np.flatnonzero(~c_n)
+    if bad.size:
+        d_b = d_n.sub(bad)
+        if w.retry is None:
+            o0, v0 = initial_guess(model, d_b)
+        else:
+            o0, v0 = w.retry.omega[bad], w.retry.v_i[bad]
+        r_b = newton_equilibrium(model, d_b, o0, v0)
+        o_n[bad], v_n[bad], c_n[bad] = r_b.x[0], r_b.x[1], r_b.converged
+        it_n[bad], jac[:, :, bad] = r_b.iterations, r_b.jacobian
+    return o_n, v_n, c_n, it_n, jac, ~res.converged
 
 
 def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> None:
@@ -283,9 +315,9 @@ def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> Non
     fi = np.flatnonzero(st.free)
     d_n = drive.sub(st.free)
     w = warm.sub(fi)
-    o_n, v_n, c_n, it_n, jac = _run_newton(model, d_n, w)
+    o_n, v_n, c_n, it_n, jac, retried = _run_newton(model, d_n, w)
     m = fi.size
-    screen = needs_screen(d_n, w.omega, w.record) | ~c_n
+    screen = needs_screen(d_n, w.omega, w.record) | ~c_n | retried
     screened = np.ones(m, bool)
     drag = np.zeros(m, bool) if w.record is None else w.record.drag_like.copy()
     age = np.zeros(m, int) if w.record is None else w.record.screen_age + 1
@@ -305,10 +337,12 @@ def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> Non
     st.v_newton[fi[c_n]] = v_n[c_n]
     st.free = st.free.copy()
     st.free[fi[c_n]] = False
+    st.hint = np.full(st.omega.size, np.inf)
+    st.hint[fi] = np.where((o_n > 0.0) & np.isfinite(o_n), o_n, np.inf)
     near = np.flatnonzero(~c_n & screened & (o_n > 0.0) & np.isfinite(o_n))
     if near.size:
         root, found, it = local_root(
-            _torque_balance(model, friction),
+            _torque_balance(model, friction, st.inflows),
             o_n[near],
             _balance_args(d_n.sub(near)),
             lo_factor=0.98,
@@ -330,10 +364,11 @@ def _scan_path(model: Model, drive: Drive, st: _Solve) -> None:
     om_max = nm.omega_max_rad_s
     grid = om_max * nm.omega_scan_ratio ** -np.arange(nm.omega_scan_points - 1, -1, -1, dtype=float)
     cr = first_crossing(
-        _torque_balance(model, model.cfg.motors.friction_torque_nm),
+        _torque_balance(model, model.cfg.motors.friction_torque_nm, st.inflows),
         grid,
         _balance_args(drive.sub(free)),
         xatol=nm.omega_xtol_rad_s,
+        hint=None if st.hint is None else st.hint[free],
     )
     # stalled (h <= 0 at rest): Omega = 0; no crossing: reported at omega_max, failed
     st.omega[free] = cr.x
@@ -346,19 +381,26 @@ def _scan_path(model: Model, drive: Drive, st: _Solve) -> None:
 
 
 def _final_inflow(model: Model, drive: Drive, st: _Solve) -> InflowSolution:
-    """v_i at the solved Omega: Newton's where it converged (already consistent), solved
+    """v_i at the solved Omega: Newton's where it converged (already consistent), the one the
+    bracketing paths solved at that Omega (their roots are points they evaluated), solved
     elsewhere."""
     f, mu, omega = drive.f, drive.mu, st.omega
-    if st.v_newton is None:
-        return solve_inflow(model, f, mu, omega)
-    need = ~np.isfinite(st.v_newton)
-    v_all = np.where(need, 0.0, st.v_newton)
-    conv_in = np.ones(omega.size, bool)
+    n = omega.size
+    v_all = (
+        np.zeros(n) if st.v_newton is None else np.where(np.isfinite(st.v_newton), st.v_newton, 0)
+    )
+    conv_in = np.ones(n, bool)
+    need = np.ones(n, bool) if st.v_newton is None else ~np.isfinite(st.v_newton)
+    for i in np.flatnonzero(need):
+        hit = st.inflows.get((float(omega[i]), float(f[i]), float(mu[i])))
+        if hit is not None:
+            v_all[i], conv_in[i] = hit
+            need[i] = False
     if np.any(need):
         part = solve_inflow(model, f[need], mu[need], omega[need])
         v_all[need] = part.v_i
         conv_in[need] = part.converged
-    return InflowSolution(v_all, conv_in, np.zeros(omega.size, int))
+    return InflowSolution(v_all, conv_in, np.zeros(n, int))
 
 
 def _settle(

@@ -14,7 +14,7 @@ from hfwr.loads import CycleDetail, CycleLoads
 from hfwr.physics.balance import available_torque, crank_residual, torque_residual
 from hfwr.status import reasons
 
-__all__ = ["Drive", "Equilibrium", "Guess", "SolveRecord", "WarmStart"]
+__all__ = ["Drive", "Equilibrium", "Guess", "SolveRecord", "WarmStart", "WarmStarts"]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -147,12 +147,19 @@ class WarmStart:
     """A start for each point of :func:`hfwr.equilibrium.solve_equilibrium`: (Omega [rad/s],
     v_i [m/s], f [Hz] or None) and, from a solved neighbour, its :class:`SolveRecord` (its
     Jacobian starts Newton without finite differences; its screen decides whether this point
-    needs the spin-up screen)."""
+    needs the spin-up screen).
+
+    Where Newton from a neighbour's record does not converge (a balance it cannot settle,
+    e.g. on a C_L jump, whose local bracket depends on where Newton stopped), the point is
+    solved again as without continuation: from ``retry`` (a start without record, the one
+    the point would have had), or cold (:func:`hfwr.equilibrium.initial_guess`) where None.
+    """
 
     omega: FloatArray
     v_i: FloatArray
     f: FloatArray | None = None
     record: SolveRecord | None = None
+    retry: WarmStart | None = None
 
     @classmethod
     def of(cls, guess: Guess | WarmStart) -> WarmStart:
@@ -162,6 +169,38 @@ class WarmStart:
         f = guess[2] if len(guess) > 2 else None
         return cls(np.asarray(guess[0], float), np.asarray(guess[1], float), f)
 
+    def extrapolated(self, older: WarmStart, step_ratio: FloatArray) -> WarmStart:
+        """A secant predictor from each point's last two solutions, this one and ``older``:
+        x + step_ratio (x - x_older) for (Omega, v_i, f), ``step_ratio`` the next step's length
+        over the last one's. Only where both were settled by Newton and Omega stays positive
+        and within 50 % of this one; elsewhere this start as it is."""
+        if self.record is None or older.record is None:
+            return self
+        k = np.asarray(step_ratio, float)
+        newton = np.all(np.isfinite(self.record.jacobian), axis=(1, 2)) & np.all(
+            np.isfinite(older.record.jacobian), axis=(1, 2)
+        )
+        d_om = self.omega - older.omega
+        om = self.omega + k * d_om
+        ok = (
+            newton
+            & np.isfinite(k)
+            & np.isfinite(om)
+            & (om > 0)
+            & (np.abs(k * d_om) <= 0.5 * self.omega)
+        )
+        f = self.f
+        if f is not None and older.f is not None:
+            f_new = f + k * (f - older.f)
+            f = np.where(ok & np.isfinite(f_new) & (f_new > 0), f_new, f)
+        return WarmStart(
+            np.where(ok, om, self.omega),
+            np.where(ok, self.v_i + k * (self.v_i - older.v_i), self.v_i),
+            f,
+            self.record,
+            self.retry,
+        )
+
     def sub(self, m: NDArray[Any] | slice) -> WarmStart:
         """The points ``m`` (a mask, indices or a slice)."""
         return WarmStart(
@@ -169,7 +208,38 @@ class WarmStart:
             self.v_i[m],
             None if self.f is None else self.f[m],
             None if self.record is None else self.record.sub(m),
+            None if self.retry is None else self.retry.sub(m),
         )
+
+
+class WarmStarts:
+    """The latest solution of each of n points that are solved again and again (a root find
+    or a fixed point over a parameter of theirs): each solve starts from the last one of the
+    same point (continuation in that parameter)."""
+
+    def __init__(self, n: int) -> None:
+        self.omega = np.zeros(n)
+        self.v_i = np.zeros(n)
+        self.f = np.full(n, np.nan)
+        self.record = SolveRecord.empty(n)
+        self.solved = np.zeros(n, bool)
+
+    def get(self, idx: NDArray[np.int_]) -> WarmStart | None:
+        """The starts of the points ``idx``; None until each of them was solved once."""
+        if not np.all(self.solved[idx]):
+            return None
+        start = WarmStart(self.omega[idx], self.v_i[idx], self.f[idx])
+        return WarmStart(start.omega, start.v_i, start.f, self.record.sub(idx), start)
+
+    def put(self, idx: NDArray[np.int_], start: WarmStart) -> None:
+        """Store the solution of the points ``idx`` (e.g. ``batch.warm_start()``)."""
+        self.omega[idx], self.v_i[idx] = start.omega, start.v_i
+        self.f[idx] = np.nan if start.f is None else start.f
+        if start.record is not None:
+            r = self.record
+            r.jacobian[idx], r.drag_like[idx] = start.record.jacobian, start.record.drag_like
+            r.screen_age[idx] = start.record.screen_age
+        self.solved[idx] = True
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,8 @@ return the roots, per-point convergence, iteration counts and residuals.
 - :func:`first_crossing`, :func:`local_root`, :func:`bracket_and_refine`, :func:`refine`:
   bracketing (a geometric scan for the first sign change, a local bracket around an estimate,
   scipy's ``elementwise`` bracket expansion and Chandrupatla refinement);
-- :func:`solve_fixed_point`: x = G(x) by damped iteration and a Newton-type solve.
+- :func:`solve_fixed_point`: x = G(x) by damped iteration and a Newton-type solve;
+- :func:`waves`: the order of a continuation over a grid (each wave from the previous one).
 """
 
 from hfwr.solvers.bracket import (
@@ -17,6 +18,7 @@ from hfwr.solvers.bracket import (
     local_root,
     refine,
 )
+from hfwr.solvers.continuation import waves
 from hfwr.solvers.fixed_point import FixedPoint, solve_fixed_point
 from hfwr.solvers.newton import NewtonResult, newton_broyden
 
@@ -31,4 +33,5 @@ __all__ = [
     "newton_broyden",
     "refine",
     "solve_fixed_point",
+    "waves",
 ]

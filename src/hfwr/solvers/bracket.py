@@ -123,14 +123,18 @@ def first_crossing(
     xatol: float,
     xrtol: float = 4 * EPS,
     maxiter: int = 200,
+    hint: FloatArray | None = None,
 ) -> Crossing:
     """The smallest x in [0, grid[-1]] where ``fun`` falls from positive to <= 0.
 
-    ``fun`` is evaluated at 0 and, where it is positive there, at every point of the
-    increasing ``grid`` (two batches), the first grid interval whose right end is <= 0 is
-    refined, and the estimate kept on the bracket's non-negative end (a function that jumps
-    across zero has no exact root; the non-negative end is the last point before the
-    crossing). ``iterations`` counts the refinement's iterations plus the scan's points.
+    ``fun`` is evaluated at 0 and, where it is positive there, at the points of the
+    increasing ``grid``, the first grid interval whose right end is <= 0 is refined, and the
+    estimate kept on the bracket's non-negative end (a function that jumps across zero has no
+    exact root; the non-negative end is the last point before the crossing). ``hint`` (per
+    problem, e.g. a root found by another method) splits the scan in two batches: the grid
+    points up to the hint first, the rest only where no sign change showed there. The result
+    is the same as scanning the whole grid, since the first sign change is all that counts.
+    ``iterations`` counts the refinement's iterations plus the grid's points.
     """
     m = args[0].size
     f0 = np.asarray(fun(np.zeros(m), *args))
@@ -139,11 +143,13 @@ def first_crossing(
     it = np.zeros(m, int)
     at_start = f0 <= 0.0
     # a problem already <= 0 at the start needs no scan (its answer is 0)
-    scan = np.flatnonzero(~at_start)
+    todo = np.broadcast_to(~at_start[:, None], (m, grid.size))
     fs = np.full((m, grid.size), np.inf)
-    if scan.size:
-        rep = tuple(np.repeat(a[scan], grid.size) for a in args)
-        fs[scan] = np.asarray(fun(np.tile(grid, scan.size), *rep)).reshape(scan.size, grid.size)
+    if hint is not None:
+        first = todo & (grid[None, :] <= np.where(np.isfinite(hint), hint, np.inf)[:, None])
+        _scan_block(fun, grid, args, first, fs)
+        todo = todo & ~first & ~np.any(fs <= 0.0, axis=1)[:, None]
+    _scan_block(fun, grid, args, todo, fs)
     neg = fs <= 0.0
     first = np.argmax(neg, axis=1)
     crossed = neg.any(axis=1)
@@ -161,6 +167,16 @@ def first_crossing(
         conv[go] = res.converged
         it[go] = res.iterations + grid.size
     return Crossing(x=x, converged=conv, iterations=it, at_start=at_start, no_crossing=none)
+
+
+def _scan_block(
+    fun: Fun, grid: FloatArray, args: tuple[FloatArray, ...], sel: BoolArray, fs: FloatArray
+) -> None:
+    """``fs[j, g] = fun(grid[g], *args[j])`` for every selected (problem j, grid point g), in
+    one batch."""
+    j, g = np.nonzero(sel)
+    if j.size:
+        fs[j, g] = np.asarray(fun(grid[g], *(a[j] for a in args)))
 
 
 def local_root(
