@@ -19,7 +19,7 @@ from hfwr import __version__
 from hfwr.analysis.grid import DEFAULT_POWERS, DEFAULT_RATIOS, check_grid
 from hfwr.analysis.variables import VARIABLES
 from hfwr.config import Config
-from hfwr.equilibrium import WarmStart, WarmStarts
+from hfwr.equilibrium import WarmStart
 from hfwr.physics.cycle import (
     MuSolution,
     cycle_lift_coefficient,
@@ -56,6 +56,11 @@ class SweepSolution:
     mu_solution: MuSolution | None
 
 
+#: the fewest points a continuation's wave must hold: each wave costs a batch per Newton
+#: iteration, so narrower waves (a 5 x 11 sweep) are slower than one batch of every point
+MIN_WAVE = 32
+
+
 def solve_grid(
     model: Model,
     power: ArrayLike,
@@ -70,8 +75,8 @@ def solve_grid(
     same place in the previous slice (:class:`hfwr.equilibrium.WarmStart`: their (Omega, v_i,
     f), Newton's Jacobian and the spin-up screen's verdict; :func:`hfwr.solvers.waves`). The
     points of a slice are solved together. Returns the points in flat (C) order of the grid.
-    Under ``numerics.cold_start = "bracket"`` (the reference path) every point is solved from
-    rest, without continuation.
+    Under ``numerics.cold_start = "bracket"`` (the reference path), or where a wave would hold
+    fewer than :data:`MIN_WAVE` points, every point is solved cold in one batch.
     """
     p, r, m = np.broadcast_arrays(*(np.asarray(a, float) for a in (power, ratio, mu)))
     shape = p.shape
@@ -80,8 +85,9 @@ def solve_grid(
         order = np.argsort(along, kind="stable")
     order = [int(i) for i in np.asarray(order)]
     pf, rf, mf = p.ravel(), r.ravel(), m.ravel()
-    if model.cfg.numerics.cold_start == "bracket":
-        return evaluate_points(model, pf, rf, mf)  # the reference path: every point from rest
+    if model.cfg.numerics.cold_start == "bracket" or pf.size < MIN_WAVE * shape[axis]:
+        # the reference path (every point from rest), or waves too narrow to pay
+        return evaluate_points(model, pf, rf, mf)
     # each point's distance from its predecessor, in power / max power, ratio and mu
     coords = np.stack([pf / max(float(np.max(np.abs(pf))), 1e-300), rf, mf])
     parts: list[PointBatch] = []
@@ -113,7 +119,7 @@ def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSo
     ``cycle.mu_fixed`` with Eq 25's mu as Eq 23's weight, or the self-consistent mu
     (:func:`hfwr.physics.cycle.solve_mu_fixed_point`). The grid is solved by continuation
     along the ratio (:func:`solve_grid`); every solve of the fixed point then starts each point
-    from its own previous solution (continuation in mu)."""
+    from its own previous (Omega, v_i)."""
     cfg = model.cfg
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     shape = pp.shape
@@ -125,24 +131,25 @@ def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSo
         return SweepSolution(powers, ratios, batch, mu_w, mu_k, None)
 
     p_flat, r_flat = pp.ravel(), rr.ravel()
-    warm = WarmStarts(p_flat.size)
-
-    last: dict[str, NDArray[Any]] = {}
+    warm: dict[str, FloatArray] = {}
 
     def cf_at(mu: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
-        # the fixed point's solver asks for the Jacobian at the mu it has just mapped: reuse
-        if last and np.array_equal(last["mu"], mu) and np.array_equal(last["idx"], idx):
-            return last["cf"]
-        start = warm.get(idx)
-        if start is None and idx.size == p_flat.size:
+        # (Omega, v_i) of the last solve, without its record: where the fixed point has no
+        # solution its last iterate follows every bit of the equilibria, so these solves stay
+        # on the path they had before continuation (measured: with records and a reuse of
+        # the mapped mu's C_f,up, 30 % fewer evaluations, and a non-converged fixed point's
+        # final residual moves by 2e-9 relative)
+        guess = (warm["omega"][idx], warm["v_i"][idx]) if warm else None
+        if guess is None and idx.size == p_flat.size:
             b = solve_grid(model, pp, rr, mu.reshape(shape), axis=1)
         else:
-            b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=start)
-        warm.put(idx, b.warm_start())
-        last.update(mu=mu.copy(), idx=idx.copy(), cf=b.cf_up)
+            b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=guess)
+        if not warm:
+            warm["omega"], warm["v_i"] = b.equilibrium.omega.copy(), b.equilibrium.v_i.copy()
+        else:
+            warm["omega"][idx], warm["v_i"][idx] = b.equilibrium.omega, b.equilibrium.v_i
         return b.cf_up
 
-    idx_all = np.arange(p_flat.size)
     sol = solve_mu_fixed_point(
         cf_at,
         shape,
@@ -153,7 +160,9 @@ def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSo
         damped_steps=cfg.numerics.mu_damped_steps,
         mu0=c.mu_fixed,
     )
-    batch = evaluate_points(model, p_flat, r_flat, sol.mu.ravel(), guess=warm.get(idx_all))
+    batch = evaluate_points(
+        model, p_flat, r_flat, sol.mu.ravel(), guess=(warm["omega"], warm["v_i"])
+    )
     return SweepSolution(powers, ratios, batch, sol.mu, sol.mu, sol)
 
 

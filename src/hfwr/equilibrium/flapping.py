@@ -205,10 +205,11 @@ def _final_start(
     jac_f: FloatArray,
 ) -> WarmStart:
     """The start of the final given-f solve: the load-driven points at their (Omega, v_i),
-    with the Jacobian of Newton on three unknowns where it converged (the final Newton then
-    polishes (Omega, v_i) at that f in one evaluation); the others at the warm start, or cold
-    (:func:`initial_guess`). The screen's record stays the neighbour's; where the polish
-    fails, Newton starts again from the same point without the carried Jacobian."""
+    the others at the warm start, or cold (:func:`initial_guess`). From a neighbour's record
+    the three-unknown Newton's Jacobian goes with it where it converged (the final Newton then
+    polishes (Omega, v_i) at that f in one evaluation instead of a finite-difference start);
+    the screen's record stays the neighbour's, and where the polish fails Newton starts again
+    from the same point without the carried Jacobian."""
     n = given.f.size
     if warm is not None:
         g_o, g_v = warm.omega.astype(float).copy(), warm.v_i.astype(float).copy()
@@ -221,5 +222,8 @@ def _final_start(
     base = SolveRecord.empty(n) if warm is None or warm.record is None else warm.record
     jac = base.jacobian.copy()
     jac[solved] = np.moveaxis(jac_f, -1, 0)[solved]
+    if warm is None or warm.record is None:
+        # without a neighbour, exactly as before continuation: a finite-difference start
+        return WarmStart(g_o, g_v)
     record = SolveRecord(jac, base.drag_like, base.screen_age)
     return WarmStart(g_o, g_v, None, record, WarmStart(g_o.copy(), g_v.copy()))
