@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sys
 from pathlib import Path
 from typing import Any
@@ -22,9 +23,31 @@ ABS = 1e-13
 # beside its ``reason``); every stored key must still be there with its stored value
 ADDED_KEYS = {"status"}
 
+# Issue 16 (continuation): where a root find or minimiser now starts each trial from its
+# previous trial's solution (with its Newton Jacobian), the equilibria it sees differ in
+# their last digits (about 1e-11), and these variables, the roots and optima found from them,
+# move by up to 4e-10 (measured): the constant-lift power search (efficiency), the
+# shared-rotor power search (decomposition), the optimum's bracketing minimiser over the
+# ratio (sweeps' ``optimum``), and the claim values computed from them. They are compared
+# within 1e-9 relative (the issue's allowance where the solver path changed); every other
+# number stays within REL, and every string, flag and verdict exact.
+REL_SOLVER_PATH = 1e-9
+SOLVER_PATH_CHANGED = (
+    re.compile(r"^efficiency\b.*\.(power_w|power_electrical_w|efficiency_\w+)$"),
+    re.compile(r"^decomposition\b.*\.(power_\w+|gain_\w+|share_of_log_gain_\w+)$"),
+    re.compile(r"^sweeps\.\w+\.optimum\[\d+\]\.(ratio_max_\w+|cz_max|lift_max_g|\w+_gain_\w+)$"),
+    re.compile(r"^claims\.claims\[\d+\]\.model\."),
+)
+
+
+def _rel(where: str) -> float:
+    """The relative tolerance of the number at ``where``."""
+    return REL_SOLVER_PATH if any(p.search(where) for p in SOLVER_PATH_CHANGED) else REL
+
 
 def assert_same(got: Any, want: Any, where: str = "") -> None:
-    """Recursive equality: floats within REL (ABS near zero), everything else exactly."""
+    """Recursive equality: floats within REL (ABS near zero; REL_SOLVER_PATH where the
+    solver path changed, see SOLVER_PATH_CHANGED), everything else exactly."""
     if isinstance(want, dict):
         assert isinstance(got, dict), where
         missing, extra = set(want) - set(got), set(got) - set(want) - ADDED_KEYS
@@ -41,7 +64,8 @@ def assert_same(got: Any, want: Any, where: str = "") -> None:
         assert got == want, f"{where}: {got} != {want}"
     else:
         assert isinstance(got, (int, float)) and not isinstance(got, bool), where
-        assert math.isclose(got, want, rel_tol=REL, abs_tol=ABS), f"{where}: {got!r} != {want!r}"
+        rel = _rel(where)
+        assert math.isclose(got, want, rel_tol=rel, abs_tol=ABS), f"{where}: {got!r} != {want!r}"
 
 
 def _stored(name: str) -> Any:
@@ -105,3 +129,11 @@ def test_the_comparison_can_fail() -> None:
     with pytest.raises(AssertionError):
         assert_same({"a": 1, "b": 2}, {"a": 1})
     assert_same({"a": 1, "status": 0}, {"a": 1})
+    # the solver-path tolerance is 1e-9 for exactly the named variables, REL elsewhere
+    assert_same({"x": [{"power_w": 1.0 + 5e-10}]}, {"x": [{"power_w": 1.0}]}, "efficiency")
+    with pytest.raises(AssertionError):
+        assert_same({"x": [{"power_w": 1.0 + 2e-9}]}, {"x": [{"power_w": 1.0}]}, "efficiency")
+    with pytest.raises(AssertionError):
+        assert_same({"omega_rad_s": [1.0 + 5e-10]}, {"omega_rad_s": [1.0]}, "sweep[default]")
+    with pytest.raises(AssertionError):
+        assert_same({"power_w": 1.0 + 5e-10}, {"power_w": 1.0}, "sweeps.default.points[0]")

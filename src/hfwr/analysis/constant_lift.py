@@ -15,6 +15,7 @@ from hfwr import __version__
 from hfwr.analysis.grid import DEFAULT_LIFTS, DEFAULT_RATIOS
 from hfwr.analysis.sweeps import solve_sweep
 from hfwr.config import Config
+from hfwr.equilibrium import WarmStarts
 from hfwr.errors import InputError
 from hfwr.physics.power import check_ratio, idle_power, total_power
 from hfwr.point import PointBatch, evaluate_points
@@ -90,36 +91,35 @@ def _power_for_lift(
     model: Model, lf: FloatArray, rf: FloatArray, p_lo: float, p_hi: FloatArray, mu_at: MuAt
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
     """Per flat (lift [g], ratio) point the power [W] in [p_lo, p_hi] whose lift is the
-    target (bracketing root find on P, warm-started equilibria), the lift shortfall at p_hi
-    (``top`` = lift(p_hi) - target [g]) and whether the target is reachable."""
-    warm: dict[str, FloatArray] = {}
+    target (bracketing root find on P), the lift shortfall at p_hi (``top`` = lift(p_hi) -
+    target [g]) and whether the target is reachable. Every solve after the first starts each
+    point from its previous solution at the last trial power
+    (:class:`hfwr.equilibrium.WarmStarts`: continuation in P)."""
+    warm = WarmStarts(lf.size)
 
     def lift_resid(p: FloatArray, idx_f: FloatArray) -> FloatArray:
         idx = idx_f.astype(int)
-        guess = (warm["omega"][idx], warm["v_i"][idx]) if warm else None
-        b = evaluate_points(model, p, rf[idx], mu_at(p, idx), guess=guess)
-        if not warm:
-            warm["omega"] = np.zeros(lf.size)
-            warm["v_i"] = np.zeros(lf.size)
-        warm["omega"][idx], warm["v_i"][idx] = b.equilibrium.omega, b.equilibrium.v_i
+        b = evaluate_points(model, p, rf[idx], mu_at(p, idx), guess=warm.get(idx))
+        warm.put(idx, b.warm_start())
         return np.asarray(b.lift_g - lf[idx])
 
-    top = lift_resid(p_hi, np.arange(lf.size).astype(float))
-    top_state = {k: v.copy() for k, v in warm.items()}  # (Omega, v_i) at p_hi, every point
+    every = np.arange(lf.size)
+    top = lift_resid(p_hi, every.astype(float))
+    top_state = warm.get(every)  # the solutions at p_hi, every point
     reachable = top >= 0.0
     power = p_hi.copy()
     if np.any(reachable):
         sel = np.flatnonzero(reachable)
-        warm.clear()
+        warm = WarmStarts(lf.size)
 
         def bracket_resid(p: FloatArray, idx_f: FloatArray) -> FloatArray:
             """lift_resid, reusing the residual at p_hi (the bracket's top end) from ``top``."""
             idx = idx_f.astype(int)
             # find_root evaluates the bracket's ends first, p_lo (which fills ``warm``), then
             # p_hi: that one is already solved, and its state warm-starts the next iterate
-            if warm and np.array_equal(p, p_hi[idx]):
-                for k in warm:
-                    warm[k][idx] = top_state[k][idx]
+            if np.all(warm.solved[idx]) and np.array_equal(p, p_hi[idx]):
+                assert top_state is not None
+                warm.put(idx, top_state.sub(idx))
                 return np.asarray(top[idx])
             return lift_resid(p, idx_f)
 

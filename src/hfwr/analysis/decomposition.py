@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from hfwr.analysis.constant_lift import EfficiencySolution, efficiency
 from hfwr.analysis.grid import DEFAULT_LIFTS, DEFAULT_RATIOS
 from hfwr.config import Config
-from hfwr.equilibrium import Drive, solve_equilibrium
+from hfwr.equilibrium import Drive, WarmStart, WarmStarts, solve_equilibrium
 from hfwr.physics.power import check_power, idle_power, motor_power, motor_throttle_for_power
 from hfwr.point import G0
 from hfwr.readings import Model, build_model
@@ -26,7 +26,7 @@ SHARED_MOTORS = 2  # both motors geared onto the rotor
 
 
 def shared_rotor(
-    model: Model, power_w: ArrayLike
+    model: Model, power_w: ArrayLike, guess: WarmStart | None = None
 ) -> tuple[FloatArray, NDArray[np.bool_], FloatArray]:
     """Counterfactual: both motors geared onto the rotor, no flapping (issue: load sharing).
 
@@ -34,8 +34,16 @@ def shared_rotor(
     rotor gets the sum of their torques (``model.rotation_drive`` with two motors); the wing
     is static (f = 0) as at ratio 0.
     Returns (lift [g], feasible, electrical power drawn [W]: P_total under the fits, the two
-    DC motors' draw under "dc").
+    DC motors' draw under "dc"). ``guess`` warm-starts the equilibria.
     """
+    lift, feasible, p_el, _ = _shared_rotor(model, power_w, guess)
+    return lift, feasible, p_el
+
+
+def _shared_rotor(
+    model: Model, power_w: ArrayLike, guess: WarmStart | None
+) -> tuple[FloatArray, NDArray[np.bool_], FloatArray, WarmStart]:
+    """:func:`shared_rotor`, and the solved equilibria as the next solve's start."""
     cfg = model.cfg
     m = cfg.motors
     p = np.atleast_1d(np.asarray(power_w, float))
@@ -50,10 +58,10 @@ def shared_rotor(
         omega_prescribed=np.full_like(p, np.nan),
         torque_slope_nm_s=slope,
     )
-    eq = solve_equilibrium(model, drive)
+    eq = solve_equilibrium(model, drive, guess)
     feasible = (thr <= m.throttle_max_pct) & eq.converged
     p_el = model.rotation_drive.shared_draw(thr, eq.omega, p, SHARED_MOTORS)
-    return eq.loads.thrust_n / G0 * 1000.0, feasible, p_el
+    return eq.loads.thrust_n / G0 * 1000.0, feasible, p_el, eq.warm_start()
 
 
 def _motor_power_max(cfg: Config) -> float:
@@ -84,10 +92,17 @@ def decompose_gain(
     p_lo = idle_power(cfg.motors) * 1.001
     p_hi = 2.0 * _motor_power_max(cfg)
 
-    def resid(p: FloatArray, target: FloatArray) -> FloatArray:
-        return np.asarray(shared_rotor(model, p)[0] - target)
+    warm = WarmStarts(lift_t.size)
 
-    top = resid(np.full(lift_t.shape, p_hi), lift_t)
+    def resid(p: FloatArray, target: FloatArray, at: FloatArray) -> FloatArray:
+        # each target's equilibrium starts from its solution at the last trial power
+        idx = at.astype(int)
+        lift, _, _, start = _shared_rotor(model, p, warm.get(idx))
+        warm.put(idx, start)
+        return np.asarray(lift - target)
+
+    every = np.arange(lift_t.size)
+    top = resid(np.full(lift_t.shape, p_hi), lift_t, every.astype(float))
     ok = top >= 0
     p_shared = np.full(lift_t.shape, np.nan)
     if np.any(ok):
@@ -96,7 +111,7 @@ def decompose_gain(
             resid,
             np.full(n_ok, p_lo),
             np.full(n_ok, p_hi),
-            (lift_t[ok],),
+            (lift_t[ok], every[ok].astype(float)),
             xatol=1e-9,
             xrtol=1e-12,
             fatol=1e-6,

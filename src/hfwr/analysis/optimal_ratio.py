@@ -13,6 +13,7 @@ from scipy.optimize import elementwise
 from hfwr.analysis.grid import DEFAULT_POWERS, DEFAULT_RATIOS, check_grid
 from hfwr.analysis.sweeps import SweepSolution, solve_sweep, sweep_dataset
 from hfwr.config import Config
+from hfwr.equilibrium import WarmStart, WarmStarts
 from hfwr.physics.cycle import (
     cycle_lift_coefficient,
     upstroke_force_coefficient,
@@ -28,9 +29,15 @@ FloatArray = NDArray[np.float64]
 
 
 def _ratio_values(
-    model: Model, sol: SweepSolution, power: FloatArray, ratio: FloatArray
-) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
-    """(C_Z, lift [g], usable) at off-grid ratios, one per power row, mu from the solved sweep.
+    model: Model,
+    sol: SweepSolution,
+    power: FloatArray,
+    ratio: FloatArray,
+    start: WarmStart | None = None,
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], WarmStart]:
+    """(C_Z, lift [g], usable, the solved points as a start) at off-grid ratios, one per power
+    row, mu from the solved sweep; ``start`` warm-starts the equilibria (e.g. the nearest
+    solved ratio of the same power: continuation in the ratio).
 
     ``usable``: the candidate is feasible (throttles, equilibrium, energy) and, where mu is
     self-consistent, its own mu converged.
@@ -52,13 +59,18 @@ def _ratio_values(
 
     mu_ok: NDArray[np.bool_] | bool = True
     if not model.mu_coupling.self_consistent:
-        b = evaluate_points(model, power, ratio, np.full(power.shape, c.mu_fixed))
+        b = evaluate_points(model, power, ratio, np.full(power.shape, c.mu_fixed), guess=start)
         mu_w = eq25(b.cf_up, 0.0, np.arange(power.size))
     else:
+        warm = WarmStarts(power.size)
+        if start is not None:
+            warm.put(np.arange(power.size), start)
 
         def resid(mu: FloatArray, p_: FloatArray, r_: FloatArray, at: FloatArray) -> FloatArray:
-            cf = evaluate_points(model, p_, r_, mu).cf_up
-            return np.asarray(eq25(cf, c.mu_floor, at.astype(int)) - mu)
+            idx = at.astype(int)
+            b_ = evaluate_points(model, p_, r_, mu, guess=warm.get(idx))
+            warm.put(idx, b_.warm_start())
+            return np.asarray(eq25(b_.cf_up, c.mu_floor, idx) - mu)
 
         root = refine(
             resid,
@@ -68,12 +80,12 @@ def _ratio_values(
             xatol=model.cfg.numerics.mu_tol,
         )
         mu_w = root.x
-        b = evaluate_points(model, power, ratio, mu_w)
+        b = evaluate_points(model, power, ratio, mu_w, guess=warm.get(np.arange(power.size)))
         mu_ok = root.converged
     m = b.detail.means
     cz = cycle_lift_coefficient(m["c_z_up"], m["c_z_down"], mu_w)
     usable = b.feasible & mu_ok
-    return np.asarray(cz), np.asarray(b.lift_g), np.asarray(usable, bool)
+    return np.asarray(cz), np.asarray(b.lift_g), np.asarray(usable, bool), b.warm_start()
 
 
 def _refined_best(
@@ -92,9 +104,16 @@ def _refined_best(
     best_v = masked[np.arange(len(ib)), ib]
     left = rs[np.maximum(ib - 1, 0)]
     right = rs[np.minimum(ib + 1, rs.size - 1)]
+    # each power's candidates start from its last candidate, the first from the best grid point
+    n_r = sol.ratios.size
+    warm = WarmStarts(sol.powers.size)
+    rows = np.arange(sol.powers.size)
+    warm.put(rows, sol.batch.warm_start().sub(rows * n_r + order[ib]))
 
     def neg(x: FloatArray, p_: FloatArray) -> FloatArray:
-        cz_c, lift_c, usable = _ratio_values(model, sol, p_, x)
+        at = np.array([int(np.flatnonzero(sol.powers == q)[0]) for q in p_], dtype=int)
+        cz_c, lift_c, usable, solved = _ratio_values(model, sol, p_, x, warm.get(at))
+        warm.put(at, solved)
         value = cz_c if index == 0 else lift_c
         # an infeasible candidate can never be the optimum: a value worse than any grid one
         return np.asarray(np.where(usable, -value, 1e30))
