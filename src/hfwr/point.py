@@ -222,6 +222,26 @@ def evaluate_points(
     dropped.
     """
     p, r, m, om = _inputs(model, power_w, ratio, mu, omega)
+    if guess is None and p.size > 1:
+        # a point asked for more than once is solved once (each point's solve is independent
+        # of the others in its batch, so the results are the same)
+        keys = np.stack([p, r, m, np.where(np.isnan(om), -1.0, om)], axis=1)  # NaN: solve
+        _, first, back = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+        if first.size < p.size:
+            uniq = _evaluate_all(model, p[first], r[first], m[first], om[first], None)
+            return _take(uniq, np.asarray(back).ravel())
+    return _evaluate_all(model, p, r, m, om, guess)
+
+
+def _evaluate_all(
+    model: Model,
+    p: FloatArray,
+    r: FloatArray,
+    m: FloatArray,
+    om: FloatArray,
+    guess: tuple[FloatArray, ...] | WarmStart | None,
+) -> PointBatch:
+    """:func:`evaluate_points` on checked points, in cache-sized batches."""
     chunk = model.cfg.numerics.chunk_points
     if p.size <= chunk:
         return _evaluate_chunk(model, p, r, m, om, guess)

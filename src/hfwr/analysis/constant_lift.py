@@ -71,7 +71,9 @@ def _mu_rule(
     if r.size < 2:
         raise InputError("ratios: the kinematic reading needs at least two ratios (Eq 25)")
     p_grid = np.linspace(p_lo * 1.01, float(np.max(p_hi)), 25)
-    gsol = solve_sweep(model, p_grid, np.sort(r))
+    # its residual is not published and its unconverged powers are flagged: the cheaper
+    # continuation that carries each point's Newton Jacobian and screen across solves
+    gsol = solve_sweep(model, p_grid, np.sort(r), carry_records=True)
     assert gsol.mu_solution is not None
     order = np.argsort(r)
     mu_grid = np.empty_like(gsol.mu_weight)

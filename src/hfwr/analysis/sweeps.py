@@ -19,7 +19,7 @@ from hfwr import __version__
 from hfwr.analysis.grid import DEFAULT_POWERS, DEFAULT_RATIOS, check_grid
 from hfwr.analysis.variables import VARIABLES
 from hfwr.config import Config
-from hfwr.equilibrium import WarmStart
+from hfwr.equilibrium import WarmStart, WarmStarts
 from hfwr.physics.cycle import (
     MuSolution,
     cycle_lift_coefficient,
@@ -114,12 +114,16 @@ def _distance(coords: FloatArray, a: NDArray[np.int_], b: NDArray[np.int_]) -> F
     return np.asarray(np.sqrt(np.sum(np.square(coords[:, a] - coords[:, b]), axis=0)))
 
 
-def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSolution:
+def solve_sweep(
+    model: Model, powers: FloatArray, ratios: FloatArray, *, carry_records: bool = False
+) -> SweepSolution:
     """Solve a (power, ratio) grid under the model's mu coupling (Eqs 3-25): one pass at
     ``cycle.mu_fixed`` with Eq 25's mu as Eq 23's weight, or the self-consistent mu
     (:func:`hfwr.physics.cycle.solve_mu_fixed_point`). The grid is solved by continuation
     along the ratio (:func:`solve_grid`); every solve of the fixed point then starts each point
-    from its own previous (Omega, v_i)."""
+    from its own previous (Omega, v_i), and with ``carry_records`` from its whole previous
+    solution (:class:`hfwr.equilibrium.WarmStarts`: Newton's Jacobian and the spin-up screen
+    too, about half the evaluations per solve)."""
     cfg = model.cfg
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     shape = pp.shape
@@ -131,23 +135,22 @@ def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSo
         return SweepSolution(powers, ratios, batch, mu_w, mu_k, None)
 
     p_flat, r_flat = pp.ravel(), rr.ravel()
-    warm: dict[str, FloatArray] = {}
+    # Without carry_records each solve starts from the last one's (Omega, v_i) only: where the
+    # fixed point has no solution its last iterate follows every bit of the equilibria, and
+    # the sweep's fixed-point residual is published (claims), so the sweep stays on the path
+    # it had before continuation (measured: with records 30 % fewer evaluations, and a
+    # non-converged fixed point's final residual moves by 2e-9 relative).
+    warm = WarmStarts(p_flat.size)
 
     def cf_at(mu: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
-        # (Omega, v_i) of the last solve, without its record: where the fixed point has no
-        # solution its last iterate follows every bit of the equilibria, so these solves stay
-        # on the path they had before continuation (measured: with records and a reuse of
-        # the mapped mu's C_f,up, 30 % fewer evaluations, and a non-converged fixed point's
-        # final residual moves by 2e-9 relative)
-        guess = (warm["omega"][idx], warm["v_i"][idx]) if warm else None
-        if guess is None and idx.size == p_flat.size:
+        start = warm.get(idx)
+        if start is not None and not carry_records:
+            start = WarmStart(start.omega, start.v_i)
+        if start is None and idx.size == p_flat.size:
             b = solve_grid(model, pp, rr, mu.reshape(shape), axis=1)
         else:
-            b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=guess)
-        if not warm:
-            warm["omega"], warm["v_i"] = b.equilibrium.omega.copy(), b.equilibrium.v_i.copy()
-        else:
-            warm["omega"][idx], warm["v_i"][idx] = b.equilibrium.omega, b.equilibrium.v_i
+            b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=start)
+        warm.put(idx, b.warm_start())
         return b.cf_up
 
     sol = solve_mu_fixed_point(
@@ -160,9 +163,11 @@ def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSo
         damped_steps=cfg.numerics.mu_damped_steps,
         mu0=c.mu_fixed,
     )
-    batch = evaluate_points(
-        model, p_flat, r_flat, sol.mu.ravel(), guess=(warm["omega"], warm["v_i"])
-    )
+    final = warm.get(np.arange(p_flat.size))
+    assert final is not None
+    if not carry_records:
+        final = WarmStart(final.omega, final.v_i)
+    batch = evaluate_points(model, p_flat, r_flat, sol.mu.ravel(), guess=final)
     return SweepSolution(powers, ratios, batch, sol.mu, sol.mu, sol)
 
 

@@ -20,7 +20,7 @@ from hfwr.config import Config
 from hfwr.output import figures, io
 from hfwr.output.claims import claims_document
 from hfwr.output.report_html import render_html
-from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult, nearest, run_reading
+from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult, nearest, run_readings
 from hfwr.readings import wing_motion
 
 __all__ = ["FIG14", "FIG18_RATIOS", "ReproduceOutput", "reproduce"]
@@ -149,10 +149,7 @@ def reproduce(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda _m: None)
-    results: dict[str, ReadingResult] = {}
-    for name, upd in READINGS.items():
-        say(f"solving reading '{name}'")
-        results[name] = run_reading(name, cfg, upd)
+    results = run_readings(cfg, READINGS, say)
     files = _Files(out)
     say("writing data and figures")
     for name, res in results.items():

@@ -15,7 +15,10 @@ Readings (on top of the user's configuration):
 
 from __future__ import annotations
 
+import os
 import time
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -29,7 +32,15 @@ from hfwr.readings import build_model
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["FIG_POWER", "READINGS", "ReadingResult", "nearest", "run_reading"]
+__all__ = [
+    "COST_ORDER",
+    "FIG_POWER",
+    "READINGS",
+    "ReadingResult",
+    "nearest",
+    "run_reading",
+    "run_readings",
+]
 
 READINGS: dict[str, dict[str, Any]] = {
     "one-pass": {"readings.mu_coupling": "weight", "readings.kinematics": "periodic"},
@@ -50,6 +61,16 @@ READINGS: dict[str, dict[str, Any]] = {
     },
 }
 """Reading name -> the configuration updates that make it."""
+
+COST_ORDER = (
+    "self-consistent-printed",
+    "self-consistent",
+    "one-pass-dc",
+    "one-pass",
+    "one-pass-rest-max",
+)
+"""The readings from the costliest to the cheapest (measured), the order they are started in
+when they run in parallel."""
 
 FIG_POWER = 15.0
 """The total power [W] of the single-power figures (17-19) and claims (C2-C5)."""
@@ -110,3 +131,40 @@ def run_reading(name: str, base: Config, updates: dict[str, Any]) -> ReadingResu
     res.fig18 = _fig18_data(res)
     res.seconds = time.perf_counter() - t0
     return res
+
+
+def _workers() -> int:
+    """Processes for the readings: the cores this process may use, at most two (the readings
+    are five unequal jobs; two processes finish them about as early as five)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(2, cores))
+
+
+def run_readings(
+    base: Config,
+    readings: dict[str, dict[str, Any]] | None = None,
+    say: Callable[[str], None] | None = None,
+    workers: int | None = None,
+) -> dict[str, ReadingResult]:
+    """:func:`run_reading` of every reading (default :data:`READINGS`), in ``readings``'
+    order; with more than one worker (default: two where two cores are free) in separate
+    processes, the costliest first (:data:`COST_ORDER`). Each reading is the same
+    computation in either case, so the results are identical."""
+    readings = READINGS if readings is None else readings
+    say = say or (lambda _m: None)
+    n = _workers() if workers is None else workers
+    if n <= 1 or len(readings) <= 1:
+        out: dict[str, ReadingResult] = {}
+        for name, upd in readings.items():
+            say(f"solving reading '{name}'")
+            out[name] = run_reading(name, base, upd)
+        return out
+    rank = {name: i for i, name in enumerate(COST_ORDER)}
+    order = sorted(readings, key=lambda k: rank.get(k, -1))
+    say(f"solving readings {', '.join(repr(k) for k in readings)} in {n} processes")
+    with ProcessPoolExecutor(max_workers=n) as pool:
+        futures = {k: pool.submit(run_reading, k, base, readings[k]) for k in order}
+        return {k: futures[k].result() for k in readings}
