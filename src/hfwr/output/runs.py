@@ -15,6 +15,7 @@ Readings (on top of the user's configuration):
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import time
 from collections.abc import Callable
@@ -165,6 +166,10 @@ def run_readings(
     rank = {name: i for i, name in enumerate(COST_ORDER)}
     order = sorted(readings, key=lambda k: rank.get(k, -1))
     say(f"solving readings {', '.join(repr(k) for k in readings)} in {n} processes")
+    if multiprocessing.get_start_method() == "fork":
+        # compile (or load) the kernels once here: forked workers inherit them, instead of
+        # each compiling its own on the first run after an install
+        evaluate_points(build_model(base), 15.0, 0.5, 0.5)
     with ProcessPoolExecutor(max_workers=n) as pool:
         futures = {k: pool.submit(run_reading, k, base, readings[k]) for k in order}
         return {k: futures[k].result() for k in readings}
