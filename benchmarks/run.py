@@ -1,32 +1,43 @@
-"""Throughput of the batch engine, against a per-point loop and a floating-point floor.
+"""Throughput of the batch engine, against a per-point loop and the processor's floor.
 
 Prints a table (never asserts a time). Run with ``make bench`` or
-``python benchmarks/run.py [--quick]``. Three cases, at the default discretisation:
+``python benchmarks/run.py [--quick] [--breakdown]``. Cases, at the default discretisation:
 
 (a) the paper's 5 x 11 sweep with the mu fixed point (self-consistent reading with the printed
     kinematics, where the fixed point exists);
-(b) a 10^4-point operating grid: 20 powers x 21 ratios x 24 kinematic mu values (one pass);
-(c) a 10^5-point Monte Carlo over power, ratio and mu (one pass, seeded).
+(b) a 10^4-point operating grid: 20 powers x 21 ratios x 24 kinematic mu values (one pass),
+    solved by continuation along mu (:func:`hfwr.analysis.solve_grid`), and (b0) the same
+    points as independent points (:func:`hfwr.point.evaluate_points`, no continuation);
+(c) a 10^5-point Monte Carlo over power, ratio and mu (one pass, seeded; independent points);
+(d) both motors DC, flapping frequency from the load (2,000 random points).
 
 Baseline: a straightforward per-point loop over the same model (one point per call, scipy's
 bracketing root finders, numpy over elements and time), timed on a sample of points in the
 same run and scaled to the case's size. For (a) the loop's cost is its per-point solve time
-times the equilibrium solves the fixed point needs.
+times the equilibrium solves the fixed point needs; for (d) it is the nested reference path
+(f bracketed around every equilibrium).
 
-Floor: the work the batch engine actually did (cycle evaluations x elements x time samples x
-FLOPS_PER_SAMPLE) divided by the machine's elementwise rate measured in the same run
-(numpy multiply-add on cache-resident arrays of 32,768 doubles, 2 flops per element).
+Floors, both from the work the engine actually did (cycle evaluations x elements x time
+samples):
+
+- ``floor s``: the processor's floor for the kernel's instruction mix (:mod:`floor`: FMA
+  throughput and the SIMD rate of sin, cos, atan2, sqrt and division, measured in this run,
+  times the flops and calls per sample read off the kernel's scalar functions);
+- ``np floor s``: the floor of the first four runs in RESULTS.md, numpy's elementwise rate
+  (multiply-add on cache-resident arrays, 2 flops per element) times 93 flops per sample.
 """
 
 from __future__ import annotations
 
 import argparse
+import collections
 import os
 import platform
 import statistics
 import subprocess
 import sys
 import time
+import traceback
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -35,21 +46,71 @@ import numpy as np
 
 from hfwr import __version__
 from hfwr.analysis import solve_sweep
+from hfwr.analysis.sweeps import solve_grid
 from hfwr.config import Config, default_config
 from hfwr.point import evaluate_points
 from hfwr.readings import EvaluationCounter, build_model
 
-# the work the batch engine does, counted by the models the cases build (see timed)
-COUNTER = EvaluationCounter()
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from floor import MIX, MIX_TABLE, kernel_ns_per_sample, measure_floor
 
-# Floating-point operations of one (element, time) sample of hfwr.loads.evaluate_cycle, counting
-# each arithmetic operation, comparison and transcendental call as one: kinematics (beta, beta_dot,
-# phi with its five-way select) ~30, inflow (Eq 13-14) ~14, beta* and alpha* ~3, Dickinson
-# polar with the odd extension ~22, Eq 15 ~8, Eq 16 ~7, projections and three reductions ~9.
-FLOPS_PER_SAMPLE = 93
+# the numpy-rate floor's flops per sample (the first four runs of RESULTS.md)
+NUMPY_FLOPS_PER_SAMPLE = 93
+
+#: where an evaluation was asked for, by the first of these functions on its call stack
+SITES = (
+    ("initial_guess", "cold start (initial_guess)"),
+    ("_flap_guess", "cold start of f (_flap_guess)"),
+    ("spin_up_screen", "spin-up screen"),
+    ("local_root", "local bracket (C_L jump)"),
+    ("_scan_path", "spin-up scan (first crossing)"),
+    ("_bracket_flap", "f bracketing (reference path)"),
+    ("_final_inflow", "final inflow solve"),
+    ("_settle", "final loads + detail"),
+    ("newton_broyden", "Newton"),
+)
 
 
-def machine_rate() -> float:
+class SiteCounter(EvaluationCounter):
+    """Counts evaluations like its parent and, when ``sites`` is on, where they come from."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.sites: collections.Counter[str] = collections.Counter()
+        self.fd_columns = 0
+        self.on = False
+
+    def add(self, points: int, samples: int) -> None:
+        super().add(points, samples)
+        if self.on:
+            names = {fr.name for fr in traceback.extract_stack(limit=40)}
+            site = next((label for fn, label in SITES if fn in names), "other")
+            self.sites[site] += points
+
+    def reset(self) -> None:
+        super().reset()
+        self.sites.clear()
+        self.fd_columns = 0
+
+
+COUNTER = SiteCounter()
+
+
+def _count_fd_columns() -> None:
+    """Wrap Newton's iteration to count its finite-difference columns (breakdown only)."""
+    import hfwr.solvers.newton as nw
+
+    orig = nw._iterate
+
+    def counted(fun: Any, st: Any, live: Any, *args: Any) -> None:
+        a = np.flatnonzero(st.act)
+        COUNTER.fd_columns += int(np.sum(st.fresh[a] & live[:, a]))
+        orig(fun, st, live, *args)
+
+    nw._iterate = counted
+
+
+def numpy_rate() -> float:
     """Elementwise floating-point rate of this machine through numpy [flop/s]."""
     n, reps = 32_768, 200  # 256 kB per array: cache-resident, so this is a compute rate
     a, b, c = (np.random.default_rng(0).random(n) for _ in range(3))
@@ -107,17 +168,11 @@ def startup_line(runs: int = 7) -> str:
     )
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true", help="smaller (c) and baseline samples")
-    args = ap.parse_args()
-    rate = machine_rate()
-    cfg = default_config()
-    rows = []
-    rng = np.random.default_rng(20261214)
-    n_base = 6 if args.quick else 12
+Row = tuple[str, int, float, float, dict[str, int], str]
 
-    # (a) paper sweep with the mu fixed point
+
+def case_a(cfg: Config, rng: np.random.Generator, n_base: int) -> Row:
+    """(a) the paper's 5 x 11 sweep with the mu fixed point."""
     cfg_a = cfg.with_updates({"readings.mu_coupling": "kinematic", "readings.kinematics": "paper"})
     model_a = build_model(cfg_a, counter=COUNTER)
     powers = np.array([10.0, 15.0, 20.0, 25.0, 30.0])
@@ -129,38 +184,36 @@ def main() -> None:
     idx = rng.choice(pts, n_base, replace=False)
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     loop = per_point_loop(cfg_a, pp.ravel()[idx], rr.ravel()[idx], sol.mu_kinematic.ravel()[idx])
-    rows.append(
-        (
-            "(a) 5x11 sweep, mu fixed point",
-            pts,
-            dt,
-            loop * pts * solves,
-            work,
-            f"{solves} equilibrium solves, mu residual {sol.mu_solution.residual:.1e}",
-        )
-    )
+    note = f"{solves} equilibrium solves, mu residual {sol.mu_solution.residual:.1e}"
+    return "(a) 5x11 sweep, mu fixed point", pts, dt, loop * pts * solves, work, note
 
-    # (b) 10^4-point grid
-    model = build_model(cfg, counter=COUNTER)
-    gp, gr, gm = np.meshgrid(
+
+def grid_b() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The (b) grid: 20 powers x 21 ratios x 24 kinematic mu values."""
+    return np.meshgrid(
         np.linspace(3, 28, 20), np.linspace(0, 1, 21), np.linspace(0.1, 0.9, 24), indexing="ij"
     )
-    dt, b, work = timed(lambda: evaluate_points(model, gp.ravel(), gr.ravel(), gm.ravel()))
+
+
+def case_b(cfg: Config, rng: np.random.Generator, n_base: int) -> tuple[Row, Row]:
+    """(b) the 10^4-point grid by continuation along mu, and (b0) as independent points."""
+    model = build_model(cfg, counter=COUNTER)
+    gp, gr, gm = grid_b()
     idx = rng.choice(gp.size, n_base, replace=False)
     loop = per_point_loop(cfg, gp.ravel()[idx], gr.ravel()[idx], gm.ravel()[idx])
-    rows.append(
-        (
-            "(b) 10^4-point grid",
-            gp.size,
-            dt,
-            loop * gp.size,
-            work,
-            f"converged {b.equilibrium.converged.mean():.4f}",
-        )
-    )
+    dt, b, work = timed(lambda: solve_grid(model, gp, gr, gm, axis=2))
+    note = f"converged {b.equilibrium.converged.mean():.4f}; continuation along mu"
+    row_b = ("(b) 10^4-point grid", gp.size, dt, loop * gp.size, work, note)
+    dt0, b0, work0 = timed(lambda: evaluate_points(model, gp.ravel(), gr.ravel(), gm.ravel()))
+    note0 = f"converged {b0.equilibrium.converged.mean():.4f}; independent points"
+    row_b0 = ("(b0) same grid, no continuation", gp.size, dt0, loop * gp.size, work0, note0)
+    return row_b, row_b0
 
-    # (c) 10^5-point Monte Carlo, in chunks of 10^4 (bounded memory)
-    n_mc = 20_000 if args.quick else 100_000
+
+def case_c(cfg: Config, rng: np.random.Generator, n_base: int, quick: bool) -> Row:
+    """(c) the Monte Carlo, in chunks of 10^4 (bounded memory)."""
+    model = build_model(cfg, counter=COUNTER)
+    n_mc = 20_000 if quick else 100_000
     p_mc = rng.uniform(3, 28, n_mc)
     r_mc = rng.uniform(0, 1, n_mc)
     m_mc = rng.uniform(0.1, 0.9, n_mc)
@@ -168,63 +221,140 @@ def main() -> None:
     def mc() -> float:
         conv = 0
         for s in range(0, n_mc, 10_000):
-            bb = evaluate_points(
-                model, p_mc[s : s + 10_000], r_mc[s : s + 10_000], m_mc[s : s + 10_000]
-            )
+            sl = slice(s, s + 10_000)
+            bb = evaluate_points(model, p_mc[sl], r_mc[sl], m_mc[sl])
             conv += int(bb.equilibrium.converged.sum())
         return conv / n_mc
 
     dt, conv, work = timed(mc)
     idx = rng.choice(n_mc, n_base, replace=False)
     loop = per_point_loop(cfg, p_mc[idx], r_mc[idx], m_mc[idx])
-    rows.append(
-        (f"(c) {n_mc:,}-point Monte Carlo", n_mc, dt, loop * n_mc, work, f"converged {conv:.4f}")
-    )
+    name = f"(c) {n_mc:,}-point Monte Carlo"
+    return name, n_mc, dt, loop * n_mc, work, f"converged {conv:.4f}"
 
-    # (d) both motors DC, flapping frequency from the load: f solved with (Omega, v_i) in one
-    # Newton; the baseline is the nested reference path (f bracketed around every equilibrium)
+
+def case_d(cfg: Config, rng: np.random.Generator, n_base: int, quick: bool) -> Row:
+    """(d) both motors DC, f solved with (Omega, v_i) in one Newton; the baseline is the
+    nested reference path (f bracketed around every equilibrium)."""
     cfg_d = cfg.with_updates({"readings.motor_model": "dc"})
-    n_d = 400 if args.quick else 2000
+    n_d = 400 if quick else 2000
     p_d, r_d = rng.uniform(3, 28, n_d), rng.uniform(0, 1, n_d)
     model_d = build_model(cfg_d, counter=COUNTER)
     dt, bd, work = timed(lambda: evaluate_points(model_d, p_d, r_d, 0.5))
     idx = rng.choice(n_d, 4 * n_base, replace=False)
     model_ref = build_model(cfg_d.with_updates({"numerics.cold_start": "bracket"}))
     t_ref, _, _ = timed(lambda: evaluate_points(model_ref, p_d[idx], r_d[idx], 0.5))
-    rows.append(
-        (
-            "(d) dc, load-driven flapping",
-            n_d,
-            dt,
-            t_ref * n_d / idx.size,
-            work,
-            f"converged {bd.equilibrium.converged.mean():.4f}; loop = nested bracketing of f",
-        )
-    )
+    note = f"converged {bd.equilibrium.converged.mean():.4f}; loop = nested bracketing of f"
+    return "(d) dc, load-driven flapping", n_d, dt, t_ref * n_d / idx.size, work, note
 
+
+# --------------------------------------------------------------------------- rows to come
+# Issue 10 (Reynolds-aware 2-D table polar) and issue 11 (simulated dynamics) add their rows
+# here, as functions returning a Row like case_d, appended to ``rows`` in main():
+#   (e) Reynolds-table polar: the (b) grid under aero.polar = the 2-D (alpha, Re) table;
+#   (f) simulated dynamics: the time-domain limit cycle per point, points/s and evaluations.
+# Issue 12 (optimisation) reports evaluations per second of its population the same way.
+FUTURE_ROWS: tuple[str, ...] = ("(e) Reynolds-table polar", "(f) simulated dynamics")
+
+
+def warm_up(cfg: Config) -> None:
+    """Load the compiled kernels (and the scipy solvers) before anything is timed."""
+    for upd in ({}, {"readings.motor_model": "dc"}, {"readings.kinematics": "paper"}):
+        evaluate_points(build_model(cfg.with_updates(upd)), [15.0, 5.0], [0.5, 1.0], 0.5)
+
+
+def print_table(rows: list[Row], floor_s: float, np_rate: float, samples: int) -> None:
+    """The table: one line per case, the floors from the work each case did."""
+    cols = ("points", "wall s", "pts/s", "loop s", "speed-up", "floor s", "x floor")
+    cols += ("np fl s", "x np fl", "evals/pt")
+    widths = (8, 7, 7, 8, 8, 8, 7, 7, 7, 8)
+    head = f"{'case':33} " + " ".join(f"{c:>{w}}" for c, w in zip(cols, widths, strict=True))
+    print(head + "  note")
+    print("-" * (len(head) + 6))
+    for name, n, dt, loop_s, work, note in rows:
+        fl = work["sample_evaluations"] * floor_s
+        np_fl = work["sample_evaluations"] * NUMPY_FLOPS_PER_SAMPLE / np_rate
+        print(
+            f"{name:33} {n:>8,} {dt:>7.2f} {n / dt:>7.0f} {loop_s:>8.1f} {loop_s / dt:>7.0f}x"
+            f" {fl:>8.3f} {dt / fl:>6.1f}x {np_fl:>7.3f} {dt / np_fl:>6.1f}x"
+            f" {work['point_evaluations'] / n:>8.1f}  {note}"
+        )
+    for name in FUTURE_ROWS:
+        print(f"{name:33} {'(not yet built)':>8}")
+    print(f"loop s: per-point loop scaled from a timed sample; one core (no --workers); {samples}")
+
+
+def breakdown(cfg: Config) -> None:
+    """Where the evaluations of (b), (b0) and (d) go, per point (the --breakdown table)."""
+    _count_fd_columns()
+    COUNTER.on = True
+    model = build_model(cfg, counter=COUNTER)
+    model_d = build_model(cfg.with_updates({"readings.motor_model": "dc"}), counter=COUNTER)
+    gp, gr, gm = grid_b()
+    rng = np.random.default_rng(20261214)
+    p_d, r_d = rng.uniform(3, 28, 2000), rng.uniform(0, 1, 2000)
+    cases: dict[str, Callable[[], Any]] = {
+        "(b) continuation": lambda: solve_grid(model, gp, gr, gm, axis=2),
+        "(b0) independent": lambda: evaluate_points(model, gp.ravel(), gr.ravel(), gm.ravel()),
+        "(d) dc": lambda: evaluate_points(model_d, p_d, r_d, 0.5),
+    }
+    sizes = {"(b) continuation": gp.size, "(b0) independent": gp.size, "(d) dc": p_d.size}
+    table: dict[str, dict[str, float]] = {}
+    for name, fn in cases.items():
+        COUNTER.reset()
+        fn()
+        n = sizes[name]
+        col = {site: v / n for site, v in COUNTER.sites.items()}
+        col["  of which Newton's finite differences"] = COUNTER.fd_columns / n
+        col["total"] = COUNTER.point_evaluations / n
+        table[name] = col
+    COUNTER.on = False
+    labels = [label for _, label in SITES] + ["other"]
+    labels += ["  of which Newton's finite differences", "total"]
+    print(f"\nevaluations per point, by where they are asked for\n{'':40}" + "".join(
+        f"{name:>18}" for name in table
+    ))
+    for label in labels:
+        vals = [table[name].get(label, 0.0) for name in table]
+        if any(v > 0 for v in vals):
+            print(f"{label:40}" + "".join(f"{v:>18.2f}" for v in vals))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="smaller (c), (d) and baseline samples")
+    ap.add_argument("--breakdown", action="store_true", help="where the evaluations go")
+    args = ap.parse_args()
+    cfg = default_config()
+    warm_up(cfg)
+    fl = measure_floor()
+    np_rate = numpy_rate()
+    kernel_ns = kernel_ns_per_sample(build_model(cfg))
+    rng = np.random.default_rng(20261214)
+    n_base = 6 if args.quick else 12
+    rows = [case_a(cfg, rng, n_base), *case_b(cfg, rng, n_base)]
+    rows += [case_c(cfg, rng, n_base, args.quick), case_d(cfg, rng, n_base, args.quick)]
+    model = build_model(cfg)
+    samples = model.blade.r.size * 2 * model.n_samples
     print(
         f"hfwr {__version__} | {platform.processor() or platform.machine()} | "
-        f"{os.cpu_count()} cores | numpy {np.__version__} | "
-        f"machine rate {rate / 1e9:.2f} Gflop/s (elementwise, cache-resident)"
+        f"{os.cpu_count()} cores | numpy {np.__version__} | load {os.getloadavg()[0]:.1f} | "
+        f"numpy rate {np_rate / 1e9:.2f} Gflop/s (elementwise, cache-resident)"
     )
+    print(fl.line())
     print(
-        f"samples per point-evaluation: {model.blade.r.size} elements x "
-        f"{2 * model.n_samples} times; FLOPS_PER_SAMPLE = {FLOPS_PER_SAMPLE}"
+        f"kernel: {kernel_ns:.1f} ns per sample measured (64-point batch), "
+        f"{kernel_ns / (fl.simd_s * 1e9):.1f}x the SIMD floor, "
+        f"{kernel_ns / (fl.scalar_s * 1e9):.1f}x the scalar-libm floor"
     )
-    cols = ("points", "wall s", "pts/s", "loop s", "speed-up", "floor s", "x floor", "evals/pt")
-    widths = (8, 8, 9, 9, 9, 8, 8, 8)
-    head = f"{'case':34} " + " ".join(f"{c:>{w}}" for c, w in zip(cols, widths, strict=True))
-    head += "  note"
-    print(head)
-    print("-" * len(head))
-    for name, n, dt, loop_s, work, note in rows:
-        floor = work["sample_evaluations"] * FLOPS_PER_SAMPLE / rate
-        print(
-            f"{name:34} {n:>8,} {dt:>8.2f} {n / dt:>9.0f} {loop_s:>9.1f} {loop_s / dt:>8.0f}x"
-            f" {floor:>8.3f} {dt / floor:>7.1f}x {work['point_evaluations'] / n:>8.1f}  {note}"
-        )
-    print("loop s: per-point loop scaled from a timed sample; one core (no --workers).")
+    print_table(rows, fl.simd_s, np_rate, f"{samples} samples per point-evaluation")
     print(startup_line(runs=5 if args.quick else 11))
+    if args.breakdown:
+        breakdown(cfg)
+        print("\nper-sample instruction mix (floor.MIX_TABLE):")
+        for fn, what, *counts in MIX_TABLE:
+            print(f"  {fn:28} {what:40} " + " ".join(f"{c:5.2f}" for c in counts))
+        print(f"  {'total':69} " + " ".join(f"{v:5.2f}" for v in MIX.values()))
 
 
 if __name__ == "__main__":
