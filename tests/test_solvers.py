@@ -14,6 +14,7 @@ from hfwr.solvers import (
     newton_broyden,
     refine,
     solve_fixed_point,
+    waves,
 )
 
 # --------------------------------------------------------------------------- Newton-Broyden
@@ -101,6 +102,39 @@ def test_newton_reports_a_singular_problem_unconverged() -> None:
     assert not np.any(res.converged)
 
 
+def test_newton_from_a_carried_jacobian_skips_the_differences() -> None:
+    """A neighbour's Jacobian (here the exact one at a nearby point) starts Newton with one
+    evaluation per iteration: the same root, fewer evaluations than a difference start, and
+    the last Jacobian comes back for the next neighbour."""
+    c = np.array([1.0, 2.0, 5.0])
+    x0 = np.stack([c / np.sqrt(2.0) * 1.05, c / np.sqrt(2.0) * 0.97])
+    cold = _newton(lambda x, i: _circle_line(x, i, c), x0)
+    xs = x0 * 1.01
+    jac = np.zeros((2, 2, 3))
+    jac[0, 0], jac[0, 1], jac[1, 0], jac[1, 1] = 2 * xs[0], 2 * xs[1], 1.0, -1.0
+    warm = _newton(lambda x, i: _circle_line(x, i, c), x0, jac0=jac)
+    assert np.all(warm.converged) and np.all(cold.converged)
+    np.testing.assert_allclose(warm.x, cold.x, rtol=1e-11)
+    assert np.sum(warm.evaluations) < np.sum(cold.evaluations)
+    assert np.all(cold.evaluations >= cold.iterations + 2)  # the start took differences
+    assert np.all(warm.evaluations == warm.iterations)  # never needed them
+    assert warm.jacobian.shape == (2, 2, 3) and np.all(np.isfinite(warm.jacobian))
+    # a NaN Jacobian counts as none: differences as from a cold start
+    nan = _newton(lambda x, i: _circle_line(x, i, c), x0, jac0=np.full((2, 2, 3), np.nan))
+    np.testing.assert_array_equal(nan.x, cold.x)
+    np.testing.assert_array_equal(nan.evaluations, cold.evaluations)
+
+
+def test_waves_cover_the_grid_each_from_its_predecessor() -> None:
+    out = waves((2, 3, 4), axis=1, order=[2, 0, 1])
+    flat = np.arange(24).reshape(2, 3, 4)
+    assert [w[1] is None for w in out] == [True, False, False]
+    np.testing.assert_array_equal(np.sort(np.concatenate([w[0] for w in out])), np.arange(24))
+    for (cur, _), i in zip(out, [2, 0, 1], strict=True):
+        np.testing.assert_array_equal(cur, flat[:, i, :].ravel())
+    np.testing.assert_array_equal(out[1][1], flat[:, 2, :].ravel())  # same positions
+
+
 # --------------------------------------------------------------------------- bracketing
 
 
@@ -130,6 +164,32 @@ def test_first_crossing_at_start_and_without_crossing() -> None:
     assert list(cr.no_crossing) == [False, True]
     assert list(cr.x) == [0.0, 10.0]  # the start, and the grid's end
     assert list(cr.converged) == [True, False]
+
+
+def test_first_crossing_with_a_hint_equals_the_full_scan_and_skips_points_at_rest() -> None:
+    """The hint (an estimate of a root, here the middle or last root) splits the scan but not
+    its answer; a problem <= 0 at rest is never scanned."""
+    a = np.array([1.0, 3.7, 20.0, 2.0])
+    grid = 100.0 * 1.5 ** -np.arange(27, -1, -1, dtype=float)
+    on_grid: list[int] = []
+
+    def fun(x: np.ndarray, aa: np.ndarray) -> np.ndarray:
+        on_grid.append(int(np.isin(x, grid).sum()))
+        # the last problem starts at -1 (at rest already)
+        return np.where(aa == 2.0, -1.0, _three_roots(x, aa))
+
+    full = first_crossing(fun, grid, (a,), xatol=1e-12)
+    assert on_grid[1] == 3 * grid.size  # the scan: the whole grid, not for the one at rest
+    scanned = sum(on_grid)
+    on_grid.clear()
+    hint = np.array([2.1, 11.2, 61.0, 1.0])
+    hinted = first_crossing(fun, grid, (a,), xatol=1e-12, hint=hint)
+    np.testing.assert_array_equal(hinted.x, full.x)
+    np.testing.assert_array_equal(hinted.iterations, full.iterations)
+    assert list(full.at_start) == [False, False, False, True]
+    # the scan's first batch is the grid up to each hint, where the first crossing shows
+    assert on_grid[1] == int(sum(np.sum(grid <= h) for h in hint[:3]))
+    assert sum(on_grid) < scanned
 
 
 def test_first_crossing_keeps_the_nonnegative_side_of_a_jump() -> None:
