@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Config
-from hfwr.equilibrium import Drive, Equilibrium, solve_equilibrium
+from hfwr.equilibrium import Drive, Equilibrium, WarmStart, solve_equilibrium
 from hfwr.errors import InputError
 from hfwr.loads import CycleDetail, cycle_detail
 from hfwr.physics.cycle import cycle_lift_coefficient, upstroke_force_coefficient
@@ -33,6 +33,7 @@ __all__ = [
     "PointBatch",
     "evaluate_points",
     "flap_from_load",
+    "merge_batches",
     "operating_point",
     "rotation_drive",
 ]
@@ -70,6 +71,10 @@ class PointBatch:
     rotation_motor: Any = None  # hfwr.physics.motor.MotorState under readings.motor_model = "dc"
     # per-point energy flow of the DC motors (keys in LOSS_PARTS), None without them
     motor_losses: dict[str, FloatArray] | None = None
+
+    def warm_start(self) -> WarmStart:
+        """The solved points as the start of their neighbours (continuation)."""
+        return self.equilibrium.warm_start()
 
     @property
     def feasible(self) -> NDArray[np.bool_]:
@@ -156,6 +161,29 @@ def _concat(parts: list[Any]) -> Any:
     return np.concatenate([np.atleast_1d(p) for p in parts], axis=0)
 
 
+def _take(obj: Any, idx: NDArray[np.int_]) -> Any:
+    """The points ``idx`` of a dataclass of 1-D (or (P, ...)) arrays, dicts of arrays,
+    recursively; scalars and strings are kept."""
+    if obj is None or isinstance(obj, (str, int, float)):
+        return obj
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return type(obj)(
+            **{f.name: _take(getattr(obj, f.name), idx) for f in dataclasses.fields(obj)}
+        )
+    if isinstance(obj, dict):
+        return {k: _take(v, idx) for k, v in obj.items()}
+    a = np.asarray(obj)
+    return a[idx] if a.ndim else obj
+
+
+def merge_batches(parts: list[PointBatch], index: list[NDArray[np.int_]]) -> PointBatch:
+    """One batch of the points of ``parts``, point ``index[i][k]`` of the result being point k
+    of ``parts[i]`` (the indices together a permutation of 0 .. n - 1): how a continuation's
+    waves are put back in grid order."""
+    order = np.argsort(np.concatenate(index), kind="stable")
+    return _take(_concat(parts), order)
+
+
 def rotation_drive(
     cfg: Config, throttle_rot: ArrayLike, n_motors: int = 1
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -198,10 +226,11 @@ def evaluate_points(
     ratio: ArrayLike,
     mu: ArrayLike,
     omega: ArrayLike | None = None,
-    guess: tuple[FloatArray, ...] | None = None,
+    guess: tuple[FloatArray, ...] | WarmStart | None = None,
 ) -> PointBatch:
     """Solve each (P_total [W], ratio, mu) point; ``omega`` [rad/s] prescribes Omega (NaN: solve);
-    ``guess`` = (Omega, v_i) or (Omega, v_i, f) warm-starts the equilibrium solver.
+    ``guess`` = (Omega, v_i), (Omega, v_i, f) or a :class:`hfwr.equilibrium.WarmStart` (a
+    solved neighbour's: :meth:`PointBatch.warm_start`) warm-starts the equilibrium solver.
 
     Raises InputError for a power at or below the idle draw, a ratio outside [0, 1] or mu
     outside (0, 1). Infeasible points (throttle past its range, no equilibrium, energy above
@@ -209,6 +238,26 @@ def evaluate_points(
     dropped.
     """
     p, r, m, om = _inputs(model, power_w, ratio, mu, omega)
+    if guess is None and p.size > 1:
+        # a point asked for more than once is solved once (each point's solve is independent
+        # of the others in its batch, so the results are the same)
+        keys = np.stack([p, r, m, np.where(np.isnan(om), -1.0, om)], axis=1)  # NaN: solve
+        _, first, back = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+        if first.size < p.size:
+            uniq = _evaluate_all(model, p[first], r[first], m[first], om[first], None)
+            return _take(uniq, np.asarray(back).ravel())
+    return _evaluate_all(model, p, r, m, om, guess)
+
+
+def _evaluate_all(
+    model: Model,
+    p: FloatArray,
+    r: FloatArray,
+    m: FloatArray,
+    om: FloatArray,
+    guess: tuple[FloatArray, ...] | WarmStart | None,
+) -> PointBatch:
+    """:func:`evaluate_points` on checked points, in cache-sized batches."""
     chunk = model.cfg.numerics.chunk_points
     if p.size <= chunk:
         return _evaluate_chunk(model, p, r, m, om, guess)
@@ -220,7 +269,7 @@ def evaluate_points(
             r[s : s + chunk],
             m[s : s + chunk],
             om[s : s + chunk],
-            None if guess is None else tuple(g[s : s + chunk] for g in guess),
+            None if guess is None else WarmStart.of(guess).sub(slice(s, s + chunk)),
         )
         for s in range(0, p.size, chunk)
     ]
@@ -233,7 +282,7 @@ def _evaluate_chunk(
     r: FloatArray,
     m: FloatArray,
     om: FloatArray,
-    guess: tuple[FloatArray, ...] | None,
+    guess: tuple[FloatArray, ...] | WarmStart | None,
 ) -> PointBatch:
     """:func:`evaluate_points` on one batch of checked points."""
     cfg = model.cfg
@@ -251,12 +300,15 @@ def _evaluate_chunk(
         flap_torque_nm=crank.torque_nm,  # type: ignore[arg-type]  # None: f is given
         flap_slope_nm_s=crank.slope_nm_s,  # type: ignore[arg-type]
     )
-    eq = solve_equilibrium(model, drive, guess=guess)
+    eq = solve_equilibrium(model, drive, guess=guess, detail=True)
     flap_supply = flap.supply(split, eq.f)
     rot_supply = rot.supply(split, eq.omega, eq.closure, torque, slope)
     split = flap_supply.split
     eq = dataclasses.replace(eq, closure=rot_supply.closure)
-    detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
+    # the equilibrium's final evaluation holds the histories (at the same f, mu, Omega, v_i)
+    detail = eq.detail
+    if detail is None or not np.array_equal(eq.f, split.frequency_hz):
+        detail = cycle_detail(model, split.frequency_hz, m, eq.omega, eq.v_i)
     p_rot_aero = eq.omega * (eq.loads.torque_nm + cfg.motors.friction_torque_nm)
     # the flap drive must deliver the aerodynamic and (readings.flap_inertia) inertial load
     status = first_failure(

@@ -19,6 +19,7 @@ from hfwr import __version__
 from hfwr.analysis.grid import DEFAULT_POWERS, DEFAULT_RATIOS, check_grid
 from hfwr.analysis.variables import VARIABLES
 from hfwr.config import Config
+from hfwr.equilibrium import WarmStart, WarmStarts
 from hfwr.physics.cycle import (
     MuSolution,
     cycle_lift_coefficient,
@@ -26,11 +27,19 @@ from hfwr.physics.cycle import (
     upstroke_force_coefficient,
     upstroke_fraction,
 )
-from hfwr.point import EFFICIENCY_POWER, PointBatch, evaluate_points
+from hfwr.point import EFFICIENCY_POWER, PointBatch, evaluate_points, merge_batches
 from hfwr.readings import Model, build_model
+from hfwr.solvers import waves
 from hfwr.status import Status, first_failure, reasons, where_failed
 
-__all__ = ["SweepSolution", "config_from_attrs", "solve_sweep", "sweep", "sweep_dataset"]
+__all__ = [
+    "SweepSolution",
+    "config_from_attrs",
+    "solve_grid",
+    "solve_sweep",
+    "sweep",
+    "sweep_dataset",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -47,30 +56,101 @@ class SweepSolution:
     mu_solution: MuSolution | None
 
 
-def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSolution:
+#: the fewest points a continuation's wave must hold: each wave costs a batch per Newton
+#: iteration, so narrower waves (a 5 x 11 sweep) are slower than one batch of every point
+MIN_WAVE = 32
+
+
+def solve_grid(
+    model: Model,
+    power: ArrayLike,
+    ratio: ArrayLike,
+    mu: ArrayLike,
+    axis: int,
+    order: ArrayLike | None = None,
+) -> PointBatch:
+    """Every point of a grid (``power`` [W], ``ratio``, ``mu`` broadcast to one shape), solved
+    by continuation along ``axis``: the slices along it in ``order`` (default: by increasing
+    ``ratio``, else index order), the first cold, each next one from the solved points at the
+    same place in the previous slice (:class:`hfwr.equilibrium.WarmStart`: their (Omega, v_i,
+    f), Newton's Jacobian and the spin-up screen's verdict; :func:`hfwr.solvers.waves`). The
+    points of a slice are solved together. Returns the points in flat (C) order of the grid.
+    Under ``numerics.cold_start = "bracket"`` (the reference path), or where a wave would hold
+    fewer than :data:`MIN_WAVE` points, every point is solved cold in one batch.
+    """
+    p, r, m = np.broadcast_arrays(*(np.asarray(a, float) for a in (power, ratio, mu)))
+    shape = p.shape
+    if order is None:
+        along = np.moveaxis(r, axis, 0).reshape(shape[axis], -1)[:, 0]
+        order = np.argsort(along, kind="stable")
+    order = [int(i) for i in np.asarray(order)]
+    pf, rf, mf = p.ravel(), r.ravel(), m.ravel()
+    if model.cfg.numerics.cold_start == "bracket" or pf.size < MIN_WAVE * shape[axis]:
+        # the reference path (every point from rest), or waves too narrow to pay
+        return evaluate_points(model, pf, rf, mf)
+    # each point's distance from its predecessor, in power / max power, ratio and mu
+    coords = np.stack([pf / max(float(np.max(np.abs(pf))), 1e-300), rf, mf])
+    parts: list[PointBatch] = []
+    index: list[NDArray[np.int_]] = []
+    starts: list[WarmStart] = []
+    steps: list[FloatArray] = []
+    for cur, before in waves(shape, axis if axis >= 0 else len(shape) + axis, list(order)):
+        step = np.zeros(cur.size) if before is None else _distance(coords, cur, before)
+        guess = starts[-1] if starts else None
+        if len(starts) > 1 and guess is not None:
+            guess = guess.extrapolated(
+                starts[-2], step / np.where(steps[-1] > 0, steps[-1], np.nan)
+            )
+        b = evaluate_points(model, pf[cur], rf[cur], mf[cur], guess=guess)
+        starts.append(b.warm_start())
+        steps.append(step)
+        parts.append(b)
+        index.append(cur)
+    return merge_batches(parts, index)
+
+
+def _distance(coords: FloatArray, a: NDArray[np.int_], b: NDArray[np.int_]) -> FloatArray:
+    """Euclidean distance between the points ``a`` and ``b`` of ``coords`` (3, n)."""
+    return np.asarray(np.sqrt(np.sum(np.square(coords[:, a] - coords[:, b]), axis=0)))
+
+
+def solve_sweep(
+    model: Model, powers: FloatArray, ratios: FloatArray, *, carry_records: bool = False
+) -> SweepSolution:
     """Solve a (power, ratio) grid under the model's mu coupling (Eqs 3-25): one pass at
     ``cycle.mu_fixed`` with Eq 25's mu as Eq 23's weight, or the self-consistent mu
-    (:func:`hfwr.physics.cycle.solve_mu_fixed_point`, warm-started point by point)."""
+    (:func:`hfwr.physics.cycle.solve_mu_fixed_point`). The grid is solved by continuation
+    along the ratio (:func:`solve_grid`); every solve of the fixed point then starts each point
+    from its own previous (Omega, v_i), and with ``carry_records`` from its whole previous
+    solution (:class:`hfwr.equilibrium.WarmStarts`: Newton's Jacobian and the spin-up screen
+    too, about half the evaluations per solve)."""
     cfg = model.cfg
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     shape = pp.shape
     c = cfg.cycle
     if not model.mu_coupling.self_consistent:
         mu_k = np.full(shape, c.mu_fixed)
-        batch = evaluate_points(model, pp.ravel(), rr.ravel(), mu_k.ravel())
+        batch = solve_grid(model, pp, rr, mu_k, axis=1)
         mu_w = upstroke_fraction(batch.cf_up.reshape(shape), c.mu_factor)
         return SweepSolution(powers, ratios, batch, mu_w, mu_k, None)
 
     p_flat, r_flat = pp.ravel(), rr.ravel()
-    warm: dict[str, FloatArray] = {}
+    # Without carry_records each solve starts from the last one's (Omega, v_i) only: where the
+    # fixed point has no solution its last iterate follows every bit of the equilibria, and
+    # the sweep's fixed-point residual is published (claims), so the sweep stays on the path
+    # it had before continuation (measured: with records 30 % fewer evaluations, and a
+    # non-converged fixed point's final residual moves by 2e-9 relative).
+    warm = WarmStarts(p_flat.size)
 
     def cf_at(mu: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
-        guess = (warm["omega"][idx], warm["v_i"][idx]) if warm else None
-        b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=guess)
-        if not warm:
-            warm["omega"], warm["v_i"] = b.equilibrium.omega.copy(), b.equilibrium.v_i.copy()
+        start = warm.get(idx)
+        if start is not None and not carry_records:
+            start = WarmStart(start.omega, start.v_i)
+        if start is None and idx.size == p_flat.size:
+            b = solve_grid(model, pp, rr, mu.reshape(shape), axis=1)
         else:
-            warm["omega"][idx], warm["v_i"][idx] = b.equilibrium.omega, b.equilibrium.v_i
+            b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=start)
+        warm.put(idx, b.warm_start())
         return b.cf_up
 
     sol = solve_mu_fixed_point(
@@ -83,9 +163,11 @@ def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSo
         damped_steps=cfg.numerics.mu_damped_steps,
         mu0=c.mu_fixed,
     )
-    batch = evaluate_points(
-        model, p_flat, r_flat, sol.mu.ravel(), guess=(warm["omega"], warm["v_i"])
-    )
+    final = warm.get(np.arange(p_flat.size))
+    assert final is not None
+    if not carry_records:
+        final = WarmStart(final.omega, final.v_i)
+    batch = evaluate_points(model, p_flat, r_flat, sol.mu.ravel(), guess=final)
     return SweepSolution(powers, ratios, batch, sol.mu, sol.mu, sol)
 
 
