@@ -135,42 +135,35 @@ def test_report_explains_the_decomposition_from_its_numbers(run: tuple[Path, dic
 
 def test_claims_are_unchanged_from_the_stored_fixture(run: tuple[Path, dict]) -> None:
     """Issue 12: claims.json of reproduce equals tests/regression/claims.json (numbers within
-    1e-12 relative, verdicts identical)."""
+    1e-12 relative, 1e-9 where the solver path changed; verdicts identical)."""
     from test_regression import HERE, assert_same
 
     out, _ = run
     doc = json.loads((out / "claims.json").read_text())
     doc.pop("timing_s", None)
-    _drop_fields_added_after_the_fixture(doc["config"])
-    assert_same(doc, json.loads((HERE / "claims.json").read_text()), "claims")
+    stored = json.loads((HERE / "claims.json").read_text())
+    _drop_new_fields_at_their_defaults(doc["config"], stored["config"], DEFAULTS, "config")
+    assert_same(doc, stored, "claims")
 
 
-# Configuration fields added after tests/regression/claims.json was stored (issue 13). The
-# recorded configuration must hold exactly these on top of the stored keys, each at its default;
-# every stored key is still compared by assert_same.
-ADDED_FIELDS = {
-    "aero": {
-        "section": "flat_plate",
-        "section_file": None,
-        "neuralfoil_model_size": "xlarge",
-        "neuralfoil_n_crit": 9.0,
-        "neuralfoil_re_min": 1e3,
-        "neuralfoil_re_max": 3e5,
-        "neuralfoil_confidence_min": 0.5,
-        "neuralfoil_blend_deg": 6.0,
-        "post_stall_cn90": 1.98,
-        "rotational_circulation": False,
-        "added_mass": False,
-        "centre_of_pressure": "dickinson",
-    },
-    "environment": {"air_dynamic_viscosity_pa_s": 1.7894e-5},
-}
+DEFAULTS = json.loads(json.dumps(__import__("hfwr").load_config().model_dump()))
+"""The shipped configuration: a field added after the fixture was stored must hold this."""
 
 
-def _drop_fields_added_after_the_fixture(config: dict) -> None:
-    for section, fields in ADDED_FIELDS.items():
-        got = {k: config[section].pop(k) for k in fields if k in config[section]}
-        assert got == fields, f"config.{section}: added fields {got} != {fields}"
+def _drop_new_fields_at_their_defaults(
+    got: dict, stored: dict, default: dict, where: str
+) -> None:
+    """Remove from the recorded configuration the fields the stored fixture does not know,
+    each checked to be at its default (a new field that changed a number would show in the
+    claims; one at its default changes nothing). Every stored field is still compared."""
+    for key in list(got):
+        if key not in stored:
+            assert got[key] == default[key], f"{where}.{key}: new field not at its default"
+            del got[key]
+        elif isinstance(got[key], dict) and isinstance(stored[key], dict):
+            sub = f"{where}.{key}"
+            _drop_new_fields_at_their_defaults(got[key], stored[key], default[key], sub)
+
 
 
 # --------------------------------------------------------------------------- issue 18

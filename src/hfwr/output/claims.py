@@ -197,16 +197,26 @@ def _c4(c: _Case) -> Verdict:
     cz_down = c.d15["cz_down"].values
     sel = c.ratios >= 0.1 - 1e-9
     steps = np.diff(cz_down[sel])
-    share = float(np.mean(steps > 0)) if steps.size else 0.0
+    # a step within rounding of zero (C_Z,down equal to a few ulp, e.g. where the rotor
+    # freewheels or turns passively) is flat: neither a rise nor a fall
+    flat_tol = 1e-9 * float(np.max(np.abs(cz_down[sel]), initial=0.0))
+    rises, flat = steps > flat_tol, np.abs(steps) <= flat_tol
+    share = float(np.mean(rises)) if steps.size else 0.0
     ok = share == 1.0
+    n_flat = int(np.sum(flat))
+    why_flat = (
+        f"; on {n_flat} step{'s' if n_flat > 1 else ''} it stays equal (to rounding)"
+        if n_flat
+        else ""
+    )
     return (
         share,
         ok,
         ""
         if ok
-        else f"C_Z,down rises with ϑ on {share:.0%} of the grid steps at 15 W; where it falls the "
-        "downstroke α* has passed the polar's C_L peak (dickinson: ~45°), so more flapping speed "
-        "tilts the force backwards instead of raising it",
+        else f"C_Z,down rises with ϑ on {share:.0%} of the grid steps at 15 W{why_flat}; where it "
+        "falls the downstroke α* has passed the polar's C_L peak (dickinson: ~45°), so more "
+        "flapping speed tilts the force backwards instead of raising it",
     )
 
 
