@@ -318,3 +318,20 @@ def test_report_screenshot_in_a_headless_browser(run: tuple[Path, dict], tmp_pat
     grey = np.asarray(Image.open(png).convert("L"))
     used = np.flatnonzero((grey < 250).any(axis=1))
     assert 1500 < used.max() < 7000, used.max()
+
+
+def test_reproduce_writes_the_robustness_screen_and_its_section(run: tuple[Path, dict]) -> None:
+    """Issue 15 item 3: a seeded screen of C1, C6 and C7 and the optimised prototype, in
+    robustness.json and in the report; the table's numbers are the JSON's."""
+    out, _ = run
+    rob = json.loads((out / "robustness.json").read_text())
+    assert set(rob["claims"]) == {"C1", "C6", "C7"}
+    for c in rob["claims"].values():
+        assert 0.0 <= c["holds_share"] <= 1.0 and c["drivers"]
+    page = (out / "report.html").read_text("utf-8")
+    section = page.split("<h2>Robustness")[1].split("<h2>")[0]
+    for t in rob["prototype"]["targets"]:
+        assert f"{t['optimized']['efficiency_g_per_w']:.3g} g/W" in section
+        assert f"{t['paper_prototype']['efficiency_g_per_w']:.3g} g/W" in section
+    top = max(rob["claims"]["C7"]["drivers"], key=lambda d: d["relative_effect"])
+    assert top["input"] in section

@@ -394,11 +394,58 @@ def _readings_compared() -> list[str]:
     return ["Readings compared, each on top of the configuration above: " + "; ".join(parts) + "."]
 
 
+def robustness_html(rob: Mapping[str, Any] | None) -> str:
+    """The robustness section (issue 15): for C1, C6 and C7 whether the verdict holds at the
+    base and in the screened samples, the inputs that move it most, and the optimised
+    prototype's ε next to the paper's prototype (:mod:`hfwr.analysis.design.robustness`)."""
+    if not rob:
+        return "<p>Not computed.</p>"
+    rows = []
+    for cid, c in rob["claims"].items():
+        top = ", ".join(
+            f"{esc(d['input'])} ({num(d['relative_effect'], digits=2)}"
+            + (f", flips {d['flips']}/{d['steps']}" if d["flips"] else "")
+            + ")"
+            for d in c["drivers"][:3]
+            if d["relative_effect"] > 0
+        )
+        mark = "✓" if c["holds_at_base"] else "✗"
+        rows.append(
+            f"<tr><td><b>{esc(cid)}</b></td><td>{mark}</td>"
+            f"<td>{num(100 * c['holds_share'], '%', 2)}</td><td>{top or '—'}</td></tr>"
+        )
+    proto = rob["prototype"]
+    trows = "".join(
+        f"<tr><td>{num(t['lift_g'], 'g')}</td>"
+        f"<td>{num(t['paper_prototype']['ratio'], digits=2)}</td>"
+        f"<td>{num(t['paper_prototype']['efficiency_g_per_w'], 'g/W')}</td>"
+        f"<td>{num(t['optimized']['ratio'], digits=2)}</td>"
+        f"<td>{num(t['optimized']['efficiency_g_per_w'], 'g/W')}</td>"
+        f"<td>{num(t['gain'], '×')}</td></tr>"
+        for t in proto["targets"]
+    )
+    return f"""<p>A seeded {esc(rob["method"])} screen ({rob["samples"]} samples, seed
+{rob["seed"]}) of the inputs nobody measured well: {esc(", ".join(rob["inputs"]))}. Relative
+effect: the mean size of an input's elementary effect on the claim's outputs against the largest
+one; flips: steps that changed the verdict.</p>
+<table><tr><th>claim</th><th>holds at the base</th><th>holds in the screen</th>
+<th>inputs that move it most (relative effect)</th></tr>{"".join(rows)}</table>
+<p>The prototype optimised for 35 g ({esc(proto["optimized"]["source"])}) next to the
+paper's prototype, at its best grid ratio for each lift:</p>
+<table><tr><th>lift</th><th>paper ϑ</th><th>paper ε</th><th>optimised ϑ</th><th>optimised ε</th>
+<th>gain</th></tr>{trows}</table>"""
+
+
 def render_html(
-    doc: dict[str, Any], results: dict[str, ReadingResult], out: Path, cfg: Config | None = None
+    doc: dict[str, Any],
+    results: dict[str, ReadingResult],
+    out: Path,
+    cfg: Config | None = None,
+    robustness: Mapping[str, Any] | None = None,
 ) -> str:
-    """A self-contained page: summary, key numbers, folded details, figures, assumptions (of
-    ``cfg``, default the configuration recorded in ``doc``) and the configuration."""
+    """A self-contained page: summary, key numbers, folded details, figures, robustness (when
+    given), assumptions (of ``cfg``, default the configuration recorded in ``doc``) and the
+    configuration."""
     cfg = cfg or Config.model_validate(doc["config"])
     readings = list(dict.fromkeys(k.split(":")[0] for k in doc["readings"]))
     timing = ", ".join(f"{n}: {r.seconds:.1f} s" for n, r in results.items())
@@ -428,6 +475,8 @@ criterion and by physical lift, from the model's own numbers. Under the default 
 <h2>Where the gain comes from (C9)</h2>{decomposition}
 <h2>Figures</h2>{figs}
 <h2>Claims in detail</h2>{claims}
+<h2>Robustness: what moves the verdicts (C1, C6, C7)</h2>
+{robustness_html(robustness)}
 <h2>Model assumptions</h2>{assumptions_html(cfg, _readings_compared())}
 <p class="small">Every equation, misprint and choice: <code>docs/model.md</code>.</p>
 <h2>Configuration used</h2>

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from hfwr.analysis.design.robustness import robustness_summary
 from hfwr.config import Config
 from hfwr.output import figures, io
 from hfwr.output.claims import claims_document
@@ -199,7 +200,10 @@ def reproduce(
     doc = claims_document(results, cfg)
     doc["timing_s"] = {n: round(r.seconds, 2) for n, r in results.items()}
     files.json("claims.json", doc)
+    say("screening the verdicts' sensitivity (robustness)")
+    robustness = robustness_summary(cfg, seed=1, workers=1)
+    files.json("robustness.json", robustness)
     p = out / "report.html"
-    io.atomic_write_text(p, render_html(doc, results, out, cfg))
+    io.atomic_write_text(p, render_html(doc, results, out, cfg, robustness))
     files.paths.append(p)
     return ReproduceOutput(out, files.paths, doc, time.perf_counter() - t0)
