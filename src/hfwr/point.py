@@ -193,6 +193,19 @@ def evaluate_points(
     dropped.
     """
     p, r, m, om = _inputs(model, power_w, ratio, mu, omega)
+    # issue 14 hook: the one dispatch on how the wing moves (readings.wing_dynamics)
+    return model.wing_dynamics.evaluate(_evaluate_prescribed, model, p, r, m, om, guess)  # type: ignore[no-any-return]
+
+
+def _evaluate_prescribed(
+    model: Model,
+    p: FloatArray,
+    r: FloatArray,
+    m: FloatArray,
+    om: FloatArray,
+    guess: tuple[FloatArray, ...] | None,
+) -> PointBatch:
+    """:func:`evaluate_points` under the prescribed kinematics (Eqs 3-12), in chunks."""
     chunk = model.cfg.numerics.chunk_points
     if p.size <= chunk:
         return _evaluate_chunk(model, p, r, m, om, guess)
@@ -322,6 +335,7 @@ class OperatingPoint:
     alpha: FloatArray
     c_z: FloatArray
     c_x: FloatArray
+    extra: dict[str, Any] = dataclasses.field(default_factory=dict)  # issue 14 hook
 
     def summary(self) -> dict[str, object]:
         """The scalar results as a JSON-ready dict (issue contract keys first; ``status`` is the
@@ -364,7 +378,7 @@ class OperatingPoint:
             "residual_nm",
             "status",
         ]
-        return {k: getattr(self, k) for k in keys}
+        return {**{k: getattr(self, k) for k in keys}, **self.extra}
 
 
 def operating_point(
@@ -432,4 +446,5 @@ def operating_point(
         alpha=d.alpha[0],
         c_z=d.c_z[0],
         c_x=d.c_x[0],
+        extra=model.wing_dynamics.summary_extra(b, 0),  # issue 14 hook
     )

@@ -45,13 +45,17 @@ class Status(IntEnum):
     MU_DIVERGED = 13
     LIFT_NOT_REACHED = 14
     MU_GRID_DIVERGED = 15
+    # issue 14 hook: the simulated wing dynamics (hfwr.dynamics)
+    CRANK_STALLED = 16
+    NO_LIMIT_CYCLE = 17
+    DYNAMICS_FAILED = 18
 
 
 #: the message of each status, a ``str.format`` template over the point's numbers:
 #: throttle_flap, throttle_rot [%], throttle_min, throttle_max [%] (Eq 19's range), omega
 #: [rad/s] (the speed the point is reported at), rot_need, rot_cap, flap_need, flap_cap [W] and
 #: rot_cap_name, flap_cap_name (the supply the reading compares with), mu_residual [-],
-#: lift_max [g], power_max [W].
+#: lift_max [g], power_max [W], periodic_residual [-] and cycles (simulated dynamics).
 MESSAGES: dict[Status, str] = {
     Status.OK: "",
     Status.FLAP_THROTTLE_HIGH: "flap throttle {throttle_flap:.1f} % > {throttle_max:g} %",
@@ -84,6 +88,15 @@ MESSAGES: dict[Status, str] = {
         "{power_max:.1f} W"
     ),
     Status.MU_GRID_DIVERGED: "self-consistent mu did not converge on the power grid",
+    Status.CRANK_STALLED: (
+        "crank stalled: the flap motor cannot turn the crank through the stroke (reported as "
+        "a standing crank)"
+    ),
+    Status.NO_LIMIT_CYCLE: (
+        "no limit cycle: periodic residual {periodic_residual:.3g} after Newton and "
+        "{cycles:d} more cycles"
+    ),
+    Status.DYNAMICS_FAILED: "wing dynamics integration failed (non-finite state or contact chatter)",
 }
 
 

@@ -58,7 +58,11 @@ def solve_sweep(model: Model, powers: FloatArray, ratios: FloatArray) -> SweepSo
     if not model.mu_coupling.self_consistent:
         mu_k = np.full(shape, c.mu_fixed)
         batch = evaluate_points(model, pp.ravel(), rr.ravel(), mu_k.ravel())
-        mu_w = upstroke_fraction(batch.cf_up.reshape(shape), c.mu_factor)
+        # issue 14 hook: Eq 25's mu, or the simulated dynamics' emergent mu
+        mu_w = model.wing_dynamics.weight_mu(
+            batch, shape, lambda: upstroke_fraction(batch.cf_up.reshape(shape), c.mu_factor)
+        )
+        mu_k = np.asarray(batch.mu, float).reshape(shape)
         return SweepSolution(powers, ratios, batch, mu_w, mu_k, None)
 
     p_flat, r_flat = pp.ravel(), rr.ravel()
@@ -133,6 +137,7 @@ def _point_arrays(sol: SweepSolution) -> dict[str, NDArray[Any]]:
         "status": b.status,
     }
     data.update(b.motor_losses or {})
+    data.update(getattr(b, "extra_variables", dict)())  # issue 14 hook: simulated outputs
     return data
 
 

@@ -71,6 +71,15 @@ VARIABLES: dict[str, tuple[str, str]] = {
         for m, name in (("rot", "rotation"), ("flap", "flap"))
         for k in LOSS_PARTS
     },
+    # issue 14 hook: readings.wing_dynamics = "simulated" only
+    "k_effective": ("1", "share of the cycle the wing rests on a pitch stop (simulated)"),
+    "k_up": ("1", "share of the upstroke on a pitch stop (simulated)"),
+    "k_down": ("1", "share of the downstroke on a pitch stop (simulated)"),
+    "omega_ripple": ("1", "(max - min) / mean of Omega over the cycle (simulated)"),
+    "energy_balance_rel": ("1", "relative energy balance over the cycle (simulated)"),
+    "periodic_residual": ("1", "scaled change of the section state over the cycle (simulated)"),
+    "rest_pitch_deg": ("deg", "pitch where a standing wing settles (simulated; NaN if flapping)"),
+    "pitch_mean_deg": ("deg", "cycle-mean pitch (simulated)"),
     "iterations": ("1", "torque-balance iterations"),
     "residual_nm": ("N m", "torque-balance residual"),
     "converged": ("1", "the point's equilibrium converged"),

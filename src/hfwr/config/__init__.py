@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from hfwr.config.air import Aero, Environment
 from hfwr.config.check import CheckResult, check_file
+from hfwr.config.dynamics import Dynamics  # issue 14 hook
 from hfwr.config.fields import Range
 from hfwr.config.loading import (
     MAX_CONFIG_BYTES,
@@ -44,6 +45,7 @@ __all__ = [
     "Config",
     "Cycle",
     "DCMotors",
+    "Dynamics",
     "Environment",
     "Flap",
     "Geometry",

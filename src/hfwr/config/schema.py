@@ -8,6 +8,7 @@ from typing import Any
 from pydantic import BaseModel, Field, field_validator
 
 from hfwr.config.air import MAX_PATH_CHARS, Aero, Environment, check_text
+from hfwr.config.dynamics import Dynamics  # issue 14 hook
 from hfwr.config.motors import DCMotors, Motors
 from hfwr.config.sections import STRICT, Flap, Geometry, Pitch
 from hfwr.config.solving import Cycle, Numerics, Readings
@@ -37,6 +38,7 @@ class Config(BaseModel):
     readings: Readings = Readings()
     cycle: Cycle = Cycle()
     numerics: Numerics = Numerics()
+    dynamics: Dynamics = Dynamics()  # issue 14 hook: readings.wing_dynamics = "simulated"
     source_dir: str | None = Field(
         None, description="folder relative paths in the file are resolved against"
     )

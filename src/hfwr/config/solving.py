@@ -74,6 +74,16 @@ class Readings(BaseModel):
             "(area; a plain mean for a constant chord)"
         ),
     )
+    # issue 14 hook: the simulated wing dynamics ([dynamics], docs/model.md)
+    wing_dynamics: Literal["prescribed", "simulated"] = Field(
+        "prescribed",
+        description=(
+            "prescribed: the kinematics of Eqs 3-12 at the reading's f and mu (the paper); "
+            "simulated: the crank, the passive pitch hinge and the rotor move under their own "
+            "torques ([dynamics]), so f, mu, k and the rest pitch emerge (mu_coupling and "
+            "flap_frequency are bypassed)"
+        ),
+    )
 
 
 class Cycle(BaseModel):

@@ -18,6 +18,9 @@ readings.inflow           INFLOWS                   MomentumInflow, NoInflow
 readings.span_weighting   SPAN_WEIGHTINGS           DynamicPressureWeighting, AreaWeighting
 readings.flap_inertia     FLAP_INERTIAS             DissipatedInertia, RecoveredInertia
 readings.kinematics       KINEMATICS                PeriodicKinematics, PaperKinematics
+readings.wing_dynamics    WING_DYNAMICS             PrescribedDynamics, SimulatedDynamics (issue
+                                                    14; simulated replaces the mu coupling by
+                                                    EmergentCoupling)
 aero.polar                (:func:`make_polar`)      :class:`hfwr.physics.aero.coefficients.Polar`
 ========================  ========================  ==============================================
 
@@ -47,6 +50,13 @@ from hfwr.readings._aero import (
     SpanWeighting,
 )
 from hfwr.readings._coupling import MU_COUPLINGS, KinematicCoupling, MuCoupling, WeightCoupling
+from hfwr.readings._dynamics import (  # issue 14 hook
+    WING_DYNAMICS,
+    EmergentCoupling,
+    PrescribedDynamics,
+    SimulatedDynamics,
+    WingDynamics,
+)
 from hfwr.readings._motors import (
     FLAP_FREQUENCIES,
     LOSS_PARTS,
@@ -84,11 +94,13 @@ __all__ = [
     "REGISTRIES",
     "ROTATION_DRIVES",
     "SPAN_WEIGHTINGS",
+    "WING_DYNAMICS",
     "AreaWeighting",
     "Crank",
     "DCRotationDrive",
     "DissipatedInertia",
     "DynamicPressureWeighting",
+    "EmergentCoupling",
     "Eq18Flapping",
     "EvaluationCounter",
     "FitRotationDrive",
@@ -100,10 +112,12 @@ __all__ = [
     "NoInflow",
     "PaperKinematics",
     "PeriodicKinematics",
+    "PrescribedDynamics",
     "RecoveredInertia",
     "Registry",
     "ResolvedReadings",
     "RotorSupply",
+    "SimulatedDynamics",
     "WeightCoupling",
     "build_model",
     "resolve_readings",
@@ -124,6 +138,7 @@ REGISTRIES: dict[str, Registry[Any]] = {
         SPAN_WEIGHTINGS,
         FLAP_INERTIAS,
         KINEMATICS,
+        WING_DYNAMICS,
     )
 }
 
@@ -164,6 +179,7 @@ class ResolvedReadings:
     span_weighting: SpanWeighting
     flap_inertia: FlapInertia
     kinematics: Kinematics
+    wing_dynamics: WingDynamics  # issue 14 hook
 
 
 def resolve_readings(cfg: Config, blade: Blade | None = None) -> ResolvedReadings:
@@ -176,14 +192,16 @@ def resolve_readings(cfg: Config, blade: Blade | None = None) -> ResolvedReading
     r = cfg.readings
     drive_cls = ROTATION_DRIVES.get(r.motor_model)
     flap_name = drive_cls.auto_flap_frequency if r.flap_frequency == AUTO else r.flap_frequency
+    dynamics = WING_DYNAMICS.get(r.wing_dynamics).build(cfg, blade)  # issue 14 hook
     return ResolvedReadings(
         rotation_drive=drive_cls.build(cfg, blade),
         flap_frequency=FLAP_FREQUENCIES.get(flap_name).build(cfg, blade),
-        mu_coupling=MU_COUPLINGS.get(r.mu_coupling).build(cfg, blade),
+        mu_coupling=dynamics.couple_mu(MU_COUPLINGS.get(r.mu_coupling).build(cfg, blade)),
         inflow=INFLOWS.get(r.inflow).build(cfg, blade),
         span_weighting=SPAN_WEIGHTINGS.get(r.span_weighting).build(cfg, blade),
         flap_inertia=FLAP_INERTIAS.get(r.flap_inertia).build(cfg, blade),
         kinematics=KINEMATICS.get(r.kinematics).build(cfg, blade),
+        wing_dynamics=dynamics,
     )
 
 
@@ -202,6 +220,7 @@ class Model:
     span_weighting: SpanWeighting
     flap_inertia: FlapInertia
     kinematics: Kinematics
+    wing_dynamics: WingDynamics  # issue 14 hook
     counter: EvaluationCounter | None = None
 
     @property
