@@ -26,6 +26,7 @@ from hfwr.cli import (
     power_cmd,
     reproduce_cmd,
     sensitivity_cmd,
+    simulate_cmd,  # issue 14 hook
     sweep_cmd,
 )
 from hfwr.cli.calibrate import calibrate_app
@@ -169,6 +170,7 @@ for _command in (
     optimize_cmd.optimize,
     sensitivity_cmd.sensitivity,
     explore_cmd.explore,
+    simulate_cmd.simulate,  # issue 14 hook
 ):
     app.command()(_command)
 app.add_typer(config_app, name="config")

@@ -12,12 +12,14 @@ from hfwr.cli.options import (
     ConfigOpt,
     JsonOpt,
     MaxPointsOpt,
+    DynamicsOpt,
     MotorModelOpt,
     QuietOpt,
     RatiosOpt,
     check_count,
     check_out_folder,
     output_folder,
+    with_dynamics,
     with_motor_model,
 )
 from hfwr.cli.render import Output, delayed_status, fmt, render, table
@@ -124,6 +126,7 @@ def efficiency(
         ),
     ] = False,
     motor_model: MotorModelOpt = None,
+    dynamics: DynamicsOpt = None,
     max_points: MaxPointsOpt = MAX_POINTS,
 ) -> None:
     """Constant-lift efficiency ε and power per ratio (Eq 26).
@@ -137,7 +140,7 @@ def efficiency(
     from hfwr.ranges import parse_range
 
     hint = "; pass --max-points N to allow more"
-    cfg = with_motor_model(load_config(config), motor_model)
+    cfg = with_dynamics(with_motor_model(load_config(config), motor_model), dynamics)
     lifts = parse_range(lift, "--lift", max_points, hint)
     ratio_values = parse_range(ratios, "--ratios", max_points, hint)
     n = len(lifts) * len(ratio_values)

@@ -27,6 +27,7 @@ __all__ = [
     "MAX_POINTS",
     "BaseConfigOpt",
     "ConfigOpt",
+    "DynamicsOpt",
     "JsonOpt",
     "MaxPointsOpt",
     "MotorModelOpt",
@@ -42,6 +43,7 @@ __all__ = [
     "error_text",
     "new_typer",
     "output_folder",
+    "with_dynamics",
     "with_motor_model",
 ]
 
@@ -117,6 +119,16 @@ MotorModelOpt = Annotated[
 ]
 """``--motor-model`` of the model commands (point, sweep, efficiency)."""
 
+DynamicsOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--dynamics",
+        help="Override readings.wing_dynamics: prescribed (Eqs 3-12, the paper) or simulated "
+        "(the crank, the pitch hinge and the rotor under their own torques: f, mu, k emerge).",
+    ),
+]
+"""``--dynamics`` of the model commands (point, sweep, efficiency, reproduce; issue 14)."""
+
 
 MaxPointsOpt = Annotated[
     int,
@@ -188,6 +200,11 @@ def _locked(out: Path, option: str) -> Iterator[Path]:
 def with_motor_model(cfg: Any, motor_model: str | None) -> Any:
     """``cfg`` with readings.motor_model overridden (validated by the config), or unchanged."""
     return cfg if motor_model is None else cfg.with_updates({"readings.motor_model": motor_model})
+
+
+def with_dynamics(cfg: Any, dynamics: str | None) -> Any:
+    """``cfg`` with readings.wing_dynamics overridden (validated by the config), or unchanged."""
+    return cfg if dynamics is None else cfg.with_updates({"readings.wing_dynamics": dynamics})
 
 
 def error_text(err: HfwrError) -> str:

@@ -16,11 +16,13 @@ from hfwr.cli.options import (
     ConfigOpt,
     JsonOpt,
     MaxPointsOpt,
+    DynamicsOpt,
     MotorModelOpt,
     QuietOpt,
     check_count,
     check_output,
     check_powers,
+    with_dynamics,
     with_motor_model,
 )
 from hfwr.cli.render import Column, Output, render, table
@@ -122,6 +124,7 @@ def point(
         typer.Option("--plot", help="Write a figure of one cycle (e.g. PNG; one point only)."),
     ] = None,
     motor_model: MotorModelOpt = None,
+    dynamics: DynamicsOpt = None,
     quiet: QuietOpt = False,
     max_points: MaxPointsOpt = MAX_POINTS,
 ) -> None:
@@ -138,7 +141,7 @@ def point(
     from hfwr.errors import InputError
     from hfwr.point import operating_point
 
-    cfg = with_motor_model(load_config(config), motor_model)
+    cfg = with_dynamics(with_motor_model(load_config(config), motor_model), dynamics)
     hint = "; pass --max-points N to allow more"
     options = [
         values(power_w, "--power", limit=max_points, hint=hint),

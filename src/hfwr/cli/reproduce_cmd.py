@@ -7,7 +7,15 @@ from typing import Annotated, Any
 
 import typer
 
-from hfwr.cli.options import ConfigOpt, JsonOpt, QuietOpt, check_out_folder, output_folder
+from hfwr.cli.options import (
+    ConfigOpt,
+    DynamicsOpt,
+    JsonOpt,
+    QuietOpt,
+    check_out_folder,
+    output_folder,
+    with_dynamics,
+)
 from hfwr.cli.render import Output, progress_printer, render, table
 
 __all__ = ["reproduce"]
@@ -53,6 +61,7 @@ def reproduce(
         ),
     ] = Path("reproduce-out"),
     config: ConfigOpt = None,
+    dynamics: DynamicsOpt = None,
     json_out: JsonOpt = False,
     quiet: QuietOpt = False,
 ) -> None:
@@ -65,7 +74,7 @@ def reproduce(
     from hfwr.output.reproduce import reproduce as run_reproduce
     from hfwr.output.results import result_set
 
-    cfg = load_config(config)
+    cfg = with_dynamics(load_config(config), dynamics)
     folder = check_out_folder(out)
     assert folder is not None
     with output_folder(folder), result_set(folder, "reproduce") as rs:

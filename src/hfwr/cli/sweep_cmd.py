@@ -19,6 +19,7 @@ from hfwr.cli.options import (
     ConfigOpt,
     JsonOpt,
     MaxPointsOpt,
+    DynamicsOpt,
     MotorModelOpt,
     QuietOpt,
     RatiosOpt,
@@ -27,6 +28,7 @@ from hfwr.cli.options import (
     check_powers,
     check_workers,
     output_folder,
+    with_dynamics,
     with_motor_model,
 )
 from hfwr.cli.render import Output, delayed_status, fmt, render, stderr_console, table
@@ -262,6 +264,7 @@ def sweep(
     ] = None,
     max_points: MaxPointsOpt = MAX_POINTS,
     motor_model: MotorModelOpt = None,
+    dynamics: DynamicsOpt = None,
 ) -> None:
     """Sweep power × hybrid ratio (Eqs 17-25) for the best ratio.
 
@@ -274,7 +277,7 @@ def sweep(
     from hfwr.ranges import parse_range
 
     hint = "; pass --max-points N to allow more"
-    cfg = with_motor_model(load_config(config), motor_model)
+    cfg = with_dynamics(with_motor_model(load_config(config), motor_model), dynamics)
     powers = parse_range(power_w, "--power", max_points, hint)
     ratio_values = parse_range(ratios, "--ratios", max_points, hint)
     n = len(powers) * len(ratio_values)

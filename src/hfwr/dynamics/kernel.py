@@ -400,11 +400,12 @@ def _advance(
     args = (pp, d, wm, c, r, chord, dr, code, params, t_alpha, t_cl, t_cd)
     ph_lo, ph_hi = d[D_PHMIN], d[D_PHMAX]
     free_hinge = pp[PP_HINGE] <= 0.0
+    locked = ph_hi <= ph_lo  # coinciding stops: a rigidly locked hinge never releases
     remaining = h
     for _ in range(16):
         if remaining <= 1e-12 * abs(h):
             return y, hs, F_OK
-        if free_hinge and hs != 0 and _reaction(y, hs, in_psi, *args) < 0.0:
+        if free_hinge and hs != 0 and not locked and _reaction(y, hs, in_psi, *args) < 0.0:
             hs = 0  # the stop no longer holds: released at the step's start
         y1 = _rk4(y, hs, remaining, in_psi, *args)
         if free_hinge and hs == 0 and (y1[Y_PHI] > ph_hi or y1[Y_PHI] < ph_lo):
@@ -431,7 +432,7 @@ def _advance(
             remaining -= theta * remaining
             y = ye
             continue
-        if free_hinge and hs != 0:
+        if free_hinge and hs != 0 and not locked:
             lam1 = _reaction(y1, hs, in_psi, *args)
             if lam1 < 0.0:  # released within the step: at the reaction's zero
                 lam0 = _reaction(y, hs, in_psi, *args)

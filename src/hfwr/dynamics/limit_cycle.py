@@ -111,7 +111,7 @@ class Shooter:
         n_steps = (self.n_cycle if np.all(turning) else self.n_window) * cycles
         if np.any(turning) and not np.all(turning):
             raise ValueError("a batch is either turning or standing")
-        rec = np.empty((idx.size, n_steps + 1 if record else 1, K.NREC))
+        rec = np.zeros((idx.size, n_steps + 1 if record else 1, K.NREC))
         y0 = y0.copy()
         y0[:, K.Y_T] = 0.0
         y0[:, K.Y_PSI] = np.where(turning, y0[:, K.Y_PSI] % _TWO_PI, y0[:, K.Y_PSI])
