@@ -128,7 +128,9 @@ def test_energy_is_conserved_without_losses() -> None:
     assert abs(e1 - e0) / e0 < 1e-6
     # the impacts happened: the wing bounced between its stops, elastically
     phi = rec[0, :, K.R_PHI]
-    assert phi.max() == pytest.approx(pk.d[K.D_PHMAX]) and phi.min() == pytest.approx(pk.d[K.D_PHMIN])
+    # (sampled at the step boundaries, which the impacts fall between)
+    assert phi.max() == pytest.approx(pk.d[K.D_PHMAX], abs=2e-3)
+    assert phi.min() == pytest.approx(pk.d[K.D_PHMIN], abs=2e-3)
     assert y1[0, K.Y_CONTACT] == pytest.approx(0.0, abs=1e-9 * e0)
 
 
