@@ -324,3 +324,45 @@ def design_population_line(quick: bool = False) -> str:
 if __name__ == "__main__":
     main()
     print(design_population_line("--quick" in sys.argv))
+    print(simulated_sweep_line())
+    print(simulated_grid_line(5 if "--quick" in sys.argv else 10))
+
+
+def simulated_sweep_line() -> str:
+    """The paper's 5 x 11 sweep under readings.wing_dynamics = "simulated" (issue 14): compute
+    seconds on one core (the compiled kernels loaded first), with how many points converged."""
+    from hfwr.analysis import solve_sweep as _solve
+
+    cfg = default_config().with_updates({"readings.wing_dynamics": "simulated"})
+    model = build_model(cfg)
+    evaluate_points(model, [15.0], [0.7], 0.5)  # compiled kernels loaded
+    powers = np.array([10.0, 15.0, 20.0, 25.0, 30.0])
+    ratios = np.round(np.linspace(0, 1, 11), 10)
+    t = time.perf_counter()
+    sol = _solve(model, powers, ratios)
+    dt = time.perf_counter() - t
+    b = sol.batch
+    conv = int(np.sum(b.equilibrium.converged))
+    ok = int(np.sum(b.feasible))
+    return (
+        f"simulated 5x11 sweep: {dt:.1f} s compute (target < 60 s), {conv}/55 limit cycles "
+        f"converged, {ok} feasible, max energy balance "
+        f"{np.nanmax(b.dynamics.energy_balance_rel):.1e}"  # type: ignore[attr-defined]
+    )
+
+
+def simulated_grid_line(n_side: int = 10) -> str:
+    """Points per second of the simulated dynamics on a 10^3 grid (10 powers x 10 ratios x 10
+    hinge dampings, one process)."""
+    cfg = default_config().with_updates({"readings.wing_dynamics": "simulated"})
+    gp, gr = np.meshgrid(np.linspace(8, 25, n_side), np.linspace(0.05, 1, n_side), indexing="ij")
+    dampings = np.geomspace(1e-7, 1e-5, n_side)
+    models = [build_model(cfg.with_updates({"dynamics.hinge_damping_nm_s": float(c)}))
+              for c in dampings]
+    evaluate_points(models[0], [15.0], [0.7], 0.5)
+    t = time.perf_counter()
+    for m in models:
+        evaluate_points(m, gp.ravel(), gr.ravel(), 0.5)
+    dt = time.perf_counter() - t
+    n = gp.size * len(models)
+    return f"simulated {n:,}-point grid: {dt:.1f} s, {n / dt:.1f} points/s (one core)"
