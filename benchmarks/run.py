@@ -321,11 +321,6 @@ def design_population_line(quick: bool = False) -> str:
     )
 
 
-if __name__ == "__main__":
-    main()
-    print(design_population_line("--quick" in sys.argv))
-    print(simulated_sweep_line())
-    print(simulated_grid_line(5 if "--quick" in sys.argv else 10))
 
 
 def simulated_sweep_line() -> str:
@@ -366,3 +361,10 @@ def simulated_grid_line(n_side: int = 10) -> str:
     dt = time.perf_counter() - t
     n = gp.size * len(models)
     return f"simulated {n:,}-point grid: {dt:.1f} s, {n / dt:.1f} points/s (one core)"
+
+
+if __name__ == "__main__":
+    main()
+    print(design_population_line("--quick" in sys.argv))
+    print(simulated_sweep_line())
+    print(simulated_grid_line(5 if "--quick" in sys.argv else 10))

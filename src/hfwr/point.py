@@ -194,7 +194,7 @@ def evaluate_points(
     """
     p, r, m, om = _inputs(model, power_w, ratio, mu, omega)
     # issue 14 hook: the one dispatch on how the wing moves (readings.wing_dynamics)
-    return model.wing_dynamics.evaluate(_evaluate_prescribed, model, p, r, m, om, guess)  # type: ignore[no-any-return]
+    return model.wing_dynamics.evaluate(_evaluate_prescribed, model, p, r, m, om, guess)
 
 
 def _evaluate_prescribed(

@@ -96,7 +96,9 @@ MESSAGES: dict[Status, str] = {
         "no limit cycle: periodic residual {periodic_residual:.3g} after Newton and "
         "{cycles:d} more cycles"
     ),
-    Status.DYNAMICS_FAILED: "wing dynamics integration failed (non-finite state or contact chatter)",
+    Status.DYNAMICS_FAILED: (
+        "wing dynamics integration failed (non-finite state or contact chatter)"
+    ),
 }
 
 

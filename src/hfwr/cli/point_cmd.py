@@ -14,9 +14,9 @@ import typer
 from hfwr.cli.options import (
     MAX_POINTS,
     ConfigOpt,
+    DynamicsOpt,
     JsonOpt,
     MaxPointsOpt,
-    DynamicsOpt,
     MotorModelOpt,
     QuietOpt,
     check_count,

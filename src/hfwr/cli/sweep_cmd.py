@@ -17,9 +17,9 @@ import typer
 from hfwr.cli.options import (
     MAX_POINTS,
     ConfigOpt,
+    DynamicsOpt,
     JsonOpt,
     MaxPointsOpt,
-    DynamicsOpt,
     MotorModelOpt,
     QuietOpt,
     RatiosOpt,

@@ -68,7 +68,7 @@ class Shooter:
         self.turning = np.asarray(turning, bool)
         dyn = model.cfg.dynamics
         self.n_cycle = int(dyn.steps_per_cycle + dyn.steps_per_cycle % 2)
-        self.n_window = max(int(round(WINDOW_S / dyn.rest_step_s)), 4)
+        self.n_window = max(round(WINDOW_S / dyn.rest_step_s), 4)
         pitch = model.cfg.pitch
         self.ph_lo, self.ph_hi = pitch.phi_min, pitch.phi_max
         self.area = model.blade.disc_area
@@ -116,7 +116,7 @@ class Shooter:
         y0[:, K.Y_T] = 0.0
         y0[:, K.Y_PSI] = np.where(turning, y0[:, K.Y_PSI] % _TWO_PI, y0[:, K.Y_PSI])
         y0[:, K.Y_THRUST :] = 0.0
-        y1, hs1, flags = K.integrate(
+        y1, hs1, flags = K.integrate(  # type: ignore[call-arg]
             y0, hs0.astype(np.int64), span, n_steps, turning, pp, *self.packed.kernel_args(),
             rec, record,
         )
@@ -155,7 +155,9 @@ class Shooter:
         )
         return r
 
-    def residual(self, y0: FloatArray, y1: FloatArray, v_i: FloatArray, idx: IntArray) -> FloatArray:
+    def residual(
+        self, y0: FloatArray, y1: FloatArray, v_i: FloatArray, idx: IntArray
+    ) -> FloatArray:
         """The scaled periodic residual per point: the largest scaled change of the section
         state and the momentum residual relative to the thrust."""
         r = self.raw_residual(y0, y1, v_i)

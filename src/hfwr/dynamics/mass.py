@@ -127,7 +127,9 @@ def wing_terms(
     val[5] = cp * (j * sp * cb - p * sb)
     # d/d beta (A, B, C do not depend on beta)
     d_b[3] = (
-        -2.0 * e * s_b * sb - 2.0 * i_b * cb * sb + 2.0 * sp * (e * s_d * cb + p * (cb * cb - sb * sb))
+        -2.0 * e * s_b * sb
+        - 2.0 * i_b * cb * sb
+        + 2.0 * sp * (e * s_d * cb + p * (cb * cb - sb * sb))
         + 2.0 * j * sp * sp * sb * cb
     )
     d_b[4] = -sp * p * sb + j * cb

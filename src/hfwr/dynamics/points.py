@@ -227,7 +227,7 @@ def simulate_points(
     y1 = np.zeros((n, K.NY))
     res, flags, v_i = np.full(n, np.inf), np.zeros(n, np.int64), np.zeros(n)
     cycles = np.zeros(n, np.int64)
-    settle_windows = max(int(round(dyn.settle_time_s / 0.05)), 1)
+    settle_windows = max(round(dyn.settle_time_s / 0.05), 1)
     stalled = np.zeros(n, bool)
     for stage in (0, 1):
         idx = np.flatnonzero(turning if stage == 0 else ~turning)
