@@ -148,7 +148,7 @@ COMPARISON = re.compile(r"readings\.[a-z_]+ *(==|!=| in )")
 # ... nor through a strategy's name (``model.rotation_drive.name == "dc"``)
 BY_NAME = re.compile(
     r"\.(rotation_drive|flap_frequency|mu_coupling|inflow|span_weighting|flap_inertia"
-    r"|kinematics)\.name *(==|!=| in )"
+    r"|kinematics|wing_dynamics)\.name *(==|!=| in )"
 )
 
 

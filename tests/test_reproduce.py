@@ -156,10 +156,19 @@ ADDED_FIELDS = {
         "centre_of_pressure": "dickinson",
     },
     "environment": {"air_dynamic_viscosity_pa_s": 1.7894e-5},
+    # issue 14: the wing dynamics reading (its default is today's path)
+    "readings": {"wing_dynamics": "prescribed"},
 }
+# Whole sections added after the fixture (issue 14: [dynamics]), each at its defaults.
+ADDED_SECTIONS = ("dynamics",)
 
 
 def _drop_fields_added_after_the_fixture(config: dict) -> None:
+    from hfwr.config import Config
+
+    defaults = Config().model_dump()
+    for section in ADDED_SECTIONS:
+        assert config.pop(section) == defaults[section], f"config.{section} is not its default"
     for section, fields in ADDED_FIELDS.items():
         got = {k: config[section].pop(k) for k in fields if k in config[section]}
         assert got == fields, f"config.{section}: added fields {got} != {fields}"

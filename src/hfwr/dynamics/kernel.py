@@ -143,6 +143,54 @@ def _solve(a: FloatArray, b: FloatArray, free: NDArray[np.bool_]) -> FloatArray:
 
 
 @njit(cache=True)
+def _drives(
+    pp: FloatArray, crank: int, rot: int, psid: float, om: float
+) -> tuple[float, float, float, float, float, float, float, float, float, float]:
+    """The crank's and the rotor's drives: (crank torque, its draw, losses, friction power,
+    current, rotor torque, its draw, losses, friction power, current) [N m, W, W, W, A]."""
+    t_c, p_f, l_f, fr_f, i_f = 0.0, 0.0, 0.0, 0.0, 0.0
+    if crank == CRANK_MOTOR:
+        t_c, p_f, l_f, fr_f, i_f = dc_motor(pp[PP_FV], pp[PP_FVB], pp[PP_FRT], pp[PP_FI0],
+                                            pp[PP_FKV], pp[PP_FN], pp[PP_FETA], pp[PP_FQF],
+                                            max(psid, 0.0))
+    t_r, p_r, l_r, fr_r, i_r = 0.0, 0.0, 0.0, 0.0, 0.0
+    if rot == ROT_FIT:
+        t_r, p_r, l_r = fit_motor(pp[PP_RM], pp[PP_RCAP], pp[PP_RPEL], om)
+    elif rot == ROT_DC:
+        t_r, p_r, l_r, fr_r, i_r = dc_motor(pp[PP_RV], pp[PP_RVB], pp[PP_RRT], pp[PP_RI0],
+                                            pp[PP_RKV], pp[PP_RN], pp[PP_RETA], pp[PP_RQF],
+                                            max(om, 0.0))
+        if t_r < 0.0:  # overrun: the one-way clutch opens, the motor free-runs
+            t_r, p_r, l_r, fr_r = 0.0, pp[PP_RPFREE], pp[PP_RPFREE], 0.0
+    return t_c, p_f, l_f, fr_f, i_f, t_r, p_r, l_r, fr_r, i_r
+
+
+@njit(cache=True)
+def _constrained(
+    mt: FloatArray, rhs: FloatArray, free: NDArray[np.bool_], acc: FloatArray
+) -> FloatArray:
+    """Solve mt acc = rhs for the free accelerations (``acc`` holds the constrained ones and
+    receives the free ones); returns what each constraint must supply (0 where free)."""
+    b = rhs.copy()
+    for i in range(3):
+        for k in range(3):
+            if not free[k]:
+                b[i] -= mt[i, k] * acc[k]
+    sol = _solve(mt, b, free)
+    for i in range(3):
+        if free[i]:
+            acc[i] = sol[i]
+    react = np.zeros(3)
+    for i in range(3):
+        if not free[i]:
+            s = -rhs[i]
+            for k in range(3):
+                s += mt[i, k] * acc[k]
+            react[i] = s
+    return react
+
+
+@njit(cache=True)
 def _rhs(
     y: FloatArray, hs: int, pp: FloatArray, d: FloatArray, wm: FloatArray, c: FloatArray,
     r: FloatArray, chord: FloatArray, dr: FloatArray, code: int, params: FloatArray,
@@ -170,22 +218,8 @@ def _rhs(
                     beta_dot, ddb * psid * psid, db, phi, phid)
     mm, m_psi, m_phi = mass_matrix(wm, e, n, d[D_JC], d[D_JR], beta, db, ddb, phi)
     qd = np.array([psid, phid, om])
-    # motors
-    t_c, p_f, l_f, fr_f, i_f = 0.0, 0.0, 0.0, 0.0, 0.0
-    if crank == CRANK_MOTOR:
-        t_c, p_f, l_f, fr_f, i_f = dc_motor(pp[PP_FV], pp[PP_FVB], pp[PP_FRT], pp[PP_FI0],
-                                            pp[PP_FKV], pp[PP_FN], pp[PP_FETA], pp[PP_FQF],
-                                            max(psid, 0.0))
     rot = int(pp[PP_ROT])
-    t_r, p_r, l_r, fr_r, i_r = 0.0, 0.0, 0.0, 0.0, 0.0
-    if rot == ROT_FIT:
-        t_r, p_r, l_r = fit_motor(pp[PP_RM], pp[PP_RCAP], pp[PP_RPEL], om)
-    elif rot == ROT_DC:
-        t_r, p_r, l_r, fr_r, i_r = dc_motor(pp[PP_RV], pp[PP_RVB], pp[PP_RRT], pp[PP_RI0],
-                                            pp[PP_RKV], pp[PP_RN], pp[PP_RETA], pp[PP_RQF],
-                                            max(om, 0.0))
-        if t_r < 0.0:  # overrun: the one-way clutch opens, the motor free-runs
-            t_r, p_r, l_r, fr_r = 0.0, pp[PP_RPFREE], pp[PP_RPFREE], 0.0
+    t_c, p_f, l_f, fr_f, i_f, t_r, p_r, l_r, fr_r, i_r = _drives(pp, crank, rot, psid, om)
     bearing = d[D_FRIC_ROT] * om / math.sqrt(om * om + 1e-6)
     _, dv_psi, dv_phi = potential_gradient(wm, n, d[D_G], beta, db, phi)
     # generalised forces at zero accelerations, and the aero's acceleration coefficients k
@@ -219,22 +253,7 @@ def _rhs(
         acc[1] = g2 * psid * psid if prescribed else 0.0
     if rot == ROT_CONSTANT:
         free[2] = False
-    b = rhs.copy()
-    for i in range(3):
-        for k in range(3):
-            if not free[k]:
-                b[i] -= mt[i, k] * acc[k]
-    sol = _solve(mt, b, free)
-    for i in range(3):
-        if free[i]:
-            acc[i] = sol[i]
-    react = np.zeros(3)  # what the constraints must supply
-    for i in range(3):
-        if not free[i]:
-            s = -rhs[i]
-            for k in range(3):
-                s += mt[i, k] * acc[k]
-            react[i] = s
+    react = _constrained(mt, rhs, free, acc)
     # the aero's full loads (with the accelerations) and the energy flows
     mb = al[A_MB] + al[A_MB_DPSI] * acc[0] + al[A_MB_DPHI] * acc[1]
     mp = al[A_MP] + al[A_MP_DPSI] * acc[0] + al[A_MP_DPHI] * acc[1]
