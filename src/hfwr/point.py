@@ -244,9 +244,23 @@ def evaluate_points(
         keys = np.stack([p, r, m, np.where(np.isnan(om), -1.0, om)], axis=1)  # NaN: solve
         _, first, back = np.unique(keys, axis=0, return_index=True, return_inverse=True)
         if first.size < p.size:
-            uniq = _evaluate_all(model, p[first], r[first], m[first], om[first], None)
+            uniq = _dispatch(model, p[first], r[first], m[first], om[first], None)
             return _take(uniq, np.asarray(back).ravel())
-    return _evaluate_all(model, p, r, m, om, guess)
+    return _dispatch(model, p, r, m, om, guess)
+
+
+def _dispatch(
+    model: Model,
+    p: FloatArray,
+    r: FloatArray,
+    m: FloatArray,
+    om: FloatArray,
+    guess: tuple[FloatArray, ...] | WarmStart | None,
+) -> PointBatch:
+    """The one dispatch on how the wing moves (readings.wing_dynamics, issue 14): the
+    prescribed kinematics solve the points with :func:`_evaluate_all`, the simulated dynamics
+    with their own limit cycles."""
+    return model.wing_dynamics.evaluate(_evaluate_all, model, p, r, m, om, guess)
 
 
 def _evaluate_all(
@@ -257,7 +271,8 @@ def _evaluate_all(
     om: FloatArray,
     guess: tuple[FloatArray, ...] | WarmStart | None,
 ) -> PointBatch:
-    """:func:`evaluate_points` on checked points, in cache-sized batches."""
+    """:func:`evaluate_points` on checked points under the prescribed kinematics (Eqs 3-12),
+    in cache-sized batches."""
     chunk = model.cfg.numerics.chunk_points
     if p.size <= chunk:
         return _evaluate_chunk(model, p, r, m, om, guess)
@@ -390,6 +405,7 @@ class OperatingPoint:
     alpha: FloatArray
     c_z: FloatArray
     c_x: FloatArray
+    extra: dict[str, Any] = dataclasses.field(default_factory=dict)  # issue 14 hook
 
     @property
     def power_electrical_w(self) -> float:
@@ -445,7 +461,7 @@ class OperatingPoint:
             "residual_nm",
             "status",
         ]
-        return {k: getattr(self, k) for k in keys}
+        return {**{k: getattr(self, k) for k in keys}, **self.extra}
 
 
 def operating_point(
@@ -513,4 +529,5 @@ def operating_point(
         alpha=d.alpha[0],
         c_z=d.c_z[0],
         c_x=d.c_x[0],
+        extra=model.wing_dynamics.summary_extra(b, 0),  # issue 14 hook
     )

@@ -28,6 +28,7 @@ from hfwr.cli import (
     report_cmd,
     reproduce_cmd,
     sensitivity_cmd,
+    simulate_cmd,  # issue 14 hook
     sweep_cmd,
 )
 from hfwr.cli.calibrate import calibrate_app
@@ -173,6 +174,7 @@ for _command in (
     explore_cmd.explore,
     report_cmd.report,
     compare_cmd.compare,
+    simulate_cmd.simulate,  # issue 14 hook
 ):
     app.command()(_command)
 app.add_typer(config_app, name="config")

@@ -11,6 +11,7 @@ from hfwr.cli.options import (
     MAX_POINTS,
     ConfigOpt,
     CsvOpt,
+    DynamicsOpt,
     JsonOpt,
     MaxPointsOpt,
     MotorModelOpt,
@@ -22,6 +23,7 @@ from hfwr.cli.options import (
     check_out_folder,
     check_output,
     output_folder,
+    with_dynamics,
     with_motor_model,
 )
 from hfwr.cli.render import (
@@ -177,6 +179,7 @@ def efficiency(
         ),
     ] = False,
     motor_model: MotorModelOpt = None,
+    dynamics: DynamicsOpt = None,
     max_points: MaxPointsOpt = MAX_POINTS,
     plot: PlotOpt = None,
     csv_path: CsvOpt = None,
@@ -198,7 +201,7 @@ def efficiency(
     from hfwr.readings import build_model
 
     hint = "; pass --max-points N to allow more"
-    cfg = with_motor_model(load_config(config), motor_model)
+    cfg = with_dynamics(with_motor_model(load_config(config), motor_model), dynamics)
     lifts = parse_range(lift, "--lift", max_points, hint)
     ratio_values = parse_range(ratios, "--ratios", max_points, hint)
     check_output(plot, "--plot", figure=True)

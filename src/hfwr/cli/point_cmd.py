@@ -15,6 +15,7 @@ from hfwr.cli.options import (
     MAX_POINTS,
     ConfigOpt,
     CsvOpt,
+    DynamicsOpt,
     JsonOpt,
     MaxPointsOpt,
     MotorModelOpt,
@@ -22,6 +23,7 @@ from hfwr.cli.options import (
     check_count,
     check_output,
     check_powers,
+    with_dynamics,
     with_motor_model,
 )
 from hfwr.cli.render import Column, Csv, Output, notes_lines, render, table
@@ -132,6 +134,7 @@ def point(
         typer.Option("--plot", help="Write a figure of one cycle (e.g. PNG; one point only)."),
     ] = None,
     motor_model: MotorModelOpt = None,
+    dynamics: DynamicsOpt = None,
     quiet: QuietOpt = False,
     max_points: MaxPointsOpt = MAX_POINTS,
     csv_path: CsvOpt = None,
@@ -152,7 +155,7 @@ def point(
     from hfwr.output.caveats import point_mu_rule
     from hfwr.point import operating_point
 
-    cfg = with_motor_model(load_config(config), motor_model)
+    cfg = with_dynamics(with_motor_model(load_config(config), motor_model), dynamics)
     hint = "; pass --max-points N to allow more"
     options = [
         values(power_w, "--power", limit=max_points, hint=hint),

@@ -18,6 +18,7 @@ from hfwr.cli.options import (
     MAX_POINTS,
     ConfigOpt,
     CsvOpt,
+    DynamicsOpt,
     JsonOpt,
     MaxPointsOpt,
     MotorModelOpt,
@@ -31,6 +32,7 @@ from hfwr.cli.options import (
     check_powers,
     check_workers,
     output_folder,
+    with_dynamics,
     with_motor_model,
 )
 from hfwr.cli.render import (
@@ -309,6 +311,7 @@ def sweep(
     plot: PlotOpt = None,
     csv_path: CsvOpt = None,
     wide: WideOpt = False,
+    dynamics: DynamicsOpt = None,
 ) -> None:
     """Sweep power × hybrid ratio (Eqs 17-25) for the best ratio.
 
@@ -323,7 +326,7 @@ def sweep(
     from hfwr.ranges import parse_range
 
     hint = "; pass --max-points N to allow more"
-    cfg = with_motor_model(load_config(config), motor_model)
+    cfg = with_dynamics(with_motor_model(load_config(config), motor_model), dynamics)
     powers = parse_range(power_w, "--power", max_points, hint)
     ratio_values = parse_range(ratios, "--ratios", max_points, hint)
     check_output(plot, "--plot", figure=True)

@@ -67,7 +67,11 @@ def sweep_mu_rule(cfg: Config) -> str:
 
 def point_mu_rule(cfg: Config, mu: float | None = None) -> str:
     """How ``hfwr point`` got μ: its own kinematic μ (``cycle.mu_fixed`` unless given), used
-    as Eq 23's weight too, and what a sweep would use instead."""
+    as Eq 23's weight too, and what a sweep would use instead; a coupling that declares its own
+    ``point_rule`` (the simulated dynamics' emergent μ) gives that."""
+    own = getattr(resolve_readings(cfg).mu_coupling, "point_rule", None)
+    if own is not None:
+        return str(own).format(mu_fixed=cfg.cycle.mu_fixed)
     source = f"cycle.mu_fixed = {cfg.cycle.mu_fixed:g}" if mu is None else f"given μ = {mu:g}"
     return (
         f"kinematic μ = {source}; Eq 23 weight = the point's own μ (a sweep uses "
