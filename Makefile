@@ -4,8 +4,9 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 TEST_STAMP := $(VENV)/.installed-test
+DOCS_STAMP := $(VENV)/.installed-docs
 
-.PHONY: reproduce figures test lint bench clean
+.PHONY: reproduce figures test lint bench docs release-check clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -19,6 +20,10 @@ $(TEST_STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -q -e '.[test]'
 	touch $@ $(STAMP)
 
+$(DOCS_STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install -q -e '.[docs]'
+	touch $@ $(STAMP)
+
 reproduce: $(STAMP)
 	$(BIN)/hfwr reproduce
 
@@ -27,16 +32,26 @@ figures: $(STAMP)
 	$(BIN)/python tools/docs_figures.py
 
 lint: $(TEST_STAMP)
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks tools docs examples
 	$(BIN)/mypy
 
 test: $(TEST_STAMP)
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks tools docs examples
 	$(BIN)/mypy
 	$(BIN)/python -m pytest -n 2
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
+# the documentation site into docs/_build/html: every warning is an error (docs/about.md)
+docs: $(DOCS_STAMP)
+	$(BIN)/sphinx-build -W --keep-going -n -q -b html docs docs/_build/html
+	@echo "docs: docs/_build/html/index.html"
+
+# the wheel in a fresh venv with its dependencies from the index (pip's cache), at full size
+release-check: $(TEST_STAMP)
+	HFWR_RELEASE_CHECK=1 $(BIN)/python -m pytest -p no:xdist tests/test_wheel.py
+
 clean:
 	rm -rf $(VENV) reproduce-out .pytest_cache .mypy_cache .ruff_cache
+	rm -rf docs/_build docs/api docs/examples

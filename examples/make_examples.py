@@ -10,10 +10,10 @@
   the lift, 20 rpm on the rotation speed and 0.1 Hz on the flapping frequency.
 - ``bench_motor_speed.csv``: a known first-order DC motor (``hfwr.physics.motor``:
   Kv = 16,000 rpm/V, winding R = 0.22 Ohm, I0 = 0.12 A, and the brush contact drop of the
-  default ``[motor]``, V_b = 0.0453 V, read from ``hfwr.config.DCMotors().brush_drop_v``, so that ``hfwr calibrate
-  motor --dc``, which holds V_b at the configuration's value, fits the file on the default
-  configuration) through the default ``[motor]`` rotation gear (N = 28, eta = 0.91,
-  Q_f = 5.92e-3 N m) at throttle 10, 15, ..., 100 %: chosen terminal voltages
+  default ``[motor]``, V_b = 0.0453 V, read from ``hfwr.config.DCMotors().brush_drop_v``, so
+  that ``hfwr calibrate motor --dc``, which holds V_b at the configuration's value, fits the
+  file on the default configuration) through the default ``[motor]`` rotation gear (N = 28,
+  eta = 0.91, Q_f = 5.92e-3 N m) at throttle 10, 15, ..., 100 %: chosen terminal voltages
   U = 0.25 V + 0.0375 V/% Thr and rotor torques M = 0.001 N m + 0.0003 N m/% Thr, the current
   and the motor shaft speed from the model (U = R I + V_b + omega_m/Kv), plus Gaussian noise
   (current 0.005 A, voltage 0.002 V, torque 2e-5 N m, speed 20 rpm); seed SEED + 1.

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 from hfwr._cache import configure_numba_cache
 
 __version__ = "0.1.0"
+"""The version of hfwr (the package metadata's, ``hfwr --version``)."""
 
 configure_numba_cache()  # numba's cache in a per-user folder, before numba is imported
 

@@ -49,6 +49,7 @@ IntArray = NDArray[np.int_]
 StatusArray = NDArray[np.int8]
 
 Guess = tuple[FloatArray, ...]  # (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])
+"""A start for the equilibrium solve: (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])."""
 
 
 def _f64(a: Any) -> FloatArray:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+__all__ = ["ConfigError", "ConvergenceError", "DataError", "HfwrError", "InputError"]
+
 
 class HfwrError(Exception):
     """Base class of every error hfwr raises on purpose."""

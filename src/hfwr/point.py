@@ -38,7 +38,8 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-G0 = 9.80665  # standard gravity [m/s^2], for lift in grams-force
+G0 = 9.80665
+"""Standard gravity [m/s^2], for lift in grams-force."""
 EFFICIENCY_POWER = "electrical_drawn"
 """Which power ε (Eq 26) divides by, as every JSON that reports ε names it
 (``efficiency_power``): the electrical power the motors actually draw under

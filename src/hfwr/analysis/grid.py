@@ -16,8 +16,11 @@ __all__ = ["DEFAULT_LIFTS", "DEFAULT_POWERS", "DEFAULT_RATIOS", "check_grid", "p
 FloatArray = NDArray[np.float64]
 
 DEFAULT_POWERS = (10.0, 15.0, 20.0, 25.0, 30.0)  # [W]
+"""The total electrical powers of the default sweep [W] (paper Fig 16: 10-30 W, step 5)."""
 DEFAULT_RATIOS = tuple(np.round(np.linspace(0.0, 1.0, 11), 10))
+"""The hybrid ratios of the default sweep [-] (0 to 1, step 0.1)."""
 DEFAULT_LIFTS = (30.0, 35.0, 40.0)  # [g]
+"""The constant-lift targets of the default efficiency analysis [g] (paper Fig 21)."""
 
 
 def check_grid(powers: ArrayLike, ratios: ArrayLike, cfg: Config) -> tuple[FloatArray, FloatArray]:

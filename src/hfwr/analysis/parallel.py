@@ -69,6 +69,7 @@ __all__ = [
 ]
 
 STORE = "sweep.chunks"
+"""The folder, inside ``--out``, that holds a chunked sweep's chunks and manifest."""
 MANIFEST = "manifest.json"
 CHUNK_POINTS = 2000
 """Points per chunk (about 2-4 s of solving): large enough that writing a chunk costs little
@@ -101,7 +102,7 @@ class Task:
 class ChunkedSweep:
     """A merged chunked sweep: the Dataset, the optimum per power and what ran.
 
-    ``optimum`` is the list of :func:`hfwr.analysis.sweeps.optimum` rows (power order), or
+    ``optimum`` is the list of :func:`hfwr.analysis.optimal_ratio.optimum` rows (power order), or
     with design cases one such list per case. ``computed`` counts the chunks solved by this run
     (the others were resumed).
     """

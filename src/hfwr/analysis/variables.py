@@ -89,3 +89,4 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "reason": ("", "why the point is infeasible ('' if feasible)"),
     "status": ("1", "why the point is infeasible as a code (hfwr.status.Status; 0 = feasible)"),
 }
+"""Every output variable of a sweep: ``{name: (units, description)}`` (the one registry)."""

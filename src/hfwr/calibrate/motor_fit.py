@@ -46,6 +46,8 @@ MOTOR_LINES: dict[str, tuple[str, str, str, str]] = {
     "frequency": ("frequency_hz", "Hz", "frequency_slope_hz_per_pct", "frequency_offset_hz"),
     "torque": ("torque_nm", "N m", "torque_slope_nm_per_pct", "torque_offset_nm"),
 }
+"""The Eq 17-18 lines a bench fit can give: ``{quantity: (column, unit, slope field, offset
+field)}`` of ``[motors]``."""
 
 
 @dataclass(frozen=True)

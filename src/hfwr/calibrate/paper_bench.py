@@ -86,6 +86,7 @@ class BenchLines:
 
 
 PAPER_BENCH = BenchLines()
+"""The paper's own Eq 17-18 lines (:class:`BenchLines` at its defaults)."""
 #: the throttle range the comparison covers [%].
 BENCH_THROTTLE_PCT: FloatArray = np.linspace(10.0, 100.0, 91)
 

@@ -76,6 +76,7 @@ PARAMETERS: dict[str, FitParameter] = {
         ),
     )
 }
+"""Every parameter ``hfwr calibrate model --fit`` can fit, by name."""
 
 
 def parse_parameters(text: str | Sequence[str]) -> list[str]:

@@ -95,6 +95,7 @@ BENCH_COLUMNS: tuple[Column, ...] = (
         ("omega", "speed"),
     ),
 )
+"""The columns of a motor bench CSV (``hfwr calibrate motor``), with units and physical ranges."""
 
 LIFT_COLUMNS: tuple[Column, ...] = (
     Column("power_w", "power", "W", True, 0.0, 1e4, "total electrical power P_total"),
@@ -103,6 +104,7 @@ LIFT_COLUMNS: tuple[Column, ...] = (
     Column("rpm", "rpm", "rpm", False, 0.0, 1e6, "rotation speed [rev/min]", ("omega", "speed")),
     Column("frequency_hz", "frequency", "Hz", False, 0.0, 1000.0, "flapping frequency f"),
 )
+"""The columns of a lift-test CSV (``hfwr calibrate model``), with units and physical ranges."""
 
 MAX_ROWS = 1_000_000
 """The most data rows a calibration file may hold (reading 10⁶ rows takes about 10 s)."""

@@ -143,6 +143,7 @@ app = new_typer(
     "hybrid-ratio sweeps). Units: SI, angles in degrees, lift in grams-force; each option "
     "gives its unit in brackets, e.g. [W].",
 )
+"""The root ``hfwr`` typer app: every command and command group, ``--version``."""
 
 
 @app.callback()

@@ -46,6 +46,7 @@ fit (a test pins them)."""
 calibrate_app = new_typer(
     help="Fit the model to bench data (Eqs 17-18) and to lift tests.",
 )
+"""The ``hfwr calibrate`` command group (``motor``, ``model``)."""
 
 DataOpt = Annotated[
     Path, typer.Option("--data", "-d", help="CSV data file (see docs/calibration.md).")

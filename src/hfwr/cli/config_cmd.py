@@ -13,6 +13,7 @@ from hfwr.cli.render import Output, render
 __all__ = ["config_app", "config_check", "config_show"]
 
 config_app = new_typer(help="Show or check a configuration file.")
+"""The ``hfwr config`` command group (``show``, ``check``)."""
 
 
 def _toml_view(data: dict[str, Any]) -> list[str]:

@@ -49,6 +49,7 @@ __all__ = [
 ]
 
 FIGURE_FORMATS = ("png", "pdf", "svg")
+"""The file suffixes ``--plot`` accepts."""
 
 MAX_POINTS = 1_000_000
 """The most points (grid points, combinations, values of one option) a command computes unless
@@ -88,6 +89,7 @@ JsonOpt = Annotated[
     bool,
     typer.Option("--json", help="Print JSON on stdout instead of text (undefined values: null)."),
 ]
+"""``--json``: print JSON on stdout instead of text."""
 
 QuietOpt = Annotated[
     bool,

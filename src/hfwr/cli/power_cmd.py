@@ -43,6 +43,7 @@ POWER_UNITS = {
     "feasible": "",
     "reason": "",
 }
+"""The unit of each key of ``hfwr power``'s JSON record ("" for a pure number)."""
 
 
 def _view(title: str, data: dict[str, Any] | list[dict[str, Any]]) -> list[Any]:

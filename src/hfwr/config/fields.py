@@ -4,7 +4,8 @@ Every numeric field of :mod:`hfwr.config` is built by :func:`real` or :func:`cou
 TOML boolean or string is not a number, a float is not an integer; a TOML integer is accepted
 for a float field, ``span_m = 1`` is 1 m), finite (no nan or inf) and inside a closed or
 half-open range that its description justifies. The range is kept in the field's JSON-schema
-extra as text (``"[0.01, 2] m"``) so that :mod:`hfwr.config.messages` can name it.
+extra as text (``"[0.01, 2] m"``) so that :mod:`hfwr.config.messages` can name it, with the
+unit beside it (``"m"``) for the reference table (:mod:`hfwr.config.reference`).
 """
 
 from __future__ import annotations
@@ -89,7 +90,7 @@ def real(default: float | None, rng: Range, description: str) -> Any:
         lt=rng.hi if rng.hi_open else None,
         le=None if rng.hi_open else rng.hi,
         description=_description(description, rng),
-        json_schema_extra={"allowed": rng.text(), "kind": rng.kind()},
+        json_schema_extra={"allowed": rng.text(), "kind": rng.kind(), "unit": rng.unit},
     )
 
 
@@ -102,7 +103,7 @@ def count(default: int, rng: Range, description: str) -> Any:
         ge=int(rng.lo) + (1 if rng.lo_open else 0),
         le=int(rng.hi) - (1 if rng.hi_open else 0),
         description=_description(description, rng),
-        json_schema_extra={"allowed": rng.text(), "kind": rng.kind()},
+        json_schema_extra={"allowed": rng.text(), "kind": rng.kind(), "unit": rng.unit},
     )
 
 
@@ -123,7 +124,12 @@ def entries(
     return Field(
         default,
         description=_description(description, rng) + " for each entry",
-        json_schema_extra={"allowed": rng.text(), "kind": rng.kind(), "entries": True},
+        json_schema_extra={
+            "allowed": rng.text(),
+            "kind": rng.kind(),
+            "unit": rng.unit,
+            "entries": True,
+        },
         min_length=min_length,
         max_length=max_length,
     )

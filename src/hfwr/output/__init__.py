@@ -8,3 +8,5 @@
 - :mod:`~hfwr.output.report_html`: report.html;
 - :mod:`~hfwr.output.reproduce`: the orchestration; :mod:`~hfwr.output.report` names it all.
 """
+
+__all__: list[str] = []

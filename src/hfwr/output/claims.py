@@ -36,6 +36,7 @@ __all__ = [
 ]
 
 CRITERIA = {"cz": "max C_Z (Eq 23, the paper's criterion)", "lift": "max mean lift [g]"}
+"""The two criteria every claim is judged by: the paper's max C_Z (Eq 23) and physical lift."""
 CLAIMS: list[dict[str, Any]] = [
     {
         "id": "C1",
@@ -101,6 +102,7 @@ CLAIMS: list[dict[str, Any]] = [
         "criterion": "at every lift target the flapping factor P_shared/P_opt carries more than half of log(gain); P_shared: both motors on a non-flapping rotor at the same lift",
     },
 ]
+"""The paper's claims C1-C9: id, text, the paper's value and how the model judges it."""
 
 
 LABELS = {

@@ -47,7 +47,9 @@ __all__ = [
 ]
 
 PAPER_BAND = {"fig16": (0.7, 0.8), "fig21": (0.5, 0.7)}
+"""The paper's optimal-ratio bands, shaded in Figs 16 and 21."""
 STYLE: Any = {"figure.dpi": 110, "axes.grid": True, "grid.alpha": 0.3, "font.size": 9}
+"""The matplotlib rc settings of every figure hfwr draws."""
 LIFT_VS_POWER_RATIOS = (0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0)
 """The ratios drawn in :func:`lift_vs_power` (those on the sweep's grid)."""
 

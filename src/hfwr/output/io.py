@@ -42,6 +42,7 @@ __all__ = [
 ]
 
 PathLike = str | os.PathLike[str]
+"""A path as the writers accept it: ``str`` or :class:`os.PathLike`."""
 
 # --------------------------------------------------------------------------- JSON values
 

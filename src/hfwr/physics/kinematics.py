@@ -38,7 +38,9 @@ __all__ = [
     "flap_acceleration",
     "flap_angle",
     "flap_rate",
+    "motion_grid",
     "pitch_angle",
+    "pitch_angle_scalar",
     "stroke_phases",
     "wing_motion",
 ]

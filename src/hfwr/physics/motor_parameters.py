@@ -110,8 +110,8 @@ class DCMotor:
         Q_f >= 0, friction torque at the output [N m] (default 0).
     duty_offset : float
         D0 in [0, 1), the throttle-to-duty offset [-]: ``D = D0 + (1 - D0) Thr / 100`` for
-        Thr > 0 and D = 0 at Thr = 0 (:func:`duty`). Default 0 (D = Thr / 100); the presets use
-        the fitted 0.0576 (:data:`DUTY_OFFSET_FIT`).
+        Thr > 0 and D = 0 at Thr = 0 (:func:`~hfwr.physics.motor.duty`). Default 0
+        (D = Thr / 100); the presets use the fitted 0.0576 (:data:`DUTY_OFFSET_FIT`).
     brush_drop_v : float
         V_b >= 0, the brush contact drop [V]: ``U = I R + V_b + omega_m / Kv`` while current
         flows (I > 0; no regeneration). Default 0 (Drela's motor1); the presets use the fitted

@@ -74,6 +74,7 @@ Inflow = MomentumInflow | NoInflow
 INFLOWS: Registry[Inflow] = Registry(
     "readings.inflow", {"momentum": MomentumInflow, "none": NoInflow}
 )
+"""``readings.inflow``: the induced-velocity models by name."""
 
 
 @dataclass(frozen=True)
@@ -115,3 +116,4 @@ SPAN_WEIGHTINGS: Registry[SpanWeighting] = Registry(
     "readings.span_weighting",
     {"dynamic_pressure": DynamicPressureWeighting, "uniform": AreaWeighting},
 )
+"""``readings.span_weighting``: how a wing's C_z(t) averages its elements, by name."""

@@ -73,3 +73,4 @@ MuCoupling = WeightCoupling | KinematicCoupling
 MU_COUPLINGS: Registry[MuCoupling] = Registry(
     "readings.mu_coupling", {"weight": WeightCoupling, "kinematic": KinematicCoupling}
 )
+"""``readings.mu_coupling``: what Eq 25's mu does (weight only, or the fixed point), by name."""

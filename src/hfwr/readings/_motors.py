@@ -213,6 +213,7 @@ RotationDrive = FitRotationDrive | DCRotationDrive
 ROTATION_DRIVES: Registry[RotationDrive] = Registry(
     "readings.motor_model", {"fit": FitRotationDrive, "dc": DCRotationDrive}
 )
+"""``readings.motor_model``: the rotation drives (Eq 18 fit, DC motor), by name."""
 
 
 # --------------------------------------------------------------------------- flapping frequency
@@ -331,3 +332,4 @@ FlapFrequency = Eq18Flapping | LoadFlapping
 FLAP_FREQUENCIES: Registry[FlapFrequency] = Registry(
     "readings.flap_frequency", {"fit": Eq18Flapping, "load": LoadFlapping}
 )
+"""``readings.flap_frequency``: Eq 18's f or the load-driven f, by name."""

@@ -81,6 +81,7 @@ Kinematics = PeriodicKinematics | PaperKinematics
 KINEMATICS: Registry[Kinematics] = Registry(
     "readings.kinematics", {"periodic": PeriodicKinematics, "paper": PaperKinematics}
 )
+"""``readings.kinematics``: the periodic or the printed Eqs 3-4 and 10, by name."""
 
 
 @dataclass(frozen=True)
@@ -156,3 +157,4 @@ FlapInertia = DissipatedInertia | RecoveredInertia
 FLAP_INERTIAS: Registry[FlapInertia] = Registry(
     "readings.flap_inertia", {"dissipated": DissipatedInertia, "recovered": RecoveredInertia}
 )
+"""``readings.flap_inertia``: the flap drive's cycle-mean load, by name."""

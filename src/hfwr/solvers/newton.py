@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["NewtonResult", "newton_broyden"]
+__all__ = ["NewtonResult", "Residual", "newton_broyden"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]

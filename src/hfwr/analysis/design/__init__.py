@@ -6,3 +6,5 @@ Modules: :mod:`~hfwr.analysis.design.space` (variables checked against a configu
 :mod:`~hfwr.analysis.design.evaluate` (objectives, batched evaluation per design, where tasks
 run), :mod:`~hfwr.analysis.design.history` (the record of every evaluation, resumable).
 """
+
+__all__: list[str] = []

@@ -74,6 +74,7 @@ __all__ = [
     "linear",
     "load_polar_table",
     "make_polar",
+    "polar_scalar",
     "sinusoidal",
     "tabulated",
 ]

@@ -53,7 +53,9 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 COP_DICKINSON = 0
+"""Kernel code of ``aero.centre_of_pressure = "dickinson"``."""
 COP_QUARTER_CHORD = 1
+"""Kernel code of ``aero.centre_of_pressure = "quarter_chord"``."""
 _HALF_PI = 0.5 * math.pi
 _TWO_PI = 2.0 * math.pi
 

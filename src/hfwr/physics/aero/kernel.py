@@ -61,12 +61,12 @@ __all__ = [
     "span_sums",
 ]
 
-__all__ = ["HISTORY_FIELDS", "span_sums"]
+__all__ = ["HISTORY_FIELDS", "cycle_sums", "span_sums"]
 
 FloatArray = NDArray[np.float64]
 
-# Per-element histories the kernel writes when asked (first axis of ``hist``).
 HISTORY_FIELDS: tuple[str, ...] = ("w_x", "w_z", "b_star", "alpha", "c_l", "c_d", "c_z", "c_x")
+"""Per-element histories the kernel writes when asked (first axis of ``hist``)."""
 
 # Per-element extra histories of cycle_sums (first axis of ``extra_hist``): the Reynolds number
 # [-], the rotational and added-mass forces normal to the chord [N] and the aerodynamic moment

@@ -61,6 +61,7 @@ CAMBER = 0.04
 """Camber height of ``cambered_plate``, circular arc, at mid-chord [-]."""
 
 NAMED_SECTIONS: tuple[str, ...] = ("flat_plate", "cambered_plate")
+"""The wing sections ``aero.section`` names (besides ``file``)."""
 
 MIN_POINTS = 10
 """Fewest contour points a coordinates file may give."""

@@ -105,7 +105,7 @@ def inflow_rate_scalar(
 ) -> tuple[float, float]:
     """(dW_x/dt, dW_z/dt) [m/s^2]: the time derivative of
     :func:`hfwr.physics.aero.blade_element.velocity_scalar` at constant Omega, v_i and hub
-    inflow (the flapping is the only motion that changes W within a cycle):
+    inflow (the flapping is the only motion that changes W within a cycle)::
 
         dW_x/dt = Omega r sin(beta) beta_dot
         dW_z/dt = -(V_z - v_i) sin(beta) beta_dot - r beta_ddot
