@@ -28,6 +28,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # MathJax 3 from the package, not a CDN: the site works offline
     "numpydoc",
     "myst_nb",
     "hfwr_docs",
@@ -82,7 +83,6 @@ nb_execution_raise_on_error = True
 nb_execution_show_tb = True
 nb_merge_streams = True
 os.environ.setdefault("HFWR_EXAMPLE_SMALL", "1")
-os.environ.setdefault("MPLBACKEND", "Agg")
 
 # The theme
 html_theme = "pydata_sphinx_theme"
@@ -91,7 +91,7 @@ html_theme_options = {
     "navigation_depth": 3,
     "show_toc_level": 2,
     "navbar_align": "left",
-    "header_links_before_dropdown": 7,
+    "header_links_before_dropdown": 4,
     "secondary_sidebar_items": ["page-toc"],
 }
 html_static_path: list[str] = []

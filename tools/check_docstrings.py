@@ -3,8 +3,8 @@
     python tools/check_docstrings.py          # exit 1 and the list of what is missing
 
 A *public module* is any module of the ``hfwr`` package no part of whose dotted name starts
-with an underscore. Each must have a module docstring and an ``__all__``, and every name in
-``__all__`` a docstring of its own:
+with an underscore. Each must have a module docstring and one ``__all__`` (assigned once), and
+every name in ``__all__`` a docstring of its own:
 
 - a function or class: its ``__doc__`` (a dataclass's generated ``Name(field, ...)`` or an
   enum's inherited text does not count);
@@ -27,6 +27,7 @@ import importlib.util
 import inspect
 import pkgutil
 import sys
+import textwrap
 from dataclasses import dataclass, field, is_dataclass
 from enum import Enum
 from functools import cache
@@ -119,7 +120,7 @@ def data_docstrings(modname: str) -> dict[str, str]:
             while j >= 0 and lines[j].lstrip().startswith("#:"):
                 comments.insert(0, lines[j].lstrip()[2:])
                 j -= 1
-            text = "\n".join(comments)
+            text = textwrap.dedent("\n".join(comments))
         if text.strip():
             for name in names:
                 docs[name] = text.strip()
@@ -241,6 +242,10 @@ def inventory(package: str = "hfwr") -> Inventory:
     for modname, mod in mods.items():
         if not (mod.__doc__ or "").strip():
             inv.problems.append(f"{modname}: module docstring")
+        tree = _tree(modname)
+        assigned = [n for n in (tree.body if tree else []) if "__all__" in _targets(n)]
+        if len(assigned) > 1:
+            inv.problems.append(f"{modname}: __all__ assigned {len(assigned)} times")
         names = getattr(mod, "__all__", None)
         if names is None:
             inv.problems.append(f"{modname}: no __all__")

@@ -11,8 +11,10 @@
   :func:`hfwr.config.reference.markdown` (so the page is the schema's, whatever the file).
 - **CLI reference**: ``cli-reference.md`` is replaced, as it is read, by :func:`cli_markdown`,
   a walk over the typer app's command tree (every command, its help and every option).
+- **Benchmarks**: ``benchmarks.md`` is ``benchmarks/RESULTS.md``, headings made consecutive.
 - **Examples**: the jupytext notebooks of ``examples/`` (and the data they read) are copied into
   ``docs/examples/`` (git-ignored) for myst-nb.
+- A displayed equation with the paper's number (``\\tag{N}``) goes to MathJax unwrapped.
 - Long values of module constants (the claims list, the variables registry) are not printed
   in the data's header (``:no-value:``): their docstrings say what they hold; a configuration
   section (a pydantic model) is shown without its long constructor signature.
@@ -127,8 +129,11 @@ def _alias_data(modname: str, name: str) -> list[str]:
     """A typing alias (``tuple[...]``, ``Literal[...]``), which autodata cannot import."""
     origin = _checker.data_origin(modname, name)
     doc = _checker.data_docstrings(origin).get(name, "")
-    value = getattr(importlib.import_module(modname), name)
-    lines = [f".. py:data:: {modname}.{name}", f"   :value: {value!r}", ""]
+    value = repr(getattr(importlib.import_module(modname), name))
+    lines = [f".. py:data:: {name}"]  # in the module automodule set
+    if len(value) <= MAX_VALUE_CHARS:
+        lines.append(f"   :value: {value}")
+    lines.append("")
     return [*lines, *(f"   {line}" for line in doc.splitlines()), ""]
 
 
@@ -301,9 +306,28 @@ def cli_markdown() -> str:
     return "\n".join(lines)
 
 
+def consecutive_headings(text: str) -> str:
+    """Markdown whose headings never skip a level (``#`` then ``###`` becomes ``#``, ``##``),
+    code blocks left alone: benchmarks/RESULTS.md is a log that nests runs freely."""
+    out, fence, last = [], False, 0
+    for line in text.splitlines():
+        if line.lstrip().startswith("```"):
+            fence = not fence
+        match = None if fence else re.match(r"^(#{1,6}) ", line)
+        if match:
+            level = min(len(match.group(1)), last + 1)
+            line = "#" * level + line[len(match.group(1)) :]
+            last = level
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
 def source_read(app_: Sphinx, docname: str, source: list[str]) -> None:
-    """``configuration`` and ``cli-reference`` are generated now, from the code."""
-    if docname == "configuration":
+    """``configuration``, ``cli-reference`` and ``benchmarks`` are generated now: from the
+    schema, the typer app and benchmarks/RESULTS.md."""
+    if docname == "benchmarks":
+        source[0] = consecutive_headings((ROOT / "benchmarks" / "RESULTS.md").read_text("utf-8"))
+    elif docname == "configuration":
         from hfwr.config.reference import markdown
 
         source[0] = markdown()
@@ -338,6 +362,19 @@ def _home_target(target: str, modname: str | None) -> str | None:
     return None
 
 
+def _local_alias(target: str, modname: str | None) -> bool:
+    """``target`` is a typing alias a module assigns for its annotations (``FloatArray``), not
+    exported: shown as its name, since it is no part of the API."""
+    if not modname or "." in target or not modname.startswith("hfwr"):
+        return False
+    try:
+        value = getattr(importlib.import_module(modname), target, None)
+    except ImportError:
+        return False
+    exported = target in getattr(importlib.import_module(modname), "__all__", ())
+    return value is not None and typing.get_origin(value) is not None and not exported
+
+
 def _imports(modname: str) -> dict[str, str]:
     try:
         return _checker.module_imports(modname)
@@ -353,6 +390,8 @@ def missing_reference(
         return None
     target = node.get("reftarget", "")
     home = _home_target(target, node.get("py:module"))
+    if home is None and _local_alias(target, node.get("py:module")):
+        return contnode  # a module's own array alias (FloatArray = NDArray[...]): its name
     if home is None or home == target:
         return None
     domain = env.get_domain("py")
@@ -389,6 +428,20 @@ def process_docstring(
     lines[:] = [escape_bars(line) for line in lines]
 
 
+# --------------------------------------------------------------------------- maths
+
+
+def tagged_equations(app_: Sphinx, doctree: nodes.document) -> None:
+    """A displayed equation numbered as the paper numbers it (``\\tag{3}``) is passed to
+    MathJax whole, in an ``equation*``: Sphinx would wrap a multi-line one in ``split``, where
+    a tag is not allowed."""
+    for node in doctree.findall(nodes.math_block):
+        latex = node.astext()
+        if "\\tag{" in latex and not node.get("nowrap"):
+            node["nowrap"] = True
+            node.children = [nodes.Text(f"\\begin{{equation*}}{latex}\\end{{equation*}}")]
+
+
 # --------------------------------------------------------------------------- signatures
 
 
@@ -417,5 +470,6 @@ def setup(app_: Sphinx) -> dict[str, Any]:
     app_.connect("autodoc-process-docstring", process_docstring)
     app_.connect("builder-inited", builder_inited)
     app_.connect("source-read", source_read)
+    app_.connect("doctree-read", tagged_equations)
     app_.connect("missing-reference", missing_reference)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}

@@ -175,8 +175,8 @@ def locked_folder(folder: Path, option: str = "--out") -> Iterator[Path]:
 
 @dataclass
 class ResultSet:
-    """A result set being written: put files under :attr:`staging`; after the ``with`` block
-    :attr:`published` lists their final paths (inside :attr:`folder`)."""
+    """A result set being written: put files under ``staging``; after the ``with`` block
+    ``published`` lists their final paths (inside ``folder``)."""
 
     folder: Path
     command: str

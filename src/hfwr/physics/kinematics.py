@@ -39,6 +39,7 @@ __all__ = [
     "flap_angle",
     "flap_rate",
     "motion_grid",
+    "motion_scalar",
     "pitch_angle",
     "pitch_angle_scalar",
     "stroke_phases",

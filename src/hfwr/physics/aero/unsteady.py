@@ -103,9 +103,10 @@ def inflow_rate_scalar(
     sin_psi: float,
     cos_psi: float,
 ) -> tuple[float, float]:
-    """(dW_x/dt, dW_z/dt) [m/s^2]: the time derivative of
-    :func:`hfwr.physics.aero.blade_element.velocity_scalar` at constant Omega, v_i and hub
-    inflow (the flapping is the only motion that changes W within a cycle)::
+    """(dW_x/dt, dW_z/dt) [m/s^2] of an element, at constant Omega, v_i and hub inflow.
+
+    The time derivative of :func:`hfwr.physics.aero.blade_element.velocity_scalar` (the flapping
+    is the only motion that changes W within a cycle)::
 
         dW_x/dt = Omega r sin(beta) beta_dot
         dW_z/dt = -(V_z - v_i) sin(beta) beta_dot - r beta_ddot
