@@ -83,6 +83,12 @@ nb_execution_raise_on_error = True
 nb_execution_show_tb = True
 nb_merge_streams = True
 os.environ.setdefault("HFWR_EXAMPLE_SMALL", "1")
+# The notebook kernels' own profile (in the build folder): ipykernel would log, once per
+# kernel, that its local TCP sockets are unencrypted, which reads like a warning of the build.
+_profile = HERE / "_build" / "ipython" / "profile_default"
+_profile.mkdir(parents=True, exist_ok=True)
+(_profile / "ipython_kernel_config.py").write_text('c.IPKernelApp.log_level = "ERROR"\n')
+os.environ["IPYTHONDIR"] = str(_profile.parent)
 
 # The theme
 html_theme = "pydata_sphinx_theme"

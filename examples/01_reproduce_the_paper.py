@@ -50,7 +50,7 @@ print(cfg.name, "|", len(POWERS), "powers x", len(RATIOS), "ratios")
 # %%
 ds, optimum = sweep_with_optimum(cfg, POWERS, RATIOS)
 columns = ["power_w", "ratio_max_cz", "cz_gain_vs_rotor", "ratio_max_lift", "lift_max_g",
-           "lift_gain_vs_rotor"]  # fmt: skip
+           "lift_gain_vs_rotor"]
 pd.DataFrame(optimum)[columns].round(3)
 
 # %% [markdown]

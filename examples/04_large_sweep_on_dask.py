@@ -64,7 +64,7 @@ result.dataset
 # %%
 print(sorted(p.name for p in (out / "sweep.chunks").iterdir())[:5])
 again = run_chunked(cfg, POWERS, RATIOS, out, scheduler=client, resume=True,
-                    chunk_points=CHUNK_POINTS)  # fmt: skip
+                    chunk_points=CHUNK_POINTS)
 print(f"resumed: {again.computed} of {again.chunks} chunks computed")
 
 # %%

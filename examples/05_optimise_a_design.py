@@ -90,7 +90,7 @@ pd.DataFrame(
         {"design": "optimised", "phi_max_deg": optimised.pitch.phi_max_deg,
          "ratio": best["x:ratio"], "ε [g/W]": best["efficiency_g_per_w"]},
     ]
-).round(3)  # fmt: skip
+).round(3)
 
 # %% [markdown]
 # Every evaluation is in the history (feasible or not, with its status and reason):
@@ -100,11 +100,11 @@ history = pd.DataFrame(result.history.rows)
 fig, ax = plt.subplots(figsize=(5, 3.2))
 ok = history["feasible"].astype(bool)
 ax.scatter(history["x:ratio"][ok], history["x:pitch.phi_max_deg"][ok],
-           c=history["efficiency_g_per_w"][ok], cmap="viridis", label="feasible")  # fmt: skip
+           c=history["efficiency_g_per_w"][ok], cmap="viridis", label="feasible")
 ax.scatter(history["x:ratio"][~ok], history["x:pitch.phi_max_deg"][~ok], marker="x",
-           color="grey", label="infeasible")  # fmt: skip
+           color="grey", label="infeasible")
 ax.scatter([best["x:ratio"]], [best["x:pitch.phi_max_deg"]], marker="*", s=200, color="red",
-           label="best")  # fmt: skip
+           label="best")
 ax.set_xlabel("hybrid ratio ϑ [-]")
 ax.set_ylabel("φ_max [deg]")
 ax.legend(fontsize=8)

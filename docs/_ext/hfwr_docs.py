@@ -252,8 +252,14 @@ def copy_examples(app_: Sphinx) -> None:
             shutil.copyfile(src, dst)
 
 
+_generated: dict[str, str] = {}
+
+
 def builder_inited(app_: Sphinx) -> None:
-    """Generate the API pages and the example copies; run the docstring check."""
+    """Generate the API pages and the example copies; run the docstring check. The CLI page is
+    made now, before autodoc has touched the command functions (``autodoc_preserve_defaults``
+    rewrites their defaults, which typer reads)."""
+    _generated["cli-reference"] = cli_markdown()
     check_docstrings(app_)
     write_api_pages(app_)
     copy_examples(app_)
@@ -322,6 +328,16 @@ def consecutive_headings(text: str) -> str:
     return "\n".join(out) + "\n"
 
 
+GENERATED_PAGES = ("benchmarks", "cli-reference", "configuration")
+
+
+def always_reread(
+    app_: Sphinx, env: BuildEnvironment, added: set[str], changed: set[str], removed: set[str]
+) -> list[str]:
+    """The generated pages depend on code, not on their files: read them in every build."""
+    return [d for d in GENERATED_PAGES if d in env.found_docs]
+
+
 def source_read(app_: Sphinx, docname: str, source: list[str]) -> None:
     """``configuration``, ``cli-reference`` and ``benchmarks`` are generated now: from the
     schema, the typer app and benchmarks/RESULTS.md."""
@@ -332,7 +348,7 @@ def source_read(app_: Sphinx, docname: str, source: list[str]) -> None:
 
         source[0] = markdown()
     elif docname == "cli-reference":
-        source[0] = cli_markdown()
+        source[0] = _generated.get("cli-reference") or cli_markdown()
 
 
 # --------------------------------------------------------------------------- references
@@ -470,6 +486,7 @@ def setup(app_: Sphinx) -> dict[str, Any]:
     app_.connect("autodoc-process-docstring", process_docstring)
     app_.connect("builder-inited", builder_inited)
     app_.connect("source-read", source_read)
+    app_.connect("env-get-outdated", always_reread)
     app_.connect("doctree-read", tagged_equations)
     app_.connect("missing-reference", missing_reference)
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
