@@ -48,9 +48,10 @@ docs: $(DOCS_STAMP)
 	$(BIN)/sphinx-build -W --keep-going -n -q -b html docs docs/_build/html
 	@echo "docs: docs/_build/html/index.html"
 
-# the wheel in a fresh venv with its dependencies from the index (pip's cache), at full size
+# the release as a new user gets it: the wheel and the sdist, each in a fresh venv with pip's
+# cache off (make test runs the wheel from pip's cache); tests/test_wheel.py
 release-check: $(TEST_STAMP)
-	HFWR_RELEASE_CHECK=1 $(BIN)/python -m pytest -p no:xdist tests/test_wheel.py
+	HFWR_RELEASE_CHECK=1 $(BIN)/python -m pytest -n 0 tests/test_wheel.py
 
 clean:
 	rm -rf $(VENV) reproduce-out .pytest_cache .mypy_cache .ruff_cache
