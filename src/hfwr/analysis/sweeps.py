@@ -76,7 +76,7 @@ def solve_grid(
     f), Newton's Jacobian and the spin-up screen's verdict; :func:`hfwr.solvers.waves`). The
     points of a slice are solved together. Returns the points in flat (C) order of the grid.
     Under ``numerics.cold_start = "bracket"`` (the reference path), or where a wave would hold
-    fewer than :data:`MIN_WAVE` points, every point is solved cold in one batch.
+    fewer than ``MIN_WAVE`` points, every point is solved cold in one batch.
     """
     p, r, m = np.broadcast_arrays(*(np.asarray(a, float) for a in (power, ratio, mu)))
     shape = p.shape

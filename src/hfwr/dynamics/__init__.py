@@ -9,3 +9,6 @@ Modules: :mod:`~hfwr.dynamics.mass` (mass moments, the Lagrangian mass matrix),
 :mod:`~hfwr.dynamics.points` (the simulated points as a :class:`hfwr.point.PointBatch`).
 Reached through ``readings.wing_dynamics = "simulated"`` (:mod:`hfwr.readings`).
 """
+
+__all__: list[str] = []
+"""The package exports nothing itself: its modules are the API."""

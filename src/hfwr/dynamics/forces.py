@@ -65,6 +65,8 @@ A_MB_DPSI, A_MB_DPHI, A_MP_DPSI, A_MP_DPHI, A_Q_DPSI, A_Q_DPHI, A_T_DPSI, A_T_DP
 )
 N_AERO = 12
 AeroLoads = FloatArray
+"""The ``N_AERO`` generalised aerodynamic loads of one instant (the ``A_*`` indices): flap
+moment, hinge moment, torque, thrust and their derivatives in the crank and pitch rates."""
 
 
 @njit(cache=True)

@@ -60,6 +60,7 @@ Y_DAMP, Y_STUCK_UP, Y_STUCK_DN, Y_OMEGA, Y_CRANKW, Y_ROTW, Y_CONTACT, Y_ROTTQ = 
     14, 15, 16, 17, 18, 19, 20, 21,
 )
 NY = 22
+"""Length of the integrator's state vector: 6 degrees-of-freedom entries and 16 accumulators."""
 
 # per-point parameters pp[p, :]
 PP_CRANK, PP_FV, PP_FVB, PP_FRT, PP_FI0, PP_FKV, PP_FN, PP_FETA, PP_FQF = 0, 1, 2, 3, 4, 5, 6, 7, 8
@@ -79,6 +80,7 @@ ND = 15
 # records per step boundary
 R_T, R_PSI, R_PSID, R_PHI, R_PHID, R_OM, R_THRUST, R_HINGE, R_IF, R_IR, R_BETA, R_BDOT = range(12)
 NREC = 12
+"""Quantities recorded at every step boundary (the ``R_*`` indices), for the histories."""
 
 # flags
 F_OK, F_STALLED, F_NONFINITE, F_EVENTS = 0, 1, 2, 3

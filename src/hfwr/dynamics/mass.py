@@ -5,21 +5,21 @@ Coordinates: the crank angle psi (the stroke beta(psi) = beta_INIT - beta_AMP co
 pitch phi about the span axis at x0 = ``geometry.pitch_axis_frac`` chords from the leading
 edge (nose up positive), and the rotor angle (rate Omega about Z). A point of a wing at span
 r from the flap hinge and xi aft of the pitch axis sits, in the rotor's frame (radial,
-tangential = x_bl, vertical), at
+tangential = x_bl, vertical), at::
 
     a = e + r cos(beta) + xi sin(phi) sin(beta)
     b = -xi cos(phi)
     h = r sin(beta) - xi sin(phi) cos(beta)
 
 so with the wing's mass moments per wing (uniform over the planform: element masses m_e,
-chord c_e, d_e = (0.5 - x0) c_e the element's centre of mass aft of the axis)
+chord c_e, d_e = (0.5 - x0) c_e the element's centre of mass aft of the axis)::
 
     M = sum m_e,   S_b = sum m_e r_e,   I_b = sum m_e r_e^2            (flap)
     S_d = sum m_e d_e,   P = sum m_e r_e d_e,   J = sum m_e (c_e^2/12 + d_e^2)   (pitch)
 
 the kinetic energy of one wing is (derived term by term in docs/model.md; Whitney & Wood
 2010, J. Fluid Mech. 660:197, Sec 2.2 write the same terms for a flapping wing without the
-rotor)
+rotor)::
 
     T_w = 1/2 [A beta_dot^2 + 2 B beta_dot phi_dot + C phi_dot^2 + D Omega^2]
           + Omega (E phi_dot + F beta_dot)
@@ -35,7 +35,7 @@ flapping acceleration acting on the mass offset (a lagging trailing edge pitches
 beta = 0, towards the rotor plane), and the Omega E, Omega F terms the Coriolis couplings.
 
 With beta_dot = beta'(psi) psi_dot the mass matrix over (psi_dot, phi_dot, Omega) of n wings on
-a crank of inertia J_c and a rotor of fixed inertia J_r is
+a crank of inertia J_c and a rotor of fixed inertia J_r is::
 
     [[J_c + n A b'^2,  n B b',  n F b'],
      [n B b',          n C,     n E   ],

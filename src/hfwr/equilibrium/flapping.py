@@ -152,7 +152,7 @@ def solve_equilibrium(
     given-f equilibrium at that f (Newton's (Omega, v_i) where it converged on all three), so
     the spin-up rule and every closure apply unchanged. ``guess`` is (Omega, v_i),
     (Omega, v_i, f) or a :class:`WarmStart` (a solved neighbour's, for a continuation);
-    ``detail`` adds the loads' histories (:attr:`Equilibrium.detail`).
+    ``detail`` adds the loads' histories (``Equilibrium.detail``).
     """
     warm = None if guess is None else WarmStart.of(guess)
     load = drive.flap_from_load

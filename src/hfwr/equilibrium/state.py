@@ -22,6 +22,7 @@ IntArray = NDArray[np.int_]
 StatusArray = NDArray[np.int8]
 
 Guess = tuple[FloatArray, ...]  # (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])
+"""A start for the equilibrium solve: (Omega [rad/s], v_i [m/s]) or (Omega, v_i, f [Hz])."""
 
 #: unknowns of the equilibrium Newton, in the order of its rows: Omega, v_i, f
 N_UNKNOWNS = 3

@@ -38,7 +38,10 @@ __all__ = [
     "flap_acceleration",
     "flap_angle",
     "flap_rate",
+    "motion_grid",
+    "motion_scalar",
     "pitch_angle",
+    "pitch_angle_scalar",
     "stroke_phases",
     "wing_motion",
 ]

@@ -147,3 +147,4 @@ WingDynamics = PrescribedDynamics | SimulatedDynamics
 WING_DYNAMICS: Registry[WingDynamics] = Registry(
     "readings.wing_dynamics", {"prescribed": PrescribedDynamics, "simulated": SimulatedDynamics}
 )
+"""``readings.wing_dynamics``: how the wing moves, prescribed (Eqs 3-12) or simulated."""
