@@ -57,7 +57,7 @@ simulated = prescribed.with_updates({"readings.wing_dynamics": "simulated"})
 model = hfwr.build_model(simulated)
 batch = evaluate_points(model, POWER_W, 0.7, simulated.cycle.mu_fixed)
 point = point_outputs(batch)
-pd.Series(point)
+pd.Series({k: f"{v:.4g}" if isinstance(v, float) else v for k, v in point.items()})
 
 # %%
 history = cycle_history(batch)
