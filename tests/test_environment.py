@@ -109,7 +109,7 @@ def test_sweep_on_a_tls_cluster_with_a_security_file(tmp_path: Path) -> None:
         processes=False,
         protocol="tls://",
         security=sec,
-        dashboard_address=None,
+        dashboard_address=":0",  # a free port: no clash with another cluster
     ) as cluster:
         address = cluster.scheduler_address
         assert address.startswith("tls://")
