@@ -20,8 +20,9 @@ import generate  # noqa: E402
 REL = 1e-12
 ABS = 1e-13
 # keys added after the fixtures were stored (issue 12: the integer ``status`` of each point
-# beside its ``reason``); every stored key must still be there with its stored value
-ADDED_KEYS = {"status"}
+# beside its ``reason``; issue 13: each point's figure of merit and the Reynolds range it
+# meets); every stored key must still be there with its stored value
+ADDED_KEYS = {"status", "figure_of_merit", "reynolds_min", "reynolds_max"}
 
 # Issue 16 (continuation): where a root find or minimiser now starts each trial from its
 # previous trial's solution (with its Newton Jacobian), the equilibria it sees differ in

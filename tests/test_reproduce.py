@@ -24,6 +24,8 @@ FIGURES = [
     "lift_vs_ratio",
     "lift_vs_power",
     "gain_decomposition",
+    "mu_vs_ratio_simulated",
+    "fig14_simulated",
 ]
 CLAIM_IDS = [f"C{i}" for i in range(1, 10)]
 # one worker runs every test here, so the module fixture runs reproduce once, not per worker
@@ -34,7 +36,12 @@ READING_NAMES = [
     "self-consistent-printed",
     "one-pass-rest-max",
     "one-pass-dc",
+    "one-pass-neuralfoil",
+    "simulated",
 ]
+NEW_READINGS = ("one-pass-neuralfoil", "simulated")
+"""Readings added after tests/regression/claims.json was stored (issues 13, 14): their claims
+are known additions to the document; every stored reading's are compared exactly."""
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +61,9 @@ def test_every_file_exists_and_pngs_are_valid(run: tuple[Path, dict]) -> None:
         height = int.from_bytes(data[20:24], "big")
         assert width >= 600 and height >= 400, (stem, width, height)
         assert len(data) > 20_000, stem
-    for stem in ("fig14_kinematics", "fig18_inflow_angle", "sweep_one-pass", "efficiency_one-pass"):
+    for stem in ("fig14_kinematics", "fig18_inflow_angle", "sweep_one-pass", "efficiency_one-pass",
+                 "mu_vs_ratio_simulated", "fig14_simulated", "sweep_simulated",
+                 "efficiency_one-pass-neuralfoil"):
         ds = xr.open_dataset(out / f"{stem}.nc", engine="h5netcdf")
         assert ds.data_vars
         ds.close()
@@ -143,7 +152,54 @@ def test_claims_are_unchanged_from_the_stored_fixture(run: tuple[Path, dict]) ->
     doc.pop("timing_s", None)
     stored = json.loads((HERE / "claims.json").read_text())
     _drop_new_fields_at_their_defaults(doc["config"], stored["config"], DEFAULTS, "config")
+    _drop_new_readings(doc, stored)
     assert_same(doc, stored, "claims")
+
+
+def _reading_of(key: str) -> str:
+    return key.split(":")[0]
+
+
+def _drop_new_readings(got: dict, stored: dict) -> None:
+    """Remove the claims of :data:`NEW_READINGS` (and nothing else) from ``got``: each of them
+    must be there, in the readings and in every claim's model, holds and evaluable, and every
+    other key of those tables must be a stored one (checked by assert_same afterwards)."""
+    known = {_reading_of(k) for k in stored["readings"]}
+    assert not known & set(NEW_READINGS), "a new reading is in the fixture: drop it from the list"
+    added = {_reading_of(k) for k in got["readings"]} - known
+    assert added == set(NEW_READINGS), f"readings not in the fixture: {sorted(added)}"
+    tables = [got["readings"]] + [
+        c[part] for c in got["claims"] for part in ("model", "holds", "evaluable", "why_not")
+    ]
+    for table in tables:
+        for key in [k for k in table if _reading_of(k) in NEW_READINGS]:
+            del table[key]
+
+
+def test_the_fixture_comparison_allows_only_the_new_readings() -> None:
+    """The extension cannot hide a change: a stored reading's changed or missing verdict, or a
+    reading that is neither stored nor listed, still fails."""
+    from test_regression import assert_same
+
+    stored = {"readings": {"a:cz": {}}, "claims": [{"model": {"a:cz": 1.0}, "holds": {"a:cz": True},
+                                                     "evaluable": {"a:cz": True}, "why_not": {}}]}
+    got = json.loads(json.dumps(stored))
+    for name in NEW_READINGS:
+        got["readings"][f"{name}:cz"] = {}
+        for part, v in (("model", 2.0), ("holds", False), ("evaluable", True), ("why_not", "x")):
+            got["claims"][0][part][f"{name}:cz"] = v
+    ok = json.loads(json.dumps(got))
+    _drop_new_readings(ok, stored)
+    assert_same(ok, stored)
+    changed = json.loads(json.dumps(got))
+    changed["claims"][0]["holds"]["a:cz"] = False
+    _drop_new_readings(changed, stored)
+    with pytest.raises(AssertionError):
+        assert_same(changed, stored)
+    stray = json.loads(json.dumps(got))
+    stray["readings"]["b:cz"] = {}
+    with pytest.raises(AssertionError):
+        _drop_new_readings(stray, stored)
 
 
 DEFAULTS = json.loads(json.dumps(__import__("hfwr").load_config().model_dump()))

@@ -15,7 +15,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hfwr.physics.aero.kernel import HISTORY_FIELDS, span_sums
+from hfwr.physics.aero.hinge_moment import centre_of_pressure_code
+from hfwr.physics.aero.kernel import EXTRA_HISTORY_FIELDS, HISTORY_FIELDS, CycleSums, cycle_sums
+from hfwr.physics.aero.pitch_rates import pitch_rates
 from hfwr.physics.kinematics import WingMotion, stroke_phases
 from hfwr.readings import Model
 
@@ -52,6 +54,12 @@ class CycleDetail:
     ``c_z``, ``c_x``, ``c_l``, ``c_d`` average the elements (``model.span_weighting``);
     ``thrust_t`` and ``torque_t`` sum all elements and wings. Stroke means (``*_up``,
     ``*_down``) are plain means over each stroke's samples, as Eq 23 writes them.
+
+    ``re_min``, ``re_max`` (P,): the smallest and largest element Reynolds number
+    Re = |W| c / nu met over the cycle [-]; ``hinge_moment`` (P, 2n): the aerodynamic moment
+    about the pitch axis of one wing, summed over its span [N m], positive nose-up
+    (:func:`hfwr.physics.aero.hinge_moment.element_hinge_moment_scalar`; with the unsteady
+    terms where they are switched on). None where a producer does not give them.
     """
 
     s: FloatArray
@@ -69,6 +77,9 @@ class CycleDetail:
     torque_t: FloatArray
     loads: CycleLoads
     means: dict[str, FloatArray]
+    re_min: FloatArray | None = None
+    re_max: FloatArray | None = None
+    hinge_moment: FloatArray | None = None
 
 
 def evaluate_cycle(
@@ -90,7 +101,9 @@ def evaluate_cycle(
         model.counter.add(f.size, f.size * blade.r.size * 2 * n)
     s, w = stroke_phases(mu, n)  # (P, 2n)
     motion = model.kinematics.cycle_motion(cfg.flap, cfg.pitch, f, mu, s)
-    thrust_t, torque_t, flap_power_t, hist = _span_sums(model, omega, v_i, motion, detail)
+    thrust_t, torque_t, flap_power_t, hist, sums = _span_sums(
+        model, omega, v_i, motion, detail, f, mu
+    )
     flap_power_w = np.sum(w * flap_power_t, axis=-1)
     loads = CycleLoads(
         thrust_n=np.sum(w * thrust_t, axis=-1),
@@ -101,6 +114,9 @@ def evaluate_cycle(
     if not detail:
         return loads, {}
     extra: dict[str, Any] = dict(zip(HISTORY_FIELDS, hist, strict=True))
+    assert sums.re_range is not None and sums.extra is not None
+    extra.update(dict(zip(EXTRA_HISTORY_FIELDS, sums.extra, strict=True)))
+    extra["re_range"] = sums.re_range
     extra.update(
         s=s,
         w=w,
@@ -114,15 +130,35 @@ def evaluate_cycle(
 
 
 def _span_sums(
-    model: Model, omega: FloatArray, v_i: FloatArray, motion: WingMotion, detail: bool
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    model: Model,
+    omega: FloatArray,
+    v_i: FloatArray,
+    motion: WingMotion,
+    detail: bool,
+    f: FloatArray,
+    mu: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, CycleSums]:
     """Thrust [N], torque [N m] and flap power [W] of all wings per time sample, (P, 2n) each,
-    from the fused kernel; with ``detail`` also its per-element histories
-    (HISTORY_FIELDS x P x n_elements x 2n), else a placeholder."""
-    blade, env = model.blade, model.cfg.environment
+    from the fused kernel (:func:`hfwr.physics.aero.kernel.cycle_sums`); with ``detail`` also
+    its per-element histories (HISTORY_FIELDS x P x n_elements x 2n, else a placeholder) and
+    the kernel's Reynolds range and extra histories (Re, unsteady forces, hinge moment).
+
+    With ``aero.rotational_circulation`` or ``aero.added_mass`` on, the pitch rates of the
+    prescribed stepping (:func:`hfwr.physics.aero.pitch_rates.pitch_rates`, at the phases of
+    ``motion``) and the flap acceleration give the unsteady forces, which join Eq 16's in the
+    sums; with both off the kernel runs exactly Eqs 1-2 and 13-16 (bit for bit).
+    """
+    cfg, blade = model.cfg, model.blade
+    env, aero = cfg.environment, cfg.aero
     shape = (len(HISTORY_FIELDS), *motion.beta.shape[:1], blade.r.size, motion.beta.shape[1])
-    hist = np.empty(shape if detail else (1, 1, 1, 1))
-    sums = span_sums(
+    hist = np.empty(shape) if detail else None
+    rates = None
+    if aero.rotational_circulation or aero.added_mass:
+        phi_dot, phi_ddot = pitch_rates(
+            cfg.pitch, f, mu, motion.s, periodic=model.kinematics.periodic
+        )
+        rates = np.stack([np.asarray(motion.beta_ddot, dtype=np.float64), phi_dot, phi_ddot])
+    sums = cycle_sums(
         blade.r,
         blade.chord,
         blade.dr,
@@ -136,11 +172,19 @@ def _span_sums(
         np.ascontiguousarray(motion.beta, dtype=np.float64),
         np.ascontiguousarray(motion.beta_dot, dtype=np.float64),
         np.ascontiguousarray(motion.phi, dtype=np.float64),
-        *model.polar.kernel_args(),
-        detail,
-        hist,
+        model.polar.kernel_args(),
+        nu=env.kinematic_viscosity_m2_s,
+        hist=hist,
+        rates=rates,
+        rotational=aero.rotational_circulation,
+        added_mass=aero.added_mass,
+        pitch_axis_frac=cfg.geometry.pitch_axis_frac,
+        cop_code=centre_of_pressure_code(aero.centre_of_pressure),
+        reynolds_range=detail,
+        extra_history=detail,
     )
-    return sums[0], sums[1], sums[2], hist
+    placeholder = np.empty((1, 1, 1, 1))
+    return sums.thrust, sums.torque, sums.flap_power, placeholder if hist is None else hist, sums
 
 
 def _f64(a: Any) -> FloatArray:
@@ -194,5 +238,8 @@ def cycle_detail(
         torque_t=x["torque_t"],
         loads=loads,
         means=means,
+        re_min=x["re_range"][:, 0],
+        re_max=x["re_range"][:, 1],
+        hinge_moment=np.sum(x["m_pitch"], axis=1),
         **c,
     )

@@ -20,6 +20,8 @@ from hfwr.config import Config
 from hfwr.equilibrium import Drive, Equilibrium, WarmStart, solve_equilibrium
 from hfwr.errors import InputError
 from hfwr.loads import CycleDetail, cycle_detail
+from hfwr.physics.aero.blade_element import discretise
+from hfwr.physics.aero.figure_of_merit import figure_of_merit
 from hfwr.physics.cycle import cycle_lift_coefficient, upstroke_force_coefficient
 from hfwr.physics.kinematics import check_mu
 from hfwr.physics.power import PowerSplit, check_power, check_ratio, split_power
@@ -35,6 +37,8 @@ __all__ = [
     "flap_from_load",
     "merge_batches",
     "operating_point",
+    "point_figure_of_merit",
+    "reynolds_range",
     "rotation_drive",
 ]
 
@@ -182,6 +186,30 @@ def merge_batches(parts: list[PointBatch], index: list[NDArray[np.int_]]) -> Poi
     waves are put back in grid order."""
     order = np.argsort(np.concatenate(index), kind="stable")
     return _take(_concat(parts), order)
+
+
+def point_figure_of_merit(batch: PointBatch, cfg: Config) -> FloatArray:
+    """Figure of merit of each point [-] (issue 13), shaft-power based:
+    FM = T^1.5 / sqrt(2 rho A) / P_shaft (:func:`hfwr.physics.aero.figure_of_merit.
+    figure_of_merit`), T the cycle-mean lift [N], A = pi (e + span)^2 the disc of the
+    momentum inflow, and P_shaft the mechanical power the two drives deliver to the wings:
+    ``power_rot_aero_w`` (Omega times the aerodynamic plus friction torque; under the
+    simulated dynamics the rotation motor's mean shaft power) plus the flap drive's
+    ``flap_drive_w`` (under the simulated dynamics the crank's mean power). Not the
+    electrical power: motor losses are not the rotor's. NaN where T < 0 or P_shaft <= 0."""
+    area = discretise(cfg.geometry).disc_area
+    shaft = batch.power_rot_aero_w + batch.equilibrium.loads.flap_drive_w
+    return figure_of_merit(batch.lift_n, shaft, cfg.environment.air_density_kg_m3, area)
+
+
+def reynolds_range(batch: PointBatch) -> tuple[FloatArray, FloatArray]:
+    """(smallest, largest) element Reynolds number |W| c / nu met over each point's cycle [-]
+    (its :class:`hfwr.loads.CycleDetail`; NaN where the detail does not record it)."""
+    d = batch.detail
+    n = batch.mu.shape
+    lo = np.full(n, np.nan) if d.re_min is None else np.asarray(d.re_min, float)
+    hi = np.full(n, np.nan) if d.re_max is None else np.asarray(d.re_max, float)
+    return lo, hi
 
 
 def rotation_drive(
@@ -390,6 +418,9 @@ class OperatingPoint:
     power_rot_electrical_w: float
     power_flap_electrical_w: float
     efficiency_g_per_w: float
+    figure_of_merit: float
+    reynolds_min: float
+    reynolds_max: float
     closure: str
     feasible: bool
     reason: str
@@ -405,6 +436,7 @@ class OperatingPoint:
     alpha: FloatArray
     c_z: FloatArray
     c_x: FloatArray
+    hinge_moment_nm: FloatArray | None = None  # one wing, about the pitch axis, nose-up
     extra: dict[str, Any] = dataclasses.field(default_factory=dict)  # issue 14 hook
 
     @property
@@ -460,8 +492,14 @@ class OperatingPoint:
             "iterations",
             "residual_nm",
             "status",
+            "figure_of_merit",
+            "reynolds_min",
+            "reynolds_max",
         ]
-        return {**{k: getattr(self, k) for k in keys}, **self.extra}
+        out = {k: getattr(self, k) for k in keys}
+        for k in ("figure_of_merit", "reynolds_min", "reynolds_max"):  # undefined: null
+            out[k] = out[k] if np.isfinite(out[k]) else None
+        return {**out, **self.extra}
 
 
 def operating_point(
@@ -484,6 +522,7 @@ def operating_point(
     means = d.means
     cz = cycle_lift_coefficient(means["c_z_up"], means["c_z_down"], b.mu)
     cx = cycle_lift_coefficient(means["c_x_up"], means["c_x_down"], b.mu)
+    re_lo, re_hi = reynolds_range(b)
     return OperatingPoint(
         power_w=float(sp.power_w[0]),
         ratio=float(sp.ratio[0]),
@@ -514,6 +553,9 @@ def operating_point(
         power_rot_electrical_w=float(b.power_rot_electrical_w[0]),
         power_flap_electrical_w=float(b.power_flap_electrical_w[0]),
         efficiency_g_per_w=float(b.efficiency_g_per_w[0]),
+        figure_of_merit=float(point_figure_of_merit(b, cfg)[0]),
+        reynolds_min=float(re_lo[0]),
+        reynolds_max=float(re_hi[0]),
         closure=str(eq.closure[0]),
         feasible=bool(b.feasible[0]),
         reason=str(b.reason[0]),
@@ -529,5 +571,6 @@ def operating_point(
         alpha=d.alpha[0],
         c_z=d.c_z[0],
         c_x=d.c_x[0],
+        hinge_moment_nm=None if d.hinge_moment is None else d.hinge_moment[0],
         extra=model.wing_dynamics.summary_extra(b, 0),  # issue 14 hook
     )

@@ -91,11 +91,11 @@ def _mu_rule(
 
 def _power_for_lift(
     model: Model, lf: FloatArray, rf: FloatArray, p_lo: float, p_hi: FloatArray, mu_at: MuAt
-) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], WarmStarts]:
     """Per flat (lift [g], ratio) point the power [W] in [p_lo, p_hi] whose lift is the
     target (bracketing root find on P), the lift shortfall at p_hi (``top`` = lift(p_hi) -
-    target [g]) and whether the target is reachable. Every solve after the first starts each
-    point from its previous solution at the last trial power
+    target [g]), whether the target is reachable, and each point's last solution. Every solve
+    after the first starts each point from its previous solution at the last trial power
     (:class:`hfwr.equilibrium.WarmStarts`: continuation in P)."""
     warm = WarmStarts(lf.size)
 
@@ -135,7 +135,15 @@ def _power_for_lift(
             fatol=1e-6,
         )
         power[sel] = root.x
-    return power, top, reachable
+    last = WarmStarts(lf.size)
+    if top_state is not None:
+        last.put(every, top_state)
+    if np.any(reachable) and np.all(warm.solved[np.flatnonzero(reachable)]):
+        sel = np.flatnonzero(reachable)
+        start = warm.get(sel)
+        assert start is not None
+        last.put(sel, start)
+    return power, top, reachable, last
 
 
 def _targets(
@@ -276,8 +284,11 @@ def efficiency(
     p_lo = idle_power(cfg.motors) * 1.001
     p_hi = max_power(rf, cfg)
     rule = _mu_rule(model, lift_t, r, p_lo, p_hi)
-    power, top, reachable = _power_for_lift(model, lf, rf, p_lo, p_hi, rule.mu_at)
-    final = evaluate_points(model, power, rf, rule.mu_at(power, np.arange(lf.size)))
+    power, top, reachable, last = _power_for_lift(model, lf, rf, p_lo, p_hi, rule.mu_at)
+    # where the wing dynamics are simulated, the final solve continues the root's last limit
+    # cycles (the same orbit, a fraction of the cost); the prescribed readings solve it afresh
+    start = last.get(np.arange(lf.size)) if model.wing_dynamics.emergent_mu else None
+    final = evaluate_points(model, power, rf, rule.mu_at(power, np.arange(lf.size)), guess=start)
     # an unreachable target overrides every other status; then the mu grid's convergence
     status = np.where(~reachable, Status.LIFT_NOT_REACHED, final.status)
     status = first_failure(status, where_failed(~rule.grid_ok, Status.MU_GRID_DIVERGED))

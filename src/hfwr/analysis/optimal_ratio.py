@@ -60,7 +60,10 @@ def _ratio_values(
     mu_ok: NDArray[np.bool_] | bool = True
     if not model.mu_coupling.self_consistent:
         b = evaluate_points(model, power, ratio, np.full(power.shape, c.mu_fixed), guess=start)
-        mu_w = eq25(b.cf_up, 0.0, np.arange(power.size))
+        # Eq 23's weight as the sweep's: Eq 25's mu, or the simulated limit cycle's own mu
+        mu_w = model.wing_dynamics.weight_mu(
+            b, power.shape, lambda: eq25(b.cf_up, 0.0, np.arange(power.size))
+        )
     else:
         warm = WarmStarts(power.size)
         if start is not None:
@@ -89,11 +92,12 @@ def _ratio_values(
 
 
 def _refined_best(
-    model: Model, sol: SweepSolution, ds: xr.Dataset, var: str, index: int
+    model: Model, sol: SweepSolution, ds: xr.Dataset, var: str, index: int, refine: bool = True
 ) -> tuple[FloatArray, FloatArray]:
     """Per power: (ratio, value) of the best feasible grid point of ``var``, refined between
     its neighbours by scipy's bracketing minimiser (x tolerance 0.002) over feasible
-    candidates (``index`` 0: C_Z, 1: lift of :func:`_ratio_values`)."""
+    candidates (``index`` 0: C_Z, 1: lift of :func:`_ratio_values`); without ``refine`` the
+    best grid point itself."""
     order = np.argsort(sol.ratios)
     rs = sol.ratios[order]
     vals = ds[var].values[:, order]
@@ -118,7 +122,7 @@ def _refined_best(
         # an infeasible candidate can never be the optimum: a value worse than any grid one
         return np.asarray(np.where(usable, -value, 1e30))
 
-    interior = (ib > 0) & (ib < rs.size - 1) & np.isfinite(best_v)
+    interior = (ib > 0) & (ib < rs.size - 1) & np.isfinite(best_v) & refine
     ref_r, ref_v = best_r.copy(), best_v.copy()
     if np.any(interior):
         res = elementwise.find_minimum(
@@ -140,17 +144,22 @@ def _gain(value: float, base: float, ok: bool) -> float | None:
 
 
 def optimum(
-    cfg: Config, ds: xr.Dataset, model: Model | None = None, sol: SweepSolution | None = None
+    cfg: Config,
+    ds: xr.Dataset,
+    model: Model | None = None,
+    sol: SweepSolution | None = None,
+    refine: bool = True,
 ) -> list[dict[str, Any]]:
     """Per power: the ratio of maximum C_Z (the paper's criterion) and of maximum lift, refined
     between the neighbouring grid points by scipy's bracketing minimiser (x tolerance 0.002),
     among feasible candidates only, and the gains over ratio 0 (value at the refined optimum
-    divided by the ratio-0 value; None where ratio 0 is infeasible)."""
+    divided by the ratio-0 value; None where ratio 0 is infeasible). ``refine = False``: the
+    best feasible grid point, not refined (no point off the grid is solved)."""
     model = model or build_model(cfg)
     if sol is None:
         sol = solve_sweep(model, ds["power"].values, ds["ratio"].values)
-    rc_, vc_ = _refined_best(model, sol, ds, "cz_mean", 0)
-    rl_, vl_ = _refined_best(model, sol, ds, "lift_g", 1)
+    rc_, vc_ = _refined_best(model, sol, ds, "cz_mean", 0, refine)
+    rl_, vl_ = _refined_best(model, sol, ds, "lift_g", 1, refine)
     r0 = float(np.min(sol.ratios))
     n_p = ds.sizes["power"]
     at_zero = r0 == 0.0
@@ -176,11 +185,15 @@ def optimum(
 
 
 def sweep_with_optimum(
-    cfg: Config, powers: ArrayLike = DEFAULT_POWERS, ratios: ArrayLike = DEFAULT_RATIOS
+    cfg: Config,
+    powers: ArrayLike = DEFAULT_POWERS,
+    ratios: ArrayLike = DEFAULT_RATIOS,
+    refine: bool = True,
 ) -> tuple[xr.Dataset, list[dict[str, Any]]]:
-    """Sweep and optimum in one pass (the sweep is solved once)."""
+    """Sweep and optimum in one pass (the sweep is solved once); ``refine`` as
+    :func:`optimum`'s."""
     model = build_model(cfg)
     p, r = check_grid(powers, ratios, cfg)
     sol = solve_sweep(model, p, r)
     ds = sweep_dataset(sol, cfg)
-    return ds, optimum(cfg, ds, model=model, sol=sol)
+    return ds, optimum(cfg, ds, model=model, sol=sol, refine=refine)

@@ -27,7 +27,14 @@ from hfwr.physics.cycle import (
     upstroke_force_coefficient,
     upstroke_fraction,
 )
-from hfwr.point import EFFICIENCY_POWER, PointBatch, evaluate_points, merge_batches
+from hfwr.point import (
+    EFFICIENCY_POWER,
+    PointBatch,
+    evaluate_points,
+    merge_batches,
+    point_figure_of_merit,
+    reynolds_range,
+)
 from hfwr.readings import Model, build_model
 from hfwr.solvers import waves
 from hfwr.status import Status, first_failure, reasons, where_failed
@@ -175,10 +182,11 @@ def solve_sweep(
     return SweepSolution(powers, ratios, batch, sol.mu, sol.mu, sol)
 
 
-def _point_arrays(sol: SweepSolution) -> dict[str, NDArray[Any]]:
+def _point_arrays(sol: SweepSolution, cfg: Config) -> dict[str, NDArray[Any]]:
     """Every per-point variable of the solved grid, flat (before the mu check)."""
     b = sol.batch
     m = b.detail.means
+    re_lo, re_hi = reynolds_range(b)
     data: dict[str, NDArray[Any]] = {
         "throttle_input": b.split.throttle_input,
         "throttle_flap": b.split.throttle_flap,
@@ -203,6 +211,9 @@ def _point_arrays(sol: SweepSolution) -> dict[str, NDArray[Any]]:
         "lift_n": b.lift_n,
         "lift_g": b.lift_g,
         "efficiency_g_per_w": b.efficiency_g_per_w,
+        "figure_of_merit": point_figure_of_merit(b, cfg),
+        "reynolds_min": re_lo,
+        "reynolds_max": re_hi,
         "torque_nm": b.equilibrium.loads.torque_nm,
         "motor_torque_nm": b.equilibrium.motor_torque_nm,
         "power_flap_w": b.split.power_flap_w,
@@ -231,7 +242,7 @@ def sweep_dataset(sol: SweepSolution, cfg: Config) -> xr.Dataset:
     b = sol.batch
     shape = sol.mu_weight.shape
     mu = sol.mu_weight
-    arrays = {k: np.asarray(v).reshape(shape) for k, v in _point_arrays(sol).items()}
+    arrays = {k: np.asarray(v).reshape(shape) for k, v in _point_arrays(sol, cfg).items()}
     extra: dict[str, Any] = {}
     ms = sol.mu_solution
     if ms is not None:

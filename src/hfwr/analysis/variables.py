@@ -97,4 +97,13 @@ VARIABLES: dict[str, tuple[str, str]] = {
     ),
     "reason": ("", "why the point is infeasible ('' if feasible)"),
     "status": ("1", "why the point is infeasible as a code (hfwr.status.Status; 0 = feasible)"),
+    # issue 13: the rotor's figure of merit and the Reynolds range its elements meet
+    "figure_of_merit": (
+        "1",
+        "figure of merit T^1.5 / sqrt(2 rho A) / P_shaft, shaft-power based: P_shaft = "
+        "power_rot_aero_w + power_flap_drive_w (the drives' mechanical power, not the "
+        "electrical), A = pi (e + span)^2; NaN where lift < 0",
+    ),
+    "reynolds_min": ("1", "smallest element Reynolds number |W| c / nu met over the cycle"),
+    "reynolds_max": ("1", "largest element Reynolds number |W| c / nu met over the cycle"),
 }

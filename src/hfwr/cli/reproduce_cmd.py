@@ -18,7 +18,16 @@ from hfwr.cli.options import (
 )
 from hfwr.cli.render import Output, notes_lines, progress_printer, render, table
 
-__all__ = ["claims_view", "reproduce"]
+__all__ = ["CLI_LABELS", "claims_view", "reproduce"]
+
+CLI_LABELS = {"one-pass-neuralfoil": "NF", "simulated": "sim"}
+"""Column headers of the terminal's claims grid where the report's (READING_LABELS) would
+not fit 80 columns beside the others."""
+
+
+def _two_lines(label: str) -> str:
+    """A long header broken after its first hyphen ('self-' / 'consistent')."""
+    return label.replace("-", "-\n", 1) if len(label) > 9 and "-" in label else label
 
 
 def _mark(claim: dict[str, Any], key: str) -> str:
@@ -33,8 +42,12 @@ def claims_view(seconds: float | None, doc: dict[str, Any]) -> list[Any]:
     from hfwr.output.claims import LABELS, READING_LABELS
 
     readings = list(dict.fromkeys(k.split(":")[0] for k in doc["readings"]))
+    labels = {n: CLI_LABELS.get(n, READING_LABELS.get(n, n)) for n in readings}
     columns: list[Any] = ["claim"]
-    columns += [{"header": READING_LABELS.get(n, n), "justify": "center"} for n in readings]
+    columns += [
+        {"header": _two_lines(labels[n]) if len(readings) > 5 else labels[n], "justify": "center"}
+        for n in readings
+    ]
     rows = [
         [c["id"], *(f"{_mark(c, f'{n}:cz')} / {_mark(c, f'{n}:lift')}" for n in readings)]
         for c in doc["claims"]
@@ -47,7 +60,7 @@ def claims_view(seconds: float | None, doc: dict[str, Any]) -> list[Any]:
         caption="✓ holds  ✗ fails  – not evaluable; why: report.html",
     )
     lines = [f"{c['id']}  {LABELS.get(c['id'], c['text'])}" for c in doc["claims"]]
-    full = {n: READING_LABELS.get(n, n) for n in readings if READING_LABELS.get(n, n) != n}
+    full = {n: labels[n] for n in readings if labels[n] != n}
     if full:
         lines.append(notes_lines("readings: " + "; ".join(f"{v} = {k}" for k, v in full.items())))
     return [grid, *lines]

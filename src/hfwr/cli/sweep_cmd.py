@@ -80,6 +80,8 @@ SWEEP_POINT_KEYS = (
     "reason",
     "converged",
     "closure",
+    "figure_of_merit",
+    "reynolds_max",
 )
 """The keys of each record under ``"points"`` (a contract)."""
 

@@ -5,8 +5,11 @@ they read a prescribed one.
 The simulated beta(t), beta_dot(t) and phi(t) are resampled at the stroke midpoints of Eq 23
 (n per stroke, uniform in time within each stroke of the emergent mu) and the blade elements
 evaluated there by the same fused kernel as the prescribed reading
-(:func:`hfwr.physics.aero.kernel.span_sums`), at the cycle-mean Omega and the solved v_i:
-within-cycle ripple of Omega enters the simulated loads, not these section coefficients.
+(:func:`hfwr.physics.aero.kernel.cycle_sums`), at the cycle-mean Omega and the solved v_i:
+within-cycle ripple of Omega enters the simulated loads, not these section coefficients, nor
+the Reynolds range and the quasi-steady hinge moment this evaluation also records (no
+unsteady terms: the simulated hinge moment of the dynamics is the history of
+:mod:`hfwr.dynamics.history`).
 """
 
 from __future__ import annotations
@@ -16,7 +19,8 @@ from numpy.typing import NDArray
 
 from hfwr.dynamics import kernel as K
 from hfwr.loads import CycleDetail, CycleLoads
-from hfwr.physics.aero.kernel import HISTORY_FIELDS, span_sums
+from hfwr.physics.aero.hinge_moment import centre_of_pressure_code
+from hfwr.physics.aero.kernel import EXTRA_HISTORY_FIELDS, HISTORY_FIELDS, cycle_sums
 from hfwr.readings import Model
 
 __all__ = ["simulated_detail", "stroke_samples"]
@@ -50,14 +54,20 @@ def simulated_detail(
     s, w, _, beta, beta_dot, phi = stroke_samples(rec, mu, n)
     blade, env = model.blade, model.cfg.environment
     hist = np.empty((len(HISTORY_FIELDS), s.shape[0], blade.r.size, s.shape[1]))
-    thrust_t, torque_t, _ = span_sums(
+    sums = cycle_sums(
         blade.r, blade.chord, blade.dr, float(blade.hinge_offset), float(blade.n_wings),
         float(env.air_density_kg_m3), np.asarray(env.hub_inflow_m_s, dtype=np.float64),
         float(np.radians(env.azimuth_deg)), np.ascontiguousarray(omega, dtype=np.float64),
         np.ascontiguousarray(v_i, dtype=np.float64), np.ascontiguousarray(beta),
-        np.ascontiguousarray(beta_dot), np.ascontiguousarray(phi), *model.polar.kernel_args(),
-        True, hist,
+        np.ascontiguousarray(beta_dot), np.ascontiguousarray(phi), model.polar.kernel_args(),
+        nu=env.kinematic_viscosity_m2_s, hist=hist,
+        pitch_axis_frac=model.cfg.geometry.pitch_axis_frac,
+        cop_code=centre_of_pressure_code(model.cfg.aero.centre_of_pressure),
+        reynolds_range=True, extra_history=True,
     )
+    thrust_t, torque_t = sums.thrust, sums.torque
+    assert sums.re_range is not None and sums.extra is not None
+    m_pitch = sums.extra[EXTRA_HISTORY_FIELDS.index("m_pitch")]
     x = dict(zip(HISTORY_FIELDS, hist, strict=True))
     chord, dr = blade.chord[None, :, None], blade.dr[None, :, None]
     q = np.square(x["w_x"]) + np.square(x["w_z"])
@@ -78,5 +88,6 @@ def simulated_detail(
     return CycleDetail(
         s=s, weight=w, beta=beta, beta_dot=beta_dot, phi=phi,
         beta_star=x["b_star"][:, ref, :], alpha=alpha_ref, thrust_t=thrust_t, torque_t=torque_t,
-        loads=loads, means=means, **c,
+        loads=loads, means=means, re_min=sums.re_range[:, 0], re_max=sums.re_range[:, 1],
+        hinge_moment=np.sum(m_pitch, axis=1), **c,
     )

@@ -6,7 +6,10 @@ crank (standing where its throttle is 0 or below its friction); the rotation dri
 ``readings.motor_model`` turns the rotor (off at Thr_rot = 0: Omega passive); the limit cycle
 (:mod:`hfwr.dynamics.limit_cycle`) gives the periodic state, from which f, mu, k, Omega, lift,
 the powers and the energy balance follow. The start is the prescribed reading's equilibrium
-with the load-driven f at mu = 0.5.
+with the load-driven f at mu = 0.5; a point given a solved neighbour's state (continuation,
+e.g. a root find on the power: :meth:`SimulatedPointBatch.warm_start`) starts from that limit
+cycle instead, without the transient revolutions or the spin-up from rest, where it turns
+(or stands) as that neighbour did.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from hfwr.dynamics import kernel as K
 from hfwr.dynamics.detail import simulated_detail
 from hfwr.dynamics.limit_cycle import Shooter
 from hfwr.dynamics.params import Packed, pack, point_parameters
-from hfwr.equilibrium import Equilibrium
+from hfwr.equilibrium import Equilibrium, WarmStart
 from hfwr.loads import CycleLoads
 from hfwr.physics.power import split_power
 from hfwr.point import PointBatch
@@ -66,6 +69,9 @@ class DynamicsOutputs:
     power_electrical_w: FloatArray
     cycles: NDArray[np.int64]
     record: FloatArray
+    #: (P, 6) the solved section unknowns (psi_dot, phi, phi_dot, Omega, v_i) and 1 where the
+    #: crank turned (0 where it stood): the start of a neighbouring solve
+    state: FloatArray | None = None
 
 
 @dataclass(frozen=True)
@@ -81,6 +87,13 @@ class SimulatedPointBatch(PointBatch):
         assert self.dynamics is not None
         p = self.dynamics.power_electrical_w
         return np.asarray(self.lift_g / np.where(p > 0, p, np.nan))
+
+    def warm_start(self) -> WarmStart:
+        """The solved points as the start of their neighbours: (Omega, v_i, f) and the limit
+        cycle's section state (``WarmStart.state``)."""
+        assert self.dynamics is not None
+        eq = self.equilibrium
+        return WarmStart(eq.omega.copy(), eq.v_i.copy(), eq.f.copy(), state=self.dynamics.state)
 
     def reason_values(self) -> dict[str, Any]:
         assert self.dynamics is not None
@@ -152,6 +165,34 @@ def _solve_group(sh: Shooter, idx: NDArray[np.int64], x0: FloatArray, settle: in
     return run, cycles + 1
 
 
+def _warm(state: FloatArray | None, n: int) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """(section unknowns (5, n), turned (n,)) of the given neighbours' states (NaN: none)."""
+    if state is None:
+        return np.full((5, n), np.nan), np.zeros(n, bool)
+    st = np.asarray(state, float)
+    return st[:, :5].T.copy(), st[:, 5] > 0.5
+
+
+def _solve_warm_cold(sh: Shooter, idx: NDArray[np.int64], x0: FloatArray,
+                     warm: NDArray[np.bool_], settle: int, n_fallback: int,
+                     tol: float) -> tuple[NDArray[np.int64], Any, NDArray[np.int64]]:
+    """:func:`_solve_group` of the points ``idx`` of one group, those with a neighbour's start
+    (``warm``) without the transient (or spin-up), the others with it: (the points in the
+    order solved, their run, cycles used)."""
+    parts = []
+    for sub, n_settle in ((idx[warm[idx]], 0), (idx[~warm[idx]], settle)):
+        if sub.size:
+            run, used = _solve_group(sh, sub, x0[:, sub], n_settle, n_fallback, tol)
+            parts.append((sub, run, used))
+    if len(parts) == 1:
+        return parts[0]
+    (ia, ra, ua), (ib, rb, ub) = parts
+    cat = {f.name: None if getattr(ra, f.name) is None
+           else np.concatenate([getattr(ra, f.name), getattr(rb, f.name)])
+           for f in dataclasses.fields(ra)}
+    return np.concatenate([ia, ib]), dataclasses.replace(ra, **cat), np.concatenate([ua, ub])
+
+
 def _outputs(sh: Shooter, run: Any, turning: NDArray[np.bool_]) -> dict[str, FloatArray]:
     """The per-point numbers of recorded cycles."""
     y1, rec = run.y1, run.rec
@@ -193,9 +234,12 @@ def simulate_points(
     om: FloatArray,
     guess: tuple[FloatArray, ...] | None = None,
     packed: Packed | None = None,
+    state: FloatArray | None = None,
 ) -> SimulatedPointBatch:
     """Solve checked points (P_total [W], ratio) under the simulated dynamics; ``om`` (NaN:
-    solved) is not used (a prescribed Omega is ``dynamics.rotor = "constant_speed"``)."""
+    solved) is not used (a prescribed Omega is ``dynamics.rotor = "constant_speed"``).
+    ``state`` (P, 6): a solved neighbour's section state per point (``DynamicsOutputs.state``,
+    NaN rows: none), the start of the points that turn (or stand) as it did."""
     cfg = model.cfg
     dyn = cfg.dynamics
     packed = packed or pack(model)
@@ -204,7 +248,12 @@ def simulate_points(
     in_range = (split.throttle_flap > 0) & (split.throttle_flap <= 100.0)
     friction_bound = in_range & ~(t0 > 0.0)
     turning = in_range & (t0 > 0.0)
-    f_g, om_g, v_g = _guess(model, guess_model, p, r, guess)
+    warm_x, warm_turn = _warm(state, p.size)
+    if np.all(np.isfinite(warm_x[0])) and guess is not None:  # every start given: no guess
+        f_g = np.where(warm_turn, warm_x[0] / (2 * np.pi), 0.0)
+        om_g, v_g = np.asarray(guess[0], float).copy(), np.asarray(guess[1], float).copy()
+    else:
+        f_g, om_g, v_g = _guess(model, guess_model, p, r, guess)
     crank_mode = np.where(turning, K.CRANK_MOTOR, K.CRANK_LOCKED).astype(np.int64)
     if dyn.crank == "constant_speed":
         crank_mode = np.where(turning, K.CRANK_CONSTANT, K.CRANK_LOCKED).astype(np.int64)
@@ -221,12 +270,15 @@ def simulate_points(
                    np.zeros(p.size), np.where(turning | (rot_mode == K.ROT_CONSTANT), om_g, 0.0),
                    np.where(turning, v_g, 0.0)])
     n = p.size
+    warm = np.isfinite(warm_x[0]) & (warm_turn == turning)
+    x0[:, warm] = warm_x[:, warm]
     steps = sh.n_cycle + 1
     rec = np.zeros((n, max(steps, sh.n_window + 1), K.NREC))
     cols: dict[str, FloatArray] = {}
     y1 = np.zeros((n, K.NY))
     res, flags, v_i = np.full(n, np.inf), np.zeros(n, np.int64), np.zeros(n)
     cycles = np.zeros(n, np.int64)
+    sol_x = np.full((6, n), np.nan)
     settle_windows = max(round(dyn.settle_time_s / 0.05), 1)
     stalled = np.zeros(n, bool)
     for stage in (0, 1):
@@ -234,8 +286,8 @@ def simulate_points(
         if idx.size == 0:
             continue
         settle = dyn.transient_cycles if stage == 0 else settle_windows
-        run, used = _solve_group(sh, idx, x0[:, idx], settle, dyn.fallback_cycles,
-                                 dyn.periodic_tol)
+        idx, run, used = _solve_warm_cold(sh, idx, x0, warm, settle, dyn.fallback_cycles,
+                                          dyn.periodic_tol)
         if stage == 0 and np.any(run.flags == K.F_STALLED):
             # a crank the motor cannot turn through the stroke stands: solved as standing
             st = idx[run.flags == K.F_STALLED]
@@ -245,6 +297,9 @@ def simulate_points(
             pp[st, K.PP_CRANK] = K.CRANK_LOCKED
             x0[:, st] = np.stack([np.ones(st.size), np.full(st.size, rest), np.zeros(st.size),
                                   np.zeros(st.size), np.zeros(st.size)])
+            # a neighbour that stood gives a stalled crank its start
+            warm[st] = np.isfinite(warm_x[0, st]) & ~warm_turn[st]
+            x0[:, st[warm[st]]] = warm_x[:, st[warm[st]]]
             keep = run.flags != K.F_STALLED
             idx = idx[keep]
             run = dataclasses.replace(
@@ -259,11 +314,16 @@ def simulate_points(
         for k_, v_ in out.items():
             cols.setdefault(k_, np.full(n, np.nan))[idx] = v_
         y1[idx], res[idx], flags[idx], v_i[idx] = run.y1, run.residual, run.flags, run.v_i
+        sol_x[:5, idx] = sh.unknowns(run.y1, run.v_i)
+        sol_x[5, idx] = turning[idx]
         cycles[idx] = used
         rec[idx, : run.rec.shape[1]] = run.rec
         rec[idx, run.rec.shape[1]:] = run.rec[:, -1:]
     flags[stalled] = K.F_STALLED
-    return _batch(model, split, cols, res, flags, v_i, cycles, rec, turning, friction_bound)
+    batch = _batch(model, split, cols, res, flags, v_i, cycles, rec, turning, friction_bound)
+    assert batch.dynamics is not None
+    dyn_out = dataclasses.replace(batch.dynamics, state=sol_x.T.copy())
+    return dataclasses.replace(batch, dynamics=dyn_out)
 
 
 def _batch(model: Model, split: Any, cols: dict[str, FloatArray], res: FloatArray,

@@ -153,6 +153,9 @@ class WarmStart:
     e.g. on a C_L jump, whose local bracket depends on where Newton stopped), the point is
     solved again as without continuation: from ``retry`` (a start without record, the one
     the point would have had), or cold (:func:`hfwr.equilibrium.initial_guess`) where None.
+
+    ``state`` (n, k): a reading's own solver state of each point, carried as it is (the
+    simulated wing dynamics' limit-cycle unknowns, :mod:`hfwr.dynamics.points`); None here.
     """
 
     omega: FloatArray
@@ -160,6 +163,7 @@ class WarmStart:
     f: FloatArray | None = None
     record: SolveRecord | None = None
     retry: WarmStart | None = None
+    state: FloatArray | None = None
 
     @classmethod
     def of(cls, guess: Guess | WarmStart) -> WarmStart:
@@ -199,6 +203,7 @@ class WarmStart:
             f,
             self.record,
             self.retry,
+            self.state,
         )
 
     def sub(self, m: NDArray[Any] | slice) -> WarmStart:
@@ -209,6 +214,7 @@ class WarmStart:
             None if self.f is None else self.f[m],
             None if self.record is None else self.record.sub(m),
             None if self.retry is None else self.retry.sub(m),
+            None if self.state is None else self.state[m],
         )
 
 
@@ -223,13 +229,15 @@ class WarmStarts:
         self.f = np.full(n, np.nan)
         self.record = SolveRecord.empty(n)
         self.solved = np.zeros(n, bool)
+        self.state: FloatArray | None = None  # (n, k) once a start with a state was put
 
     def get(self, idx: NDArray[np.int_]) -> WarmStart | None:
         """The starts of the points ``idx``; None until each of them was solved once."""
         if not np.all(self.solved[idx]):
             return None
-        start = WarmStart(self.omega[idx], self.v_i[idx], self.f[idx])
-        return WarmStart(start.omega, start.v_i, start.f, self.record.sub(idx), start)
+        state = None if self.state is None else self.state[idx]
+        start = WarmStart(self.omega[idx], self.v_i[idx], self.f[idx], state=state)
+        return WarmStart(start.omega, start.v_i, start.f, self.record.sub(idx), start, state)
 
     def put(self, idx: NDArray[np.int_], start: WarmStart) -> None:
         """Store the solution of the points ``idx`` (e.g. ``batch.warm_start()``)."""
@@ -239,6 +247,10 @@ class WarmStarts:
             r = self.record
             r.jacobian[idx], r.drag_like[idx] = start.record.jacobian, start.record.drag_like
             r.screen_age[idx] = start.record.screen_age
+        if start.state is not None:
+            if self.state is None:
+                self.state = np.full((self.solved.size, start.state.shape[1]), np.nan)
+            self.state[idx] = start.state
         self.solved[idx] = True
 
 

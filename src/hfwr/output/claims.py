@@ -4,6 +4,12 @@ Each claim is judged by the paper's coefficient criterion (C_Z, Eq 23) and by ph
 so the claims table has keys ``READING:cz`` and ``READING:lift``. A verdict is
 ``(model value, holds, why not)``; ``holds`` is None when the claim cannot be evaluated (no
 self-consistent μ, or no constant-lift efficiency under the reading).
+
+Under the readings of issues 13 and 14 the reasons are their own where the quasi-steady
+Dickinson reading's do not hold (:class:`_Physics`): the Reynolds-aware polar (its lift-to-drag
+is best near α = 2°, not near 18°), and the simulated wing dynamics (μ, k and the rest pitch
+emerge; C2's "minimum of μ" is the emergent μ where the crank turns; a reading that computes
+less, :data:`hfwr.output.runs.COMPUTED`, says so in its reasons and in its record).
 """
 
 from __future__ import annotations
@@ -17,8 +23,8 @@ import numpy as np
 
 from hfwr import __version__
 from hfwr.config import Config
-from hfwr.output.runs import FIG_POWER, ReadingResult
-from hfwr.readings import resolve_readings
+from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult
+from hfwr.readings import build_model, resolve_readings
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -122,12 +128,48 @@ READING_LABELS = {
     "self-consistent-printed": "…-printed",
     "one-pass-rest-max": "rest-max",
     "one-pass-dc": "dc",
+    "one-pass-neuralfoil": "neuralfoil",
+    "simulated": "simulated",
 }
 """Short column headers of the readings (README's table uses the same)."""
 
 
 Verdict = tuple[Any, bool | None, str]
 """(model value, holds, why not); holds None: not evaluable."""
+
+
+@dataclass(frozen=True)
+class _Physics:
+    """What a reading's model is, where the reasons depend on it: ``emergent`` (the simulated
+    wing dynamics: μ, k and the rest pitch emerge), ``re_polar`` (a Reynolds-aware polar) with
+    its best lift-to-drag ``ld_best`` = (α [deg], L/D, Re) at the plain rotor's largest
+    Reynolds number at 15 W, and ``note`` (what the reading computes less, '' if nothing)."""
+
+    emergent: bool = False
+    re_polar: bool = False
+    ld_best: tuple[float, float, float] | None = None
+    note: str = ""
+
+    @property
+    def new(self) -> bool:
+        """Whether the reasons of the quasi-steady Dickinson reading may not apply."""
+        return self.emergent or self.re_polar
+
+
+def _physics(res: ReadingResult) -> _Physics:
+    model = build_model(res.cfg)
+    emergent = bool(model.wing_dynamics.emergent_mu)
+    re_polar = model.polar.table_re is not None
+    ld = None
+    if re_polar:
+        d = res.sweep.sel(power=FIG_POWER, method="nearest")
+        re = float(np.nanmax(d["reynolds_max"].values)) if "reynolds_max" in d else 5e4
+        a = np.radians(np.arange(0.5, 45.0, 0.5))
+        cl, cd = model.polar.function(a, np.full(a.shape, re))
+        ld_ratio = np.asarray(cl) / np.maximum(np.asarray(cd), 1e-12)
+        j = int(np.argmax(ld_ratio))
+        ld = (float(np.degrees(a[j])), float(ld_ratio[j]), re)
+    return _Physics(emergent, re_polar, ld, res.computed.note)
 
 
 @dataclass(frozen=True)
@@ -142,25 +184,68 @@ class _Case:
     ratios: np.ndarray
     opts: list[Any]  # the optimum ratio per power
     opt15: Any  # the optimum ratio at FIG_POWER
+    physics: _Physics = _Physics()
+
+    def grid_note(self) -> str:
+        """'' or, where the optimum is not refined, a parenthesis saying so."""
+        if self.res.computed.refine_optimum:
+            return ""
+        return " (the optimum is the best point of the 0.1 grid under this reading, not refined)"
+
+    def efficiency_note(self) -> str:
+        """'' or, where Eq 26 runs on fewer ratios, a parenthesis naming them."""
+        r = self.res.computed.efficiency_ratios
+        if r is None:
+            return ""
+        return " (Eq 26 solved at ϑ = " + ", ".join(f"{x:g}" for x in r) + " only, under this reading)"
+
+    def rest_pitch(self) -> float | None:
+        """Where the static wing settles at 15 W, ϑ = 0 [deg] (simulated), else None."""
+        d = self.d15
+        if "rest_pitch_deg" not in d or not np.isfinite(d["rest_pitch_deg"].values[0]):
+            return None
+        return float(d["rest_pitch_deg"].values[0])
+
+    def stalled_ratios(self) -> str:
+        """The flapping ratios at 15 W where the crank stands (simulated), e.g. '0.1–0.3'."""
+        f = self.d15["frequency_hz"].values
+        stand = (self.ratios > 0) & ~(f > 0)
+        r = self.ratios[stand]
+        if r.size == 0:
+            return ""
+        return f"{r[0]:g}" if r.size == 1 else f"{r[0]:g}–{r[-1]:g}"
 
 
 def _c1(c: _Case) -> Verdict:
     ok = all(v is not None and 0.695 <= v <= 0.805 for v in c.opts)
-    return (
-        {f"{o['power_w']:g}": o[c.key] for o in c.res.optimum},
-        ok,
-        "" if ok else _why_optimum(c.res, c.crit, c.opts),
-    )
+    why = _why_optimum_new(c) if c.physics.new else _why_optimum(c.res, c.crit, c.opts)
+    return ({f"{o['power_w']:g}": o[c.key] for o in c.res.optimum}, ok, "" if ok else why)
 
 
 def _c2(c: _Case) -> Verdict:
     ratios, opt15, crit, res = c.ratios, c.opt15, c.crit, c.res
     mu15 = c.d15["mu"].values
     flapping = ratios > 0  # a static wing (ratio 0) has no strokes to split
+    if c.physics.emergent:  # the emergent mu, where the crank turns (a standing one has none)
+        flapping = flapping & (c.d15["frequency_hz"].values > 0)
+    if not np.any(flapping):
+        return (None, False, "no ratio flaps at 15 W under this reading: there is no μ")
     mu_min_at = float(ratios[flapping][int(np.argmin(mu15[flapping]))])
     ok = opt15 is not None and abs(opt15 - 0.7) <= 0.05 and abs(mu_min_at - opt15) <= 0.05
     why = ""
-    if not ok:
+    if not ok and c.physics.emergent:
+        mu_min = float(np.min(mu15[flapping]))
+        f_at = float(c.d15["frequency_hz"].values[nearest(ratios, mu_min_at)])
+        why = (
+            f"at 15 W the {CRITERIA[crit]} optimum is ϑ = {fmt_value(opt15)} while the emergent "
+            f"μ (the limit cycle's upstroke fraction where the crank turns; Eq 25 is not used) "
+            f"is smallest at ϑ = {mu_min_at:g} (μ = {mu_min:.2g}), where the crank turns "
+            f"slowest (f = {f_at:.3g} Hz), not at the optimum"
+            + (", and physical lift follows the rotor's dynamic pressure, not the stroke split"
+               if crit == "lift" else "")
+            + c.grid_note()
+        )
+    elif not ok:
         why = (
             f"at 15 W the {CRITERIA[crit]} optimum is ϑ = {fmt_value(opt15)} while μ is smallest at "
             f"ϑ = {mu_min_at:g}"
@@ -209,6 +294,16 @@ def _c4(c: _Case) -> Verdict:
         if n_flat
         else ""
     )
+    if not ok and c.physics.new and not np.any(steps < -flat_tol):
+        stand = c.stalled_ratios() if c.physics.emergent else ""
+        return (
+            share,
+            ok,
+            f"C_Z,down rises with ϑ on {share:.0%} of the grid steps at 15 W{why_flat} and falls "
+            "on none"
+            + (f": at ϑ = {stand} the crank stalls and the wing stands as at ϑ = 0" if stand
+               else ""),
+        )
     return (
         share,
         ok,
@@ -232,6 +327,14 @@ def _c5(c: _Case) -> Verdict:
     hi_ok = bool(np.all(cz_up[ratios >= 0.8 - 1e-9] < 0))
     lo_ok = bool(np.all(cz_up[(ratios >= 0.1 - 1e-9) & (ratios <= 0.6 + 1e-9)] > 0))
     ok = hi_ok and lo_ok
+    if not ok and c.physics.emergent:
+        return (
+            onset,
+            ok,
+            f"upstroke C_Z is negative from ϑ = {fmt_value(onset)} on at 15 W: the onset is where "
+            "the simulated flapping speed makes β* exceed the pitch (Eq 2), and here both the "
+            "flapping speed and the pitch (k, the time on each stop) emerge from the dynamics",
+        )
     return (
         onset,
         ok,
@@ -251,6 +354,9 @@ def _c6(c: _Case) -> Verdict:
         return (None, None, _NO_EFFICIENCY)
     ro = {f"{t['lift_g']:g}": t["ratio_opt"] for t in c.res.targets}
     ok = all(v is not None and 0.5 - 1e-9 <= v <= 0.7 + 1e-9 for v in ro.values())
+    if not ok and c.physics.new and all(v == 0.0 for v in ro.values()):
+        return (ro, ok, "the most efficient ratio is ϑ = 0 at every lift target: "
+                + _rotor_best(c) + c.efficiency_note())
     return (
         ro,
         ok,
@@ -275,6 +381,13 @@ def _c7(c: _Case) -> Verdict:
         and abs(g30 / 1.743 - 1) <= 0.1
         and abs(g40 / 2.148 - 1) <= 0.1
     )
+    if not ok and c.physics.new:
+        return (
+            gains,
+            ok,
+            f"the model's gains are {fmt_value(g30)} (30 g) and {fmt_value(g40)} (40 g): "
+            + _rotor_best(c) + c.efficiency_note(),
+        )
     return (
         gains,
         ok,
@@ -291,6 +404,14 @@ def _c8(c: _Case) -> Verdict:
     gains8 = [o[gain_key] for o in res.optimum if o[gain_key] is not None]
     g_min = float(min(gains8)) if gains8 else None
     ok = g_min is not None and g_min >= 1.5
+    if not ok and c.physics.new:
+        return (
+            {"min_gain": g_min, "gain_15w": next(
+                o[gain_key] for o in res.optimum if abs(o["power_w"] - FIG_POWER) < 1e-9)},
+            ok,
+            f"the smallest gain over ϑ = 0 is {fmt_value(g_min)}: "
+            + (_rotor_best(c) if c.crit == "lift" else _cz_rotor(c)) + c.grid_note(),
+        )
     return (
         {
             "min_gain": g_min,
@@ -321,6 +442,18 @@ def _c9(c: _Case) -> Verdict:
     }
     ok = all(v is not None and v < 0.5 for v in shares.values())
     no_gain = all((d["gain_total"] or 0.0) <= 1.0 + 1e-9 for d in decomposition)
+    if not ok and c.physics.emergent:
+        return (
+            {"load_sharing_share_of_log_gain": shares, "factors": factors},
+            ok,
+            ("there is no gain over ratio 0 to attribute: the plain rotor (ratio 0) is already "
+             "the most efficient under this reading" if no_gain else
+             "two motors sharing the rotor already recover "
+             + ", ".join(f"{fmt_value(v)}" for v in shares.values()) + " of the log-gain")
+            + "; the shared-rotor counterfactual is the quasi-steady equilibrium with the "
+            f"static wing on φ_{c.res.cfg.pitch.rest_stop}, not a simulated one"
+            + c.efficiency_note(),
+        )
     return (
         {"load_sharing_share_of_log_gain": shares, "factors": factors},
         ok,
@@ -332,6 +465,42 @@ def _c9(c: _Case) -> Verdict:
         else "two motors sharing the rotor (no flapping) already recover "
         + ", ".join(f"{fmt_value(v)}" for v in shares.values())
         + " of the log-gain: the copper-loss saving of splitting the load, not flapping",
+    )
+
+
+def _cz_rotor(c: _Case) -> str:
+    """Why the C_Z gain over the plain rotor is small (C8 by C_Z, issues 13 and 14)."""
+    cz = c.d15["cz_mean"].values
+    j = nearest(c.ratios, c.opt15) if c.opt15 is not None else 0
+    rest = (
+        f"settles on φ = {fmt_value(c.rest_pitch())}° under its own hinge moment"
+        if c.physics.emergent
+        else f"rests on φ_{c.res.cfg.pitch.rest_stop}"
+    )
+    return (
+        f"the plain rotor, whose static wing {rest}, already has C̄_Z = {cz[0]:.3g} at 15 W, "
+        f"against {cz[j]:.3g} at the optimum"
+    )
+
+
+def _rotor_best(c: _Case) -> str:
+    """Why the plain rotor is the best ratio under the readings of issues 13 and 14."""
+    lift0 = float(c.d15["lift_g"].values[0])
+    if c.physics.emergent:
+        return (
+            "the ratio-0 baseline is not pitch.rest_stop under this reading: the static wing "
+            f"settles on φ = {fmt_value(c.rest_pitch())}° under its own aerodynamic hinge moment "
+            f"(nose-up about the pitch axis at {c.res.cfg.geometry.pitch_axis_frac:g} chord, "
+            f"centre of pressure '{c.res.cfg.aero.centre_of_pressure}'), so the plain rotor is "
+            "already the strong one "
+            f"({lift0:.0f} g at 15 W), and flapping adds power faster than lift"
+            + (f" (at ϑ = {c.stalled_ratios()} the crank stalls)" if c.stalled_ratios() else "")
+        )
+    return (
+        _ld_text(c.physics)
+        + f"; the plain rotor's static wing on φ_{c.res.cfg.pitch.rest_stop} flies near that "
+        f"angle and lifts {lift0:.0f} g at 15 W, while flapping puts the upstroke on φ_max, "
+        "far above it"
     )
 
 
@@ -370,8 +539,69 @@ def claim_values(res: ReadingResult, crit: str) -> dict[str, Verdict]:
         ratios=ds["ratio"].values,
         opts=[o[key] for o in res.optimum],
         opt15=next(o[key] for o in res.optimum if abs(o["power_w"] - FIG_POWER) < 1e-9),
+        physics=_physics(res),
     )
     return {cid: evaluate(case) for cid, evaluate in EVALUATORS.items()}
+
+
+def _why_optimum_new(c: _Case) -> str:
+    """C1's reason under the readings of issues 13 and 14 (:class:`_Physics`)."""
+    where = ", ".join(fmt_value(v) for v in c.opts)
+    ph, d = c.physics, c.d15
+    no_rotor = [f"{o['power_w']:g}" for o in c.res.optimum if not o["rotor_feasible"]]
+    rotor = f" (ϑ = 0 is infeasible at {', '.join(no_rotor)} W)" if no_rotor else ""
+    if c.crit == "lift":
+        if ph.emergent:
+            om = d["omega_rad_s"].values
+            return (
+                f"physical lift peaks at ϑ = {where}{rotor}: the static wing settles on "
+                f"φ = {fmt_value(c.rest_pitch())}° under its own hinge moment, the strongest "
+                f"rotor; flapping power slows the rotor (Ω {om[0]:.0f} → {om[-1]:.0f} rad/s "
+                "over ϑ = 0–1 at 15 W) faster than the simulated flapping adds lift"
+                + (f", and at ϑ = {c.stalled_ratios()} the crank stalls" if c.stalled_ratios()
+                   else "")
+                + c.grid_note()
+            )
+        a0 = float(d["alpha_up_mean_deg"].values[0])
+        a1 = float(d["alpha_up_mean_deg"].values[1])
+        return (
+            f"physical lift peaks at ϑ = {where}{rotor}: " + _ld_text(ph)
+            + f"; the static wing on φ_{c.res.cfg.pitch.rest_stop} (α* ≈ {a0:.0f}° at 75 % span) "
+            f"flies near it, the flapping wing's upstroke on φ_max (α* ≈ {a1:.0f}° at "
+            f"ϑ = {c.ratios[1]:g}) far above it, so lift falls as soon as the wing flaps"
+        )
+    mu, up = d["mu"].values, d["cz_up"].values
+    j = nearest(c.ratios, c.opt15) if c.opt15 is not None else 0
+    above = min(j + 1, c.ratios.size - 1)
+    if ph.emergent:
+        return (
+            f"C_Z peaks at ϑ = {where}{c.grid_note()}: μ is each point's own upstroke fraction "
+            f"(no Eq 25); at 15 W it is {mu[j]:.2g} at the peak and {mu[above]:.2g} at "
+            f"ϑ = {c.ratios[above]:g}, where the upstroke C_z is already {up[above]:.2g}: "
+            "the negative upstroke, weighted ever more as μ climbs towards 0.5, outweighs the "
+            "rising downstroke C_z"
+        )
+    why = _why_optimum(c.res, c.crit, c.opts)
+    at = why.split("that minimum is at ϑ = ")[-1].split(" ")[0]
+    if c.opt15 is not None and at.replace(".", "").isdigit() and abs(float(at) - c.opt15) < 1e-9:
+        why = why.replace("and the refined peak lies next to it", "and the peak is that grid point")
+    return why
+
+
+def _ld_text(ph: _Physics) -> str:
+    """The Reynolds-aware polar's best lift-to-drag in words."""
+    if ph.ld_best is None:
+        return "the polar's best lift-to-drag sets it"
+    a, ld, re = ph.ld_best
+    return (
+        f"the Reynolds-aware polar's lift-to-drag is best at α ≈ {a:.1f}° (L/D = {ld:.3g} at "
+        f"Re = {re:.2g}".replace("e+0", "e") + "), the Dickinson fit's near 18° (L/D < 2)"
+    )
+
+
+def nearest(values: np.ndarray, x: float) -> int:
+    """Index of the value nearest to ``x``."""
+    return int(np.argmin(np.abs(np.asarray(values, float) - x)))
 
 
 def _why_optimum(res: ReadingResult, crit: str, opts: list[Any]) -> str:
@@ -427,7 +657,7 @@ def fmt_value(v: Any) -> str:
 
 def _reading_record(res: ReadingResult, crit: str) -> dict[str, Any]:
     """What claims.json records about a reading under a criterion."""
-    return {
+    record: dict[str, Any] = {
         "mu_coupling": res.cfg.readings.mu_coupling,
         "kinematics": res.cfg.readings.kinematics,
         "inflow": res.cfg.readings.inflow,
@@ -440,6 +670,16 @@ def _reading_record(res: ReadingResult, crit: str) -> dict[str, Any]:
         "mu_converged": res.converged,
         "mu_residual": float(res.sweep.attrs.get("mu_residual", 0.0)),
     }
+    # what else makes the reading (e.g. aero.polar, readings.wing_dynamics): the fields above
+    # name the rest, and a reading that computes less says what (runs.COMPUTED)
+    named = {"readings.mu_coupling", "readings.kinematics", "pitch.rest_stop",
+             "readings.motor_model"}
+    other = {k: v for k, v in READINGS.get(res.name, {}).items() if k not in named}
+    if other:
+        record["other_changes"] = other
+    if res.computed.note:
+        record["computed"] = res.computed.note
+    return record
 
 
 def claims_document(results: dict[str, ReadingResult], cfg: Config) -> dict[str, Any]:

@@ -110,20 +110,47 @@ def fig14_kinematics(
     return fig
 
 
+def _runs(values: Sequence[float], on: NDArray[np.bool_]) -> str:
+    """The grid values where ``on`` holds, consecutive ones as ranges: '0–0.3, 0.9, 1'."""
+    parts, j, n = [], 0, len(values)
+    while j < n:
+        if not on[j]:
+            j += 1
+            continue
+        k = j
+        while k + 1 < n and on[k + 1]:
+            k += 1
+        parts.append(f"{values[j]:g}" if k - j < 2 else f"{values[j]:g}–{values[k]:g}")
+        if k - j == 1:
+            parts.append(f"{values[k]:g}")
+        j = k + 1
+    return ", ".join(parts)
+
+
 def _infeasible_note(ds: xr.Dataset) -> str:
-    """Where a sweep panel's infeasible points are, e.g. 'infeasible: 30 W at ϑ = 0, 0.9', or
-    that none stands where μ did not converge."""
+    """Where a sweep panel's infeasible points are, e.g. 'infeasible: 10–25 W at ϑ = 0.1–0.3;
+    30 W at ϑ = 0–0.3, 0.9, 1' (powers with the same ratios grouped), or that none stands
+    where μ did not converge."""
     import textwrap
 
     if not int(ds.attrs.get("mu_converged", 1)):
         return "no point of this reading stands (open circles)"
-    parts = []
-    for p in ds["power"].values:
+    powers = list(ds["power"].values)
+    where: list[tuple[list[float], str]] = []
+    for p in powers:
         d = ds.sel(power=p)
         bad = ~d["feasible"].values.astype(bool) & d["converged"].values.astype(bool)
-        if np.any(bad):
-            at = ", ".join(f"{r:g}" for r in d["ratio"].values[bad])
-            parts.append(f"{p:g} W at ϑ = {at}")
+        text = _runs(list(d["ratio"].values), bad) if np.any(bad) else ""
+        if where and where[-1][1] == text:
+            where[-1][0].append(float(p))
+        else:
+            where.append(([float(p)], text))
+    parts = []
+    for ps, text in where:
+        if not text:
+            continue
+        at = f"{ps[0]:g}–{ps[-1]:g}" if len(ps) > 2 else ", ".join(f"{x:g}" for x in ps)
+        parts.append(f"{at} W at ϑ = {text}")
     return textwrap.fill("infeasible: " + "; ".join(parts), 55) if parts else ""
 
 
@@ -246,8 +273,8 @@ def fig17_15w(sweeps: Mapping[str, xr.Dataset], power: float = 15.0) -> Figure:
     is drawn wide and pale underneath, so neither hides the other; a reading whose mu did not
     converge is drawn as open markers (not joined) and labelled so.
     """
-    styles = ["-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (3, 2))]
-    markers = ["o", "s", "^", "D", "v", "x"]
+    styles = ["-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (3, 2)), (0, (1, 1))]
+    markers = ["o", "s", "^", "D", "v", "P", "*"]  # never "x": that marks infeasible points
     panels = (
         ("mu", "(a) upstroke fraction μ (Eq 25) [-]"),
         ("cl_mean", "(b) μ-weighted C̄_L [-]"),
@@ -428,7 +455,12 @@ def fig21_efficiency(effs: Mapping[str, xr.Dataset]) -> Figure:
 
 def _title(name: str, ds: xr.Dataset) -> str:
     r = json.loads(ds.attrs.get("readings_json", "{}"))
+    aero = json.loads(ds.attrs.get("config_json", "{}")).get("aero", {})
     label = f"μ {r.get('mu_coupling', '?')}, {r.get('kinematics', '?')} Eq 3-4"
+    if r.get("wing_dynamics", "prescribed") != "prescribed":  # issue 14: μ, k emerge
+        label = f"{r['wing_dynamics']} wing dynamics: μ, k emerge"
+    if aero.get("polar", "dickinson") != "dickinson":  # issue 13: another polar
+        label += f", {aero['polar']} polar"
     if not int(ds.attrs.get("mu_converged", 1)):
         label += ", μ NOT converged"
     return f"{name}\n({label})" if name else label

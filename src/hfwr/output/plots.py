@@ -149,12 +149,22 @@ def plot_kinematics(series: Sequence[Mapping[str, Any]], path: PathLike) -> Path
     return save_figure(kinematics_figure(series), path)
 
 
+def _sci(x: float) -> str:
+    """A Reynolds number to two figures, e.g. 1.3e4."""
+    return f"{x:.2g}".replace("e+0", "e").replace("e+", "e")
+
+
 def point_figure(op: OperatingPoint) -> Figure:
-    """Angles beta, phi, beta* and alpha* (75 % span) and the wing coefficients C_z, C_x over one
-    cycle of an operating point, against the phase t/T; the stroke reversal at t/T = mu marked.
-    Each panel's legend sits to its right, clear of the curves."""
-    fig = Figure(figsize=(9.0, 8.0), layout="constrained")
-    ax_ang, ax_aoa, ax_c = fig.subplots(3, 1, sharex=True)
+    """Angles beta, phi, beta* and alpha* (75 % span), the wing coefficients C_z, C_x and one
+    wing's aerodynamic hinge moment about the pitch axis over one cycle of an operating point,
+    against the phase t/T; the stroke reversal at t/T = mu marked, the Reynolds range met and
+    the figure of merit in the title. Each panel's legend sits to its right, clear of the
+    curves."""
+    hinge = op.hinge_moment_nm
+    n = 3 if hinge is None else 4
+    fig = Figure(figsize=(9.0, 8.0 if n == 3 else 10.0), layout="constrained")
+    axes = fig.subplots(n, 1, sharex=True)
+    ax_ang, ax_aoa, ax_c = axes[:3]
     s = np.asarray(op.s, float)
     deg = np.degrees
     ax_ang.plot(s, deg(op.beta), label=r"flap $\beta$")
@@ -166,14 +176,22 @@ def point_figure(op: OperatingPoint) -> Figure:
     ax_c.plot(s, op.c_z, label=r"$C_z$")
     ax_c.plot(s, op.c_x, label=r"$C_x$")
     ax_c.set_ylabel("force coefficient [-]")
-    ax_c.set_xlabel("phase t/T [-] (0: start of the upstroke)")
-    for ax in (ax_ang, ax_aoa, ax_c):
+    if hinge is not None:
+        axes[3].plot(s, np.asarray(hinge, float), color="C4", label="one wing,\nnose-up +")
+        axes[3].axhline(0.0, color="k", lw=0.6)
+        axes[3].set_ylabel("hinge moment [N m]")
+    axes[-1].set_xlabel("phase t/T [-] (0: start of the upstroke)")
+    for ax in axes:
         ax.axvline(op.mu, color="0.4", linestyle="--", linewidth=0.8, label=f"t/T = μ = {op.mu:g}")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
-    ax_c.set_xlim(0.0, 1.0)
+    axes[-1].set_xlim(0.0, 1.0)
     lift = f"{op.lift_g:.1f} g" if np.isfinite(op.lift_g) else "undefined"
     title = f"P = {op.power_w:g} W, ϑ = {op.ratio:g}, μ = {op.mu:g}: lift {lift}"
+    if np.isfinite(op.figure_of_merit):
+        title += f", FM {op.figure_of_merit:.3f}"
+    if np.isfinite(op.reynolds_max):
+        title += f", Re {_sci(op.reynolds_min)}–{_sci(op.reynolds_max)}"
     if not op.feasible:
         title += f"\ninfeasible: {op.reason}"
     ax_ang.set_title(title)

@@ -21,6 +21,7 @@ from hfwr.config import Config
 from hfwr.output.assumptions import assumption_texts
 from hfwr.output.caveats import WARNING_KINDS, efficiency_warnings, sweep_warnings
 from hfwr.output.claims import LABELS, READING_LABELS
+from hfwr.output.reading_notes import key_physics_rows, reading_paragraphs, sci
 from hfwr.output.runs import READINGS, ReadingResult
 from hfwr.readings import build_model, resolve_readings
 
@@ -264,7 +265,38 @@ def _key_numbers(results: dict[str, ReadingResult]) -> str:
         "<h3>Constant-lift efficiency (Eq 26): best ϑ · ε there · gain over ϑ = 0</h3>"
         f"<table><tr><th>lift</th>{eff_head}</tr>{''.join(eff_rows)}</table>"
         "<p class='small'>ε = lift / electrical power drawn (efficiency_power = electrical_drawn). "
-        "Readings whose μ did not converge are left out.</p>"
+        "Readings whose μ did not converge are left out.</p>" + _physics_table(results)
+    )
+
+
+def _physics_table(results: dict[str, ReadingResult]) -> str:
+    """Lift, ε, figure of merit and the Reynolds range at 15 W, at ϑ = 0 and at the C̄_Z
+    optimum's grid ratio, per converged reading."""
+    rows = []
+    for row in key_physics_rows(results):
+        cells = []
+        for at in (row["at_zero"], row["at_optimum"]):
+            if at is None:
+                cells.append("<td class='num' colspan=4>—</td>")
+                continue
+            mark = "" if at["feasible"] else " (infeasible)"
+            cells.append(
+                f"<td class='num'>{num(at['lift_g'], 'g')} · ϑ {num(at['ratio'])}{mark}</td>"
+                f"<td class='num'>{num(at['efficiency_g_per_w'], 'g/W')}</td>"
+                f"<td class='num'>{num(at['figure_of_merit'], digits=2)}</td>"
+                f"<td class='num'>{sci(at['reynolds_min'])}–{sci(at['reynolds_max'])}</td>"
+            )
+        name = esc(READING_LABELS.get(row["reading"], row["reading"]))
+        rows.append(f"<tr><td>{name}</td>{''.join(cells)}</tr>")
+    head = "<th>lift</th><th>ε</th><th>FM</th><th>Re</th>"
+    return (
+        "<h3>At 15 W: lift, ε, figure of merit and Reynolds range, at ϑ = 0 and at the C̄_Z "
+        "optimum (its grid ratio)</h3>"
+        "<table><tr><th rowspan=2>reading</th><th colspan=4>ϑ = 0 (plain rotor)</th>"
+        f"<th colspan=4>C̄_Z optimum</th></tr><tr>{head}{head}</tr>{''.join(rows)}</table>"
+        "<p class='small'>FM = T^1.5/√(2ρA)/P_shaft, shaft-power based: P_shaft is the "
+        "rotation shaft's power plus the flap drive's, not the electrical power (ε's). Re = "
+        "|W| c/ν: the smallest and largest element Reynolds number met over the cycle.</p>"
     )
 
 
@@ -363,6 +395,16 @@ FIGURES = [
         "C9: the efficiency gain over ϑ = 0 split into load sharing (both motors on a "
         "non-flapping rotor at the same lift) and the flapping rest; the gain is their product.",
     ),
+    (
+        "mu_vs_ratio_simulated",
+        "μ against ϑ at 15 W: Eq 25 (one-pass) next to the simulated limit cycle's emergent μ, "
+        "and the simulated k (share of the cycle on a pitch stop).",
+    ),
+    (
+        "fig14_simulated",
+        "Fig 14, simulated: β, φ and β̇ over one limit cycle at 15 W, ϑ = 0.7 (f, μ and k "
+        "emerge).",
+    ),
 ]
 """The figures of the page, in order: (file stem, caption)."""
 
@@ -458,6 +500,7 @@ def render_html(
     claims = "".join(_claim_details(c, readings) for c in doc["claims"])
     cfg_json = esc(json.dumps(doc["config"], indent=2))
     decomposition = "".join(f"<p>{esc(t)}</p>" for t in decomposition_sentences(results))
+    physics = "".join(f"<p>{esc(t)}</p>" for t in reading_paragraphs(results, doc))
     return f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>hfwr reproduce — {esc(cfg.name)}</title>
 <style>{CSS}</style></head><body>
@@ -473,6 +516,8 @@ criterion and by physical lift, from the model's own numbers. Under the default 
 {_key_numbers(results)}
 {_optimum_warnings(results)}
 <h2>Where the gain comes from (C9)</h2>{decomposition}
+<h2>What changes under the Reynolds-aware polar and the simulated dynamics</h2>
+{physics or "<p class='small'>Neither reading was run.</p>"}
 <h2>Figures</h2>{figs}
 <h2>Claims in detail</h2>{claims}
 <h2>Robustness: what moves the verdicts (C1, C6, C7)</h2>

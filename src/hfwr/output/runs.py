@@ -10,7 +10,17 @@ Readings (on top of the user's configuration):
 - ``one-pass-dc``: as one-pass, with both motors as DC models (readings.motor_model "dc"):
   Omega from the rotation motor's torque-speed line instead of the Eq 18 torque fit, and the
   flapping frequency from the flap motor's load (readings.flap_frequency "auto") instead of
-  Eq 18's f.
+  Eq 18's f;
+- ``one-pass-neuralfoil``: as one-pass, with the Reynolds-aware polar of a thin flat plate
+  (aero.polar "neuralfoil", issue 13) instead of the Dickinson Robofly fit;
+- ``simulated``: the crank, the passive pitch hinge and the rotor moving under their own
+  torques (readings.wing_dynamics "simulated", issue 14): f, mu, k and the rest pitch emerge.
+  Its limit cycles cost about 0.2 s a point, so it computes less (:data:`COMPUTED`): the grid
+  optimum, and Eq 26 on a coarser ratio grid.
+
+The readings run in two processes, each costly one split into its sweep and its Eq 26 part
+(:data:`SPLIT`), the jobs started costliest first (:data:`COST_ORDER`); side jobs (the
+robustness screen) join the same pool.
 """
 
 from __future__ import annotations
@@ -25,7 +35,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hfwr.analysis import decompose_gain, efficiency, sweep_with_optimum
+from hfwr.analysis import decompose_gain, efficiency
+from hfwr.analysis.grid import DEFAULT_POWERS, DEFAULT_RATIOS, check_grid
+from hfwr.analysis.optimal_ratio import optimum
+from hfwr.analysis.sweeps import solve_sweep, sweep_dataset
 from hfwr.config import Config
 from hfwr.point import evaluate_points
 from hfwr.readings import build_model
@@ -34,11 +47,17 @@ if TYPE_CHECKING:
     import xarray as xr
 
 __all__ = [
+    "COMPUTED",
     "COST_ORDER",
+    "FIG14_SIMULATED",
     "FIG_POWER",
     "READINGS",
+    "SPLIT",
+    "Computed",
     "ReadingResult",
+    "default_workers",
     "nearest",
+    "run_jobs",
     "run_reading",
     "run_readings",
 ]
@@ -60,21 +79,73 @@ READINGS: dict[str, dict[str, Any]] = {
         "readings.kinematics": "periodic",
         "readings.motor_model": "dc",
     },
+    "one-pass-neuralfoil": {
+        "readings.mu_coupling": "weight",
+        "readings.kinematics": "periodic",
+        "aero.polar": "neuralfoil",
+        "aero.section": "flat_plate",
+    },
+    "simulated": {"readings.wing_dynamics": "simulated"},
 }
 """Reading name -> the configuration updates that make it."""
 
+
+@dataclass(frozen=True)
+class Computed:
+    """What a reading computes where it computes less than the others (the report and the
+    claims say so): ``refine_optimum`` False takes each power's best grid ratio as its
+    optimum (no off-grid point is solved); ``efficiency_ratios`` is Eq 26's ratio grid
+    (None: the sweep's, :data:`hfwr.analysis.grid.DEFAULT_RATIOS`); ``note`` says it in words."""
+
+    refine_optimum: bool = True
+    efficiency_ratios: tuple[float, ...] | None = None
+    note: str = ""
+
+
+SIMULATED_EFFICIENCY_RATIOS = tuple(float(r) for r in np.round(np.linspace(0.0, 1.0, 6), 10))
+"""Eq 26's ratios under the simulated reading: 0, 0.2, ..., 1 (every other sweep ratio)."""
+
+COMPUTED: dict[str, Computed] = {
+    "simulated": Computed(
+        refine_optimum=False,
+        efficiency_ratios=SIMULATED_EFFICIENCY_RATIOS,
+        note=(
+            "computed on a coarser grid than the other readings, to keep hfwr reproduce "
+            "within its time budget (each simulated point is a limit cycle, about 0.2 s): "
+            "the optimal ratio per power is the best point of the sweep's 0.1 grid (not "
+            "refined between grid points), and the constant-lift efficiency (Eq 26) is "
+            "solved at ϑ = "
+            + ", ".join(f"{r:g}" for r in SIMULATED_EFFICIENCY_RATIOS)
+            + " only"
+        ),
+    ),
+}
+"""Reading name -> what it computes where that is less than the default (:class:`Computed`)."""
+
+SPLIT = ("simulated",)
+"""Readings run as two jobs (sweep and optimum; Eq 26 and the gain decomposition) so that the
+two processes share their cost."""
+
 COST_ORDER = (
+    "simulated:efficiency",
+    "simulated:sweep",
     "self-consistent-printed",
+    "robustness",
     "self-consistent",
     "one-pass-dc",
     "one-pass",
+    "one-pass-neuralfoil",
     "one-pass-rest-max",
 )
-"""The readings from the costliest to the cheapest (measured), the order they are started in
-when they run in parallel."""
+"""The jobs from the costliest to the cheapest (measured: CPU seconds on the 2-core machine
+about 12, 12, 4.5, 3.7, 2.2, 2.2, 0.5, 0.5, 0.4), the order they are started in when they run
+in parallel (a greedy longest-first schedule over the two processes)."""
 
 FIG_POWER = 15.0
 """The total power [W] of the single-power figures (17-19) and claims (C2-C5)."""
+
+FIG14_SIMULATED = {"power_w": FIG_POWER, "ratio": 0.7}
+"""The operating point of the simulated counterpart of Fig 14 (the paper's optimum at 15 W)."""
 
 
 @dataclass
@@ -90,6 +161,14 @@ class ReadingResult:
     fig18: dict[str, Any] = field(default_factory=dict)
     decomposition: list[dict[str, Any]] | None = None
     seconds: float = 0.0
+    #: the simulated counterpart of Fig 14 (:func:`hfwr.output.simulated_figures.
+    #: fig14_simulated_data`) under a reading whose wing dynamics are simulated, else None
+    fig14_simulated: dict[str, Any] | None = None
+
+    @property
+    def computed(self) -> Computed:
+        """What this reading computes (:data:`COMPUTED`; the default where not listed)."""
+        return COMPUTED.get(self.name, Computed())
 
     @property
     def converged(self) -> bool:
@@ -120,19 +199,66 @@ def _fig18_data(res: ReadingResult) -> dict[str, Any]:
     }
 
 
-def run_reading(name: str, base: Config, updates: dict[str, Any]) -> ReadingResult:
-    """Solve the sweep, optimum and constant-lift efficiency under one reading."""
+def _sweep_part(name: str, base: Config, updates: dict[str, Any]) -> ReadingResult:
+    """The sweep and its optimum under one reading, the data of Figs 18 (and 14, simulated)."""
     t0 = time.perf_counter()
     cfg = base.with_updates(updates)
-    ds, opt = sweep_with_optimum(cfg)
+    refine = COMPUTED.get(name, Computed()).refine_optimum
+    model = build_model(cfg)  # sweep_with_optimum, keeping the solved points
+    p, r = check_grid(DEFAULT_POWERS, DEFAULT_RATIOS, cfg)
+    sol = solve_sweep(model, p, r)
+    ds = sweep_dataset(sol, cfg)
+    opt = optimum(cfg, ds, model=model, sol=sol, refine=refine)
     res = ReadingResult(name, cfg, ds, opt, None, None)
-    if res.converged:
-        e = efficiency(cfg)
-        res.efficiency, res.targets = e.dataset, e.targets
-        res.decomposition = decompose_gain(cfg, eff=e)
-    res.fig18 = _fig18_data(res)
+    if model.wing_dynamics.emergent_mu:
+        from hfwr.output.simulated_figures import fig14_simulated_data
+
+        at = FIG14_SIMULATED
+        i = nearest(p, at["power_w"]) * r.size + nearest(r, at["ratio"])
+        on_grid = abs(p[i // r.size] - at["power_w"]) + abs(r[i % r.size] - at["ratio"]) < 1e-9
+        res.fig14_simulated = fig14_simulated_data(
+            cfg, **at, batch=sol.batch if on_grid else None, index=i if on_grid else 0
+        )
+    else:  # Fig 18 at the kinematic mu (a simulated cycle has no prescribed kinematics)
+        res.fig18 = _fig18_data(res)
     res.seconds = time.perf_counter() - t0
     return res
+
+
+def _efficiency_part(
+    name: str, base: Config, updates: dict[str, Any]
+) -> tuple[Any, list[dict[str, Any]] | None, float]:
+    """Eq 26 and the gain decomposition under one reading: (EfficiencySolution, decomposition,
+    seconds)."""
+    t0 = time.perf_counter()
+    cfg = base.with_updates(updates)
+    ratios = COMPUTED.get(name, Computed()).efficiency_ratios or DEFAULT_RATIOS
+    e = efficiency(cfg, ratios=ratios)
+    dec = decompose_gain(cfg, ratios=ratios, eff=e)
+    return e, dec, time.perf_counter() - t0
+
+
+def _join(res: ReadingResult, part: tuple[Any, list[dict[str, Any]] | None, float]) -> None:
+    """Put an Eq 26 part into its reading's result (kept only where mu converged)."""
+    e, dec, seconds = part
+    if res.converged:
+        res.efficiency, res.targets, res.decomposition = e.dataset, e.targets, dec
+    res.seconds += seconds
+
+
+def run_reading(name: str, base: Config, updates: dict[str, Any]) -> ReadingResult:
+    """Solve the sweep, optimum and constant-lift efficiency under one reading (the
+    efficiency only where mu converged; :data:`COMPUTED` says where a reading computes
+    less)."""
+    res = _sweep_part(name, base, updates)
+    if res.converged:
+        _join(res, _efficiency_part(name, base, updates))
+    return res
+
+
+def default_workers() -> int:
+    """Processes for the readings and the figures: :func:`_workers`."""
+    return _workers()
 
 
 def _workers() -> int:
@@ -155,22 +281,69 @@ def run_readings(
     order; with more than one worker (default: two where two cores are free) in separate
     processes, the costliest first (:data:`COST_ORDER`). Each reading is the same
     computation in either case, so the results are identical."""
+    return run_jobs(base, readings, say, workers)[0]
+
+
+def _job(kind: str, name: str, base: Config, updates: dict[str, Any]) -> Any:
+    """One job of the pool: a whole reading, its sweep part or its Eq 26 part."""
+    if kind == "sweep":
+        return _sweep_part(name, base, updates)
+    if kind == "efficiency":
+        return _efficiency_part(name, base, updates)
+    return run_reading(name, base, updates)
+
+
+def run_jobs(
+    base: Config,
+    readings: dict[str, dict[str, Any]] | None = None,
+    say: Callable[[str], None] | None = None,
+    workers: int | None = None,
+    side: dict[str, Callable[[], Any]] | None = None,
+) -> tuple[dict[str, ReadingResult], dict[str, Any]]:
+    """:func:`run_readings`, and ``side`` jobs (name -> a picklable callable without
+    arguments, e.g. the robustness screen) in the same pool: (the reading results, the side
+    results by name). A reading of :data:`SPLIT` runs as two jobs, its sweep and its Eq 26
+    part, joined here; Eq 26 is kept only where mu converged, as :func:`run_reading` does."""
     readings = READINGS if readings is None else readings
+    side = side or {}
     say = say or (lambda _m: None)
     n = _workers() if workers is None else workers
-    if n <= 1 or len(readings) <= 1:
-        out: dict[str, ReadingResult] = {}
-        for name, upd in readings.items():
-            say(f"solving reading '{name}'")
-            out[name] = run_reading(name, base, upd)
-        return out
-    rank = {name: i for i, name in enumerate(COST_ORDER)}
-    order = sorted(readings, key=lambda k: rank.get(k, -1))
-    say(f"solving readings {', '.join(repr(k) for k in readings)} in {n} processes")
-    if multiprocessing.get_start_method() == "fork":
-        # compile (or load) the kernels once here: forked workers inherit them, instead of
-        # each compiling its own on the first run after an install
-        evaluate_points(build_model(base), 15.0, 0.5, 0.5)
-    with ProcessPoolExecutor(max_workers=n) as pool:
-        futures = {k: pool.submit(run_reading, k, base, readings[k]) for k in order}
-        return {k: futures[k].result() for k in readings}
+    jobs: dict[str, tuple[str, str]] = {}
+    for name in readings:
+        if name in SPLIT:
+            jobs[f"{name}:sweep"] = ("sweep", name)
+            jobs[f"{name}:efficiency"] = ("efficiency", name)
+        else:
+            jobs[name] = ("all", name)
+    if n <= 1 or len(jobs) + len(side) <= 1:
+        done: dict[str, Any] = {}
+        for key, (kind, name) in jobs.items():
+            say(f"solving reading '{key}'")
+            done[key] = _job(kind, name, base, readings[name])
+        side_done = {k: f() for k, f in side.items()}
+    else:
+        rank = {name: i for i, name in enumerate(COST_ORDER)}
+        order = sorted([*jobs, *side], key=lambda k: rank.get(k, -1))
+        names = ", ".join(repr(k) for k in [*readings, *side])
+        say(f"solving readings {names} in {n} processes")
+        if multiprocessing.get_start_method() == "fork":
+            # compile (or load) the kernels once here: forked workers inherit them, instead of
+            # each compiling its own on the first run after an install
+            evaluate_points(build_model(base), 15.0, 0.5, 0.5)
+        with ProcessPoolExecutor(max_workers=n) as pool:
+            futures = {
+                k: pool.submit(_job, *jobs[k], base, readings[jobs[k][1]])
+                if k in jobs
+                else pool.submit(side[k])
+                for k in order
+            }
+            done = {k: futures[k].result() for k in jobs}
+            side_done = {k: futures[k].result() for k in side}
+    out: dict[str, ReadingResult] = {}
+    for name in readings:
+        if name in SPLIT:
+            out[name] = done[f"{name}:sweep"]
+            _join(out[name], done[f"{name}:efficiency"])
+        else:
+            out[name] = done[name]
+    return out, side_done

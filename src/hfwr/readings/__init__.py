@@ -235,7 +235,8 @@ def build_model(cfg: Config, counter: EvaluationCounter | None = None) -> Model:
     blade = discretise(cfg.geometry)
     res = resolve_readings(cfg, blade)
     strategies = {f.name: getattr(res, f.name) for f in fields(res)}
-    polar = make_polar(cfg.aero, cfg.resolve_path)
+    nu = cfg.environment.kinematic_viscosity_m2_s  # the configured air's, for a Re-aware polar
+    polar = make_polar(cfg.aero, cfg.resolve_path, kinematic_viscosity_m2_s=nu)
     return Model(cfg=cfg, blade=blade, polar=polar, counter=counter, **strategies)
 
 

@@ -123,14 +123,18 @@ class SimulatedDynamics:
         from hfwr.dynamics.points import simulate_points
 
         p, r, _, om, guess = args
+        state = None
         if guess is not None and not isinstance(guess, tuple):
-            guess = (guess.omega, guess.v_i)  # a continuation's WarmStart: its (Omega, v_i)
+            # a continuation's WarmStart: its (Omega, v_i) and a simulated neighbour's state
+            state = getattr(guess, "state", None)
+            guess = (guess.omega, guess.v_i)
         if "packed" not in self._cache:
             from hfwr.dynamics.params import pack
 
             self._cache["packed"] = pack(model)
         return simulate_points(
-            model, self.guess_model(), p, r, om, guess=guess, packed=self._cache["packed"]
+            model, self.guess_model(), p, r, om, guess=guess, packed=self._cache["packed"],
+            state=state,
         )
 
     def weight_mu(self, batch: Any, shape: tuple[int, ...], eq25: Callable[[], FloatArray]) -> Any:
