@@ -6,7 +6,7 @@ so the claims table has keys ``READING:cz`` and ``READING:lift``. A verdict is
 self-consistent μ, or no constant-lift efficiency under the reading).
 
 Under the readings of issues 13 and 14 the reasons are their own where the quasi-steady
-Dickinson reading's do not hold (:class:`_Physics`): the Reynolds-aware polar (its lift-to-drag
+Dickinson reading's do not hold (:class:`hfwr.output.claim_physics.ReadingPhysics`): the Reynolds-aware polar (its lift-to-drag
 is best near α = 2°, not near 18°), and the simulated wing dynamics (μ, k and the rest pitch
 emerge; C2's "minimum of μ" is the emergent μ where the crank turns; a reading that computes
 less, :data:`hfwr.output.runs.COMPUTED`, says so in its reasons and in its record).
@@ -16,15 +16,16 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hfwr import __version__
 from hfwr.config import Config
-from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult
-from hfwr.readings import build_model, resolve_readings
+from hfwr.output.claim_physics import ReadingPhysics, ld_text, reading_physics
+from hfwr.output.runs import FIG_POWER, READINGS, ReadingResult, nearest
+from hfwr.readings import resolve_readings
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -139,40 +140,6 @@ Verdict = tuple[Any, bool | None, str]
 
 
 @dataclass(frozen=True)
-class _Physics:
-    """What a reading's model is, where the reasons depend on it: ``emergent`` (the simulated
-    wing dynamics: μ, k and the rest pitch emerge), ``re_polar`` (a Reynolds-aware polar) with
-    its best lift-to-drag ``ld_best`` = (α [deg], L/D, Re) at the plain rotor's largest
-    Reynolds number at 15 W, and ``note`` (what the reading computes less, '' if nothing)."""
-
-    emergent: bool = False
-    re_polar: bool = False
-    ld_best: tuple[float, float, float] | None = None
-    note: str = ""
-
-    @property
-    def new(self) -> bool:
-        """Whether the reasons of the quasi-steady Dickinson reading may not apply."""
-        return self.emergent or self.re_polar
-
-
-def _physics(res: ReadingResult) -> _Physics:
-    model = build_model(res.cfg)
-    emergent = bool(model.wing_dynamics.emergent_mu)
-    re_polar = model.polar.table_re is not None
-    ld = None
-    if re_polar:
-        d = res.sweep.sel(power=FIG_POWER, method="nearest")
-        re = float(np.nanmax(d["reynolds_max"].values)) if "reynolds_max" in d else 5e4
-        a = np.radians(np.arange(0.5, 45.0, 0.5))
-        cl, cd = model.polar.function(a, np.full(a.shape, re))
-        ld_ratio = np.asarray(cl) / np.maximum(np.asarray(cd), 1e-12)
-        j = int(np.argmax(ld_ratio))
-        ld = (float(np.degrees(a[j])), float(ld_ratio[j]), re)
-    return _Physics(emergent, re_polar, ld, res.computed.note)
-
-
-@dataclass(frozen=True)
 class _Case:
     """What every claim reads of one reading under one criterion."""
 
@@ -184,7 +151,7 @@ class _Case:
     ratios: np.ndarray
     opts: list[Any]  # the optimum ratio per power
     opt15: Any  # the optimum ratio at FIG_POWER
-    physics: _Physics = _Physics()
+    physics: ReadingPhysics = field(default_factory=ReadingPhysics)
 
     def grid_note(self) -> str:
         """'' or, where the optimum is not refined, a parenthesis saying so."""
@@ -497,7 +464,7 @@ def _rotor_best(c: _Case) -> str:
             + (f" (at ϑ = {c.stalled_ratios()} the crank stalls)" if c.stalled_ratios() else "")
         )
     return (
-        _ld_text(c.physics)
+        ld_text(c.physics)
         + f"; the plain rotor's static wing on φ_{c.res.cfg.pitch.rest_stop} flies near that "
         f"angle and lifts {lift0:.0f} g at 15 W, while flapping puts the upstroke on φ_max, "
         "far above it"
@@ -539,13 +506,13 @@ def claim_values(res: ReadingResult, crit: str) -> dict[str, Verdict]:
         ratios=ds["ratio"].values,
         opts=[o[key] for o in res.optimum],
         opt15=next(o[key] for o in res.optimum if abs(o["power_w"] - FIG_POWER) < 1e-9),
-        physics=_physics(res),
+        physics=reading_physics(res),
     )
     return {cid: evaluate(case) for cid, evaluate in EVALUATORS.items()}
 
 
 def _why_optimum_new(c: _Case) -> str:
-    """C1's reason under the readings of issues 13 and 14 (:class:`_Physics`)."""
+    """C1's reason under the readings of issues 13 and 14 (:class:`hfwr.output.claim_physics.ReadingPhysics`)."""
     where = ", ".join(fmt_value(v) for v in c.opts)
     ph, d = c.physics, c.d15
     no_rotor = [f"{o['power_w']:g}" for o in c.res.optimum if not o["rotor_feasible"]]
@@ -565,7 +532,7 @@ def _why_optimum_new(c: _Case) -> str:
         a0 = float(d["alpha_up_mean_deg"].values[0])
         a1 = float(d["alpha_up_mean_deg"].values[1])
         return (
-            f"physical lift peaks at ϑ = {where}{rotor}: " + _ld_text(ph)
+            f"physical lift peaks at ϑ = {where}{rotor}: " + ld_text(ph)
             + f"; the static wing on φ_{c.res.cfg.pitch.rest_stop} (α* ≈ {a0:.0f}° at 75 % span) "
             f"flies near it, the flapping wing's upstroke on φ_max (α* ≈ {a1:.0f}° at "
             f"ϑ = {c.ratios[1]:g}) far above it, so lift falls as soon as the wing flaps"
@@ -586,22 +553,6 @@ def _why_optimum_new(c: _Case) -> str:
     if c.opt15 is not None and at.replace(".", "").isdigit() and abs(float(at) - c.opt15) < 1e-9:
         why = why.replace("and the refined peak lies next to it", "and the peak is that grid point")
     return why
-
-
-def _ld_text(ph: _Physics) -> str:
-    """The Reynolds-aware polar's best lift-to-drag in words."""
-    if ph.ld_best is None:
-        return "the polar's best lift-to-drag sets it"
-    a, ld, re = ph.ld_best
-    return (
-        f"the Reynolds-aware polar's lift-to-drag is best at α ≈ {a:.1f}° (L/D = {ld:.3g} at "
-        f"Re = {re:.2g}".replace("e+0", "e") + "), the Dickinson fit's near 18° (L/D < 2)"
-    )
-
-
-def nearest(values: np.ndarray, x: float) -> int:
-    """Index of the value nearest to ``x``."""
-    return int(np.argmin(np.abs(np.asarray(values, float) - x)))
 
 
 def _why_optimum(res: ReadingResult, crit: str, opts: list[Any]) -> str:
