@@ -130,11 +130,15 @@ def _around(ratio: float, grid: FloatArray) -> _Around:
     return _Around(ratio, grid, max(hi - 1, 0), min(hi, grid.size - 1))
 
 
-def _structural(a: _Around, rest_stop: str) -> list[tuple[str, str]]:
-    """The ϑ = 0 and ϑ = 1 jumps and the grid's edges: (kind, message) pairs."""
+def _structural(a: _Around, rest_stop: str | None) -> list[tuple[str, str]]:
+    """The ϑ = 0 and ϑ = 1 jumps and the grid's edges: (kind, message) pairs. ``rest_stop``
+    None: the static wing's pitch emerges (simulated wing dynamics, free hinge), so there is
+    no rest-stop assumption and no rest-stop jump to warn of."""
     r, g = a.ratio, a.grid
     out: list[tuple[str, str]] = []
-    if g[0] <= _TOL and r <= _TOL:
+    if rest_stop is None:
+        pass
+    elif g[0] <= _TOL and r <= _TOL:
         out.append(
             (
                 "at_rest_stop",
@@ -213,7 +217,8 @@ def _records(
     alpha: dict[str, FloatArray],
     jumps: list[Jump],
 ) -> list[dict[str, Any]]:
-    pairs = _structural(a, cfg.pitch.rest_stop)
+    settles = cfg.readings.wing_dynamics == "simulated" and cfg.dynamics.hinge == "free"
+    pairs = _structural(a, None if settles else cfg.pitch.rest_stop)
     pairs += [("next_to_infeasible", m) for m in _infeasible_neighbours(a, feasible, reason)]
     pairs += [("near_polar_jump", m) for m in _polar(a, alpha, jumps)]
     out: list[dict[str, Any]] = []
