@@ -490,7 +490,11 @@ def render_html(
     configuration."""
     cfg = cfg or Config.model_validate(doc["config"])
     readings = list(dict.fromkeys(k.split(":")[0] for k in doc["readings"]))
-    timing = ", ".join(f"{n}: {r.seconds:.1f} s" for n, r in results.items())
+    timing = ", ".join(
+        f"{n}: {r.seconds:.1f} s"
+        + (f" (Eq 26 {r.efficiency_seconds:.1f} s)" if r.efficiency_seconds > 0 else "")
+        for n, r in results.items()
+    )
     holds = sum(all(c["holds"][f"{n}:cz"] for n in readings[:1]) for c in doc["claims"])
     figs = "".join(
         figure_html(out / f"{s}.png", cap, s in OPEN_FIGURES)

@@ -288,6 +288,12 @@ def reproduce(
     files.write(default_workers())
     doc = claims_document(results, cfg)
     doc["timing_s"] = {n: round(r.seconds, 2) for n, r in results.items()}
+    # and Eq 26 (with the gain decomposition) on its own: "NAME:efficiency" [s]
+    doc["timing_s"] |= {
+        f"{n}:efficiency": round(r.efficiency_seconds, 2)
+        for n, r in results.items()
+        if r.efficiency_seconds > 0
+    }
     files.json("claims.json", doc)
     robustness = side["robustness"]  # screened beside the readings
     files.json("robustness.json", robustness)

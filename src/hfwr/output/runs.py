@@ -161,6 +161,8 @@ class ReadingResult:
     fig18: dict[str, Any] = field(default_factory=dict)
     decomposition: list[dict[str, Any]] | None = None
     seconds: float = 0.0
+    #: of :attr:`seconds`, those of Eq 26 and the gain decomposition [s] (0 where not solved)
+    efficiency_seconds: float = 0.0
     #: the simulated counterpart of Fig 14 (:func:`hfwr.output.simulated_figures.
     #: fig14_simulated_data`) under a reading whose wing dynamics are simulated, else None
     fig14_simulated: dict[str, Any] | None = None
@@ -244,6 +246,7 @@ def _join(res: ReadingResult, part: tuple[Any, list[dict[str, Any]] | None, floa
     if res.converged:
         res.efficiency, res.targets, res.decomposition = e.dataset, e.targets, dec
     res.seconds += seconds
+    res.efficiency_seconds = seconds
 
 
 def run_reading(name: str, base: Config, updates: dict[str, Any]) -> ReadingResult:
