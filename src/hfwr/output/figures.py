@@ -426,7 +426,8 @@ def fig21_efficiency(effs: Mapping[str, xr.Dataset]) -> Figure:
     """Fig 21: efficiency epsilon = L/P vs ratio at constant lift, one panel per reading; a
     target not reachable at a ratio is a cross along the bottom, not joined."""
     with plt.rc_context(STYLE):
-        fig, axes, spare = _panel_grid(len(effs), w=4.6, h=3.4)
+        # 4.4 in a panel: three across stay within 2000 px (six readings converge, issue 13-14)
+        fig, axes, spare = _panel_grid(len(effs), w=4.4, h=3.4)
         counts = []
         for ax, (name, ds) in zip(axes, effs.items(), strict=True):
             for i, lift in enumerate(ds["lift"].values):
