@@ -391,3 +391,73 @@ def test_reproduce_writes_the_robustness_screen_and_its_section(run: tuple[Path,
         assert f"{t['paper_prototype']['efficiency_g_per_w']:.3g} g/W" in section
     top = max(rob["claims"]["C7"]["drivers"], key=lambda d: d["relative_effect"])
     assert top["input"] in section
+
+
+def test_the_new_readings_have_columns_outputs_and_timings_of_their_own(
+    run: tuple[Path, dict],
+) -> None:
+    """Issues 13 and 14 in reproduce: the NeuralFoil and simulated readings have a verdict with
+    a reason for every claim, their records name what makes them and what the simulated one
+    computes less, Eq 26 is timed on its own, and the written data are their sweeps' numbers."""
+    import numpy as np
+
+    from hfwr.output.runs import READINGS, SIMULATED_EFFICIENCY_RATIOS
+
+    out, doc = run
+    for name in NEW_READINGS:
+        for crit in ("cz", "lift"):
+            key = f"{name}:{crit}"
+            rec = doc["readings"][key]
+            assert rec["mu_converged"] is True
+            assert rec["other_changes"] == {
+                k: v for k, v in READINGS[name].items()
+                if k not in ("readings.mu_coupling", "readings.kinematics")
+            }
+            for c in doc["claims"]:
+                assert c["evaluable"][key] is True, (c["id"], key)
+                assert c["holds"][key] or len(c["why_not"][key]) > 40, (c["id"], key)
+    assert "coarser grid" in doc["readings"]["simulated:cz"]["computed"]
+    assert "computed" not in doc["readings"]["one-pass-neuralfoil:cz"]
+    t = doc["timing_s"]
+    assert 0.0 < t["simulated:efficiency"] < t["simulated"]
+    assert 0.0 < t["one-pass-neuralfoil:efficiency"] < t["one-pass-neuralfoil"]
+
+    def sweep(name: str) -> xr.Dataset:
+        return xr.load_dataset(out / f"sweep_{name}.nc", engine="h5netcdf").sel(power=15.0)
+
+    sim, base, nf = sweep("simulated"), sweep("one-pass"), sweep("one-pass-neuralfoil")
+    # the NeuralFoil plain rotor at 15 W (phase 1: FM 0.477 over Re 3.2e4-1.41e5, 237 g)
+    at0 = nf.sel(ratio=0.0)
+    assert float(at0["figure_of_merit"]) == pytest.approx(0.477, abs=0.005)
+    assert float(at0["reynolds_min"]) == pytest.approx(3.2e4, rel=0.02)
+    assert float(at0["reynolds_max"]) == pytest.approx(1.41e5, rel=0.02)
+    assert float(at0["lift_g"]) == pytest.approx(237.3, rel=0.005)
+    # C7 under NeuralFoil is the ratio of its own Eq 26 efficiencies
+    eff = xr.load_dataset(out / "efficiency_one-pass-neuralfoil.nc", engine="h5netcdf")
+    claims = {c["id"]: c for c in doc["claims"]}
+    e30 = eff["efficiency_g_per_w"].sel(lift=30.0).where(eff["feasible"].sel(lift=30.0))
+    gain = float(e30.max()) / float(e30.sel(ratio=0.0))
+    assert claims["C7"]["model"]["one-pass-neuralfoil:cz"]["30"] == pytest.approx(gain, rel=1e-9)
+    # the simulated Eq 26 ran on its coarser ratio grid, as its record says
+    eff_sim = xr.load_dataset(out / "efficiency_simulated.nc", engine="h5netcdf")
+    assert np.allclose(eff_sim["ratio"].values, SIMULATED_EFFICIENCY_RATIOS, rtol=0, atol=1e-12)
+    # mu against the ratio: Eq 25 of one-pass and the emergent mu where the crank turns
+    mu = xr.load_dataset(out / "mu_vs_ratio_simulated.nc", engine="h5netcdf")
+    assert np.array_equal(mu["mu_eq25"].values, base["mu"].values)
+    turning = sim["frequency_hz"].values > 0
+    assert turning[0] == False and turning[-1] == True  # noqa: E712 (numpy bools)
+    assert np.array_equal(mu["mu_simulated"].values[turning], sim["mu"].values[turning])
+    assert np.all(np.isnan(mu["mu_simulated"].values[~turning]))
+    # C2 under the simulated dynamics: the emergent mu's minimum where the crank turns
+    r = sim["ratio"].values
+    at = float(r[turning][int(np.argmin(sim["mu"].values[turning]))])
+    assert claims["C2"]["model"]["simulated:cz"]["mu_min_at"] == at
+    # the simulated Fig 14 is the sweep's own point at 15 W, 0.7 (no point solved twice)
+    f14 = xr.load_dataset(out / "fig14_simulated.nc", engine="h5netcdf")
+    point = json.loads(f14.attrs["point_json"])
+    assert point["mu"] == pytest.approx(float(sim["mu"].sel(ratio=0.7)), rel=1e-12)
+    assert point["frequency_hz"] == pytest.approx(float(sim["frequency_hz"].sel(ratio=0.7)),
+                                                  rel=1e-12)
+    assert f14["t"].size == DEFAULTS["dynamics"]["steps_per_cycle"]
+    page = (out / "report.html").read_text("utf-8")
+    assert "figure of merit" in page and "simulated" in page and "coarser grid" in page
