@@ -4,6 +4,7 @@ and claims whose `holds` follow from the model's own numbers."""
 from __future__ import annotations
 
 import base64
+import html
 import json
 import re
 from pathlib import Path
@@ -459,5 +460,13 @@ def test_the_new_readings_have_columns_outputs_and_timings_of_their_own(
     assert point["frequency_hz"] == pytest.approx(float(sim["frequency_hz"].sel(ratio=0.7)),
                                                   rel=1e-12)
     assert f14["t"].size == DEFAULTS["dynamics"]["steps_per_cycle"]
-    page = (out / "report.html").read_text("utf-8")
-    assert "figure of merit" in page and "simulated" in page and "coarser grid" in page
+    # the report's paragraph per new reading speaks from these numbers and verdicts
+    page = html.unescape((out / "report.html").read_text("utf-8"))
+    fm = float(at0["figure_of_merit"])
+    assert f"lifts {float(at0['lift_g']):.0f} g at 15 W with a figure of merit of {fm:.3g}" in page
+    para = page.split("Under the simulated wing dynamics")[1].split("</p>")[0]
+    said = para.split("Claims the physics supports: ")[1].split(".")[0]
+    holding = {c["id"] for c in doc["claims"]
+               if c["holds"]["simulated:cz"] or c["holds"]["simulated:lift"]}
+    assert set(re.findall(r"C\d", said)) == holding
+    assert "no longer rests on pitch.rest_stop" in para and "coarser grid" in para
