@@ -23,6 +23,27 @@ def test_ideal_power_is_momentum_theory():
     fm = figure_of_merit([t, t, t], [t * v_i, 2 * t * v_i, 0.0], rho, area)
     assert fm[:2] == pytest.approx([1.0, 0.5], rel=1e-15)
     assert np.isnan(fm[2])
+    # no thrust, no merit: 0 with or without power; a disc pushing air upwards has a negative
+    # FM, the mirror of the positive one (a feasible point's FM stays finite)
+    assert np.array_equal(figure_of_merit([0.0, 0.0], [0.0, 3.0], rho, area), [0.0, 0.0])
+    assert float(figure_of_merit(-t, 2 * t * v_i, rho, area)) == pytest.approx(-0.5, rel=1e-15)
+
+
+def test_a_wing_without_chord_or_stroke_has_a_figure_of_merit_of_zero():
+    """The property test's case: zero chord and zero stroke amplitude at ϑ = 1 is feasible with
+    no thrust and no shaft power; its FM is 0, not null."""
+    cfg = default_config().with_updates(
+        {
+            "geometry.chord_table": {"r_frac": [0.0, 1.0], "chord_m": [0.0, 0.0]},
+            "flap.stroke": "custom",
+            "flap.beta_init_deg": 27.5,
+            "flap.beta_amp_deg": 0.0,
+        }
+    )
+    s = operating_point(cfg, 15.0, 1.0).summary()
+    assert s["feasible"] and s["lift_n"] == 0.0
+    assert s["power_rot_aero_w"] + s["power_flap_drive_w"] == 0.0
+    assert s["figure_of_merit"] == 0.0
 
 
 @pytest.mark.parametrize("power", [8.0, 15.0, 25.0])

@@ -102,7 +102,7 @@ VARIABLES: dict[str, tuple[str, str]] = {
         "1",
         "figure of merit T^1.5 / sqrt(2 rho A) / P_shaft, shaft-power based: P_shaft = "
         "power_rot_aero_w + power_flap_drive_w (the drives' mechanical power, not the "
-        "electrical), A = pi (e + span)^2; NaN where lift < 0",
+        "electrical), A = pi (e + span)^2; negative where lift < 0, 0 where lift = 0",
     ),
     "reynolds_min": ("1", "smallest element Reynolds number |W| c / nu met over the cycle"),
     "reynolds_max": ("1", "largest element Reynolds number |W| c / nu met over the cycle"),

@@ -42,11 +42,16 @@ def figure_of_merit(
     """FM = T^1.5 / sqrt(2 rho A) / P_shaft [-] (broadcast), with thrust [N], the mechanical
     power the drives put into the rotor [W], air density [kg/m^3] and disc area [m^2].
 
-    NaN where T < 0 or P_shaft <= 0 (no power, no figure of merit). For the model's points,
+    Where T < 0 (the disc pushes air upwards: no hover merit) FM is negative,
+    -|T|^1.5 / sqrt(2 rho A) / P_shaft, continuous through T = 0, so a feasible point of the
+    model always has a finite FM; 0 where T = 0, whatever the power (a wing without chord or
+    stroke takes no power either); NaN where T != 0 and P_shaft <= 0. For the model's points,
     P_shaft = ``power_rot_aero_w + power_flap_drive_w`` (rotation shaft against the air, plus
     the flap drive's load; friction is not aerodynamic) and A = ``Blade.disc_area``.
     """
     p = np.asarray(shaft_power_w, dtype=np.float64)
-    ideal = ideal_power(thrust_n, rho, disc_area_m2)
+    t = np.asarray(thrust_n, dtype=np.float64)
+    ideal = np.sign(t) * ideal_power(np.abs(t), rho, disc_area_m2)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(p > 0.0, ideal / np.where(p > 0.0, p, 1.0), np.nan)
+        fm = np.where(p > 0.0, ideal / np.where(p > 0.0, p, 1.0), np.nan)
+    return np.where(t == 0.0, 0.0, fm)
