@@ -111,18 +111,19 @@ def test_no_rest_stop_warning_where_the_static_wing_settles_by_itself() -> None:
     (issue 14): ϑ = 0 is no rest-stop assumption and has no rest-stop jump; the motor-off
     warnings stay, and a prescribed hinge is back on pitch.rest_stop."""
     a0, a1 = caveats._around(0.0, GRID), caveats._around(1.0, GRID)
-    sim = load_config().with_updates({"readings.wing_dynamics": "simulated"})
+    cfg = load_config().with_updates({"readings.wing_dynamics": "simulated"})
+    sim = build_model(cfg)
     args: tuple[Any, ...] = (None, np.ones(11, bool), [""] * 11, {}, [])
     assert caveats._records("ratio_max_lift", a0, sim, *args) == []
     assert caveats._records("ratio_max_lift", caveats._around(0.1, GRID), sim, *args) == []
     assert [r["kind"] for r in caveats._records("ratio_max_cz", a1, sim, *args)] == [
         "at_motor_off"
     ]
-    locked = sim.with_updates({"dynamics.hinge": "prescribed"})
+    locked = build_model(cfg.with_updates({"dynamics.hinge": "prescribed"}))
     assert [r["kind"] for r in caveats._records("ratio_max_lift", a0, locked, *args)] == [
         "at_rest_stop"
     ]
-    default = load_config()
+    default = build_model(load_config())
     assert [r["kind"] for r in caveats._records("ratio_max_lift", a0, default, *args)] == [
         "at_rest_stop"
     ]

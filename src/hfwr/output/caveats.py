@@ -210,14 +210,16 @@ def _polar(a: _Around, alpha: dict[str, FloatArray], jumps: list[Jump]) -> list[
 def _records(
     of: str,
     a: _Around,
-    cfg: Config,
+    model: Model,
     f_hz: float | None,
     feasible: NDArray[np.bool_],
     reason: Any,
     alpha: dict[str, FloatArray],
     jumps: list[Jump],
 ) -> list[dict[str, Any]]:
-    settles = cfg.readings.wing_dynamics == "simulated" and cfg.dynamics.hinge == "free"
+    cfg = model.cfg
+    # the static wing's pitch emerges where the dynamics are simulated with a free hinge
+    settles = model.wing_dynamics.emergent_mu and cfg.dynamics.hinge == "free"
     pairs = _structural(a, None if settles else cfg.pitch.rest_stop)
     pairs += [("next_to_infeasible", m) for m in _infeasible_neighbours(a, feasible, reason)]
     pairs += [("near_polar_jump", m) for m in _polar(a, alpha, jumps)]
@@ -252,7 +254,7 @@ def sweep_warnings(model: Model, ds: xr.Dataset, optimum: list[dict[str, Any]]) 
                 continue
             a = _around(float(r), grid)
             f_at = float(np.interp(float(r), grid, f))
-            warnings += _records(of, a, model.cfg, f_at, feasible, reason, alpha, jumps)
+            warnings += _records(of, a, model, f_at, feasible, reason, alpha, jumps)
         row["warnings"] = warnings
 
 
@@ -282,4 +284,4 @@ def efficiency_warnings(model: Model, ds: xr.Dataset, targets: list[dict[str, An
             alpha["down"][idx] = np.degrees(b.detail.means["alpha_down_mean"])
         j = int(np.argmin(np.abs(grid - a.ratio)))
         f_at = float(d["frequency_hz"].values[order][j])
-        t["warnings"] = _records("ratio_opt", a, model.cfg, f_at, feasible, reason, alpha, jumps)
+        t["warnings"] = _records("ratio_opt", a, model, f_at, feasible, reason, alpha, jumps)
