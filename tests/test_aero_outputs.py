@@ -172,3 +172,19 @@ def test_a_simulated_point_continues_its_neighbours_limit_cycle(simulated):
     assert float(warm.mu[0]) == pytest.approx(float(cold.mu[0]), abs=1e-5)
     assert int(warm.dynamics.cycles[0]) < int(cold.dynamics.cycles[0])
     assert math.isfinite(float(warm.efficiency_g_per_w[0]))
+
+
+def test_the_constant_lift_efficiency_carries_the_figure_of_merit_and_the_reynolds_range():
+    """Eq 26's dataset records FM and the Reynolds range at each solved power: the ideal
+    rotor (linear polar without drag) has FM = 1 at every lift target, a flapping one less."""
+    cfg = default_config().with_updates({"aero.polar": "linear"})
+    ds = hfwr.efficiency(cfg, lifts=[30.0, 40.0], ratios=[0.0, 0.5]).dataset
+    for name in ("figure_of_merit", "reynolds_min", "reynolds_max"):
+        assert ds[name].attrs["units"] == "1" and ds[name].dims == ("lift", "ratio")
+    assert np.allclose(ds["figure_of_merit"].sel(ratio=0.0).values, 1.0, rtol=0, atol=1e-9)
+    assert np.all(ds["figure_of_merit"].sel(ratio=0.5).values < 0.95)
+    assert np.all(0.0 < ds["reynolds_min"].values)
+    assert np.all(ds["reynolds_min"].values < ds["reynolds_max"].values)
+    # more lift needs a faster rotor: the largest Reynolds number grows with the target
+    re = ds["reynolds_max"].sel(ratio=0.0).values
+    assert re[1] > re[0]

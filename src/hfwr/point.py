@@ -196,7 +196,7 @@ def point_figure_of_merit(batch: PointBatch, cfg: Config) -> FloatArray:
     ``power_rot_aero_w`` (Omega times the aerodynamic plus friction torque; under the
     simulated dynamics the rotation motor's mean shaft power) plus the flap drive's
     ``flap_drive_w`` (under the simulated dynamics the crank's mean power). Not the
-    electrical power: motor losses are not the rotor's. NaN where T < 0 or P_shaft <= 0."""
+    electrical power: motor losses are not the rotor's. 0 where T = 0, negative where T < 0."""
     area = discretise(cfg.geometry).disc_area
     shaft = batch.power_rot_aero_w + batch.equilibrium.loads.flap_drive_w
     return figure_of_merit(batch.lift_n, shaft, cfg.environment.air_density_kg_m3, area)

@@ -18,7 +18,13 @@ from hfwr.config import Config
 from hfwr.equilibrium import WarmStarts
 from hfwr.errors import InputError
 from hfwr.physics.power import check_ratio, idle_power, total_power
-from hfwr.point import EFFICIENCY_POWER, PointBatch, evaluate_points
+from hfwr.point import (
+    EFFICIENCY_POWER,
+    PointBatch,
+    evaluate_points,
+    point_figure_of_merit,
+    reynolds_range,
+)
 from hfwr.readings import Model, build_model
 from hfwr.solvers import refine
 from hfwr.status import Status, first_failure, reasons, where_failed
@@ -213,9 +219,17 @@ def _dataset(
         "feasible": ("1", "target reached inside the motors' range, converged"),
         "reason": ("", "why infeasible"),
         "status": ("1", "why infeasible as a code (hfwr.status.Status; 0 = feasible)"),
+        # issue 13: the figure of merit and the Reynolds range met at the solved power
+        "figure_of_merit": ("1", "figure of merit T^1.5 / sqrt(2 rho A) / P_shaft (shaft power)"),
+        "reynolds_min": ("1", "smallest element Reynolds number |W| c / nu over the cycle"),
+        "reynolds_max": ("1", "largest element Reynolds number |W| c / nu over the cycle"),
     }
+    re_lo, re_hi = reynolds_range(final)
     values = {
         **cols,
+        "figure_of_merit": point_figure_of_merit(final, model.cfg),
+        "reynolds_min": re_lo,
+        "reynolds_max": re_hi,
         "lift_g_model": final.lift_g,
         "mu": final.mu,
         "omega_rad_s": final.equilibrium.omega,
