@@ -4,6 +4,7 @@ and claims whose `holds` follow from the model's own numbers."""
 from __future__ import annotations
 
 import base64
+import html
 import json
 import re
 from pathlib import Path
@@ -24,6 +25,8 @@ FIGURES = [
     "lift_vs_ratio",
     "lift_vs_power",
     "gain_decomposition",
+    "mu_vs_ratio_simulated",
+    "fig14_simulated",
 ]
 CLAIM_IDS = [f"C{i}" for i in range(1, 10)]
 # one worker runs every test here, so the module fixture runs reproduce once, not per worker
@@ -34,7 +37,12 @@ READING_NAMES = [
     "self-consistent-printed",
     "one-pass-rest-max",
     "one-pass-dc",
+    "one-pass-neuralfoil",
+    "simulated",
 ]
+NEW_READINGS = ("one-pass-neuralfoil", "simulated")
+"""Readings added after tests/regression/claims.json was stored (issues 13, 14): their claims
+are known additions to the document; every stored reading's are compared exactly."""
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +62,9 @@ def test_every_file_exists_and_pngs_are_valid(run: tuple[Path, dict]) -> None:
         height = int.from_bytes(data[20:24], "big")
         assert width >= 600 and height >= 400, (stem, width, height)
         assert len(data) > 20_000, stem
-    for stem in ("fig14_kinematics", "fig18_inflow_angle", "sweep_one-pass", "efficiency_one-pass"):
+    for stem in ("fig14_kinematics", "fig18_inflow_angle", "sweep_one-pass", "efficiency_one-pass",
+                 "mu_vs_ratio_simulated", "fig14_simulated", "sweep_simulated",
+                 "efficiency_one-pass-neuralfoil"):
         ds = xr.open_dataset(out / f"{stem}.nc", engine="h5netcdf")
         assert ds.data_vars
         ds.close()
@@ -143,7 +153,54 @@ def test_claims_are_unchanged_from_the_stored_fixture(run: tuple[Path, dict]) ->
     doc.pop("timing_s", None)
     stored = json.loads((HERE / "claims.json").read_text())
     _drop_new_fields_at_their_defaults(doc["config"], stored["config"], DEFAULTS, "config")
+    _drop_new_readings(doc, stored)
     assert_same(doc, stored, "claims")
+
+
+def _reading_of(key: str) -> str:
+    return key.split(":")[0]
+
+
+def _drop_new_readings(got: dict, stored: dict) -> None:
+    """Remove the claims of :data:`NEW_READINGS` (and nothing else) from ``got``: each of them
+    must be there, in the readings and in every claim's model, holds and evaluable, and every
+    other key of those tables must be a stored one (checked by assert_same afterwards)."""
+    known = {_reading_of(k) for k in stored["readings"]}
+    assert not known & set(NEW_READINGS), "a new reading is in the fixture: drop it from the list"
+    added = {_reading_of(k) for k in got["readings"]} - known
+    assert added == set(NEW_READINGS), f"readings not in the fixture: {sorted(added)}"
+    tables = [got["readings"]] + [
+        c[part] for c in got["claims"] for part in ("model", "holds", "evaluable", "why_not")
+    ]
+    for table in tables:
+        for key in [k for k in table if _reading_of(k) in NEW_READINGS]:
+            del table[key]
+
+
+def test_the_fixture_comparison_allows_only_the_new_readings() -> None:
+    """The extension cannot hide a change: a stored reading's changed or missing verdict, or a
+    reading that is neither stored nor listed, still fails."""
+    from test_regression import assert_same
+
+    stored = {"readings": {"a:cz": {}}, "claims": [{"model": {"a:cz": 1.0}, "holds": {"a:cz": True},
+                                                     "evaluable": {"a:cz": True}, "why_not": {}}]}
+    got = json.loads(json.dumps(stored))
+    for name in NEW_READINGS:
+        got["readings"][f"{name}:cz"] = {}
+        for part, v in (("model", 2.0), ("holds", False), ("evaluable", True), ("why_not", "x")):
+            got["claims"][0][part][f"{name}:cz"] = v
+    ok = json.loads(json.dumps(got))
+    _drop_new_readings(ok, stored)
+    assert_same(ok, stored)
+    changed = json.loads(json.dumps(got))
+    changed["claims"][0]["holds"]["a:cz"] = False
+    _drop_new_readings(changed, stored)
+    with pytest.raises(AssertionError):
+        assert_same(changed, stored)
+    stray = json.loads(json.dumps(got))
+    stray["readings"]["b:cz"] = {}
+    with pytest.raises(AssertionError):
+        _drop_new_readings(stray, stored)
 
 
 DEFAULTS = json.loads(json.dumps(__import__("hfwr").load_config().model_dump()))
@@ -335,3 +392,81 @@ def test_reproduce_writes_the_robustness_screen_and_its_section(run: tuple[Path,
         assert f"{t['paper_prototype']['efficiency_g_per_w']:.3g} g/W" in section
     top = max(rob["claims"]["C7"]["drivers"], key=lambda d: d["relative_effect"])
     assert top["input"] in section
+
+
+def test_the_new_readings_have_columns_outputs_and_timings_of_their_own(
+    run: tuple[Path, dict],
+) -> None:
+    """Issues 13 and 14 in reproduce: the NeuralFoil and simulated readings have a verdict with
+    a reason for every claim, their records name what makes them and what the simulated one
+    computes less, Eq 26 is timed on its own, and the written data are their sweeps' numbers."""
+    import numpy as np
+
+    from hfwr.output.runs import READINGS, SIMULATED_EFFICIENCY_RATIOS
+
+    out, doc = run
+    for name in NEW_READINGS:
+        for crit in ("cz", "lift"):
+            key = f"{name}:{crit}"
+            rec = doc["readings"][key]
+            assert rec["mu_converged"] is True
+            assert rec["other_changes"] == {
+                k: v for k, v in READINGS[name].items()
+                if k not in ("readings.mu_coupling", "readings.kinematics")
+            }
+            for c in doc["claims"]:
+                assert c["evaluable"][key] is True, (c["id"], key)
+                assert c["holds"][key] or len(c["why_not"][key]) > 40, (c["id"], key)
+    assert "coarser grid" in doc["readings"]["simulated:cz"]["computed"]
+    assert "computed" not in doc["readings"]["one-pass-neuralfoil:cz"]
+    t = doc["timing_s"]
+    assert 0.0 < t["simulated:efficiency"] < t["simulated"]
+    assert 0.0 < t["one-pass-neuralfoil:efficiency"] < t["one-pass-neuralfoil"]
+
+    def sweep(name: str) -> xr.Dataset:
+        return xr.load_dataset(out / f"sweep_{name}.nc", engine="h5netcdf").sel(power=15.0)
+
+    sim, base, nf = sweep("simulated"), sweep("one-pass"), sweep("one-pass-neuralfoil")
+    # the NeuralFoil plain rotor at 15 W (phase 1: FM 0.477 over Re 3.2e4-1.41e5, 237 g)
+    at0 = nf.sel(ratio=0.0)
+    assert float(at0["figure_of_merit"]) == pytest.approx(0.477, abs=0.005)
+    assert float(at0["reynolds_min"]) == pytest.approx(3.2e4, rel=0.02)
+    assert float(at0["reynolds_max"]) == pytest.approx(1.41e5, rel=0.02)
+    assert float(at0["lift_g"]) == pytest.approx(237.3, rel=0.005)
+    # C7 under NeuralFoil is the ratio of its own Eq 26 efficiencies
+    eff = xr.load_dataset(out / "efficiency_one-pass-neuralfoil.nc", engine="h5netcdf")
+    claims = {c["id"]: c for c in doc["claims"]}
+    e30 = eff["efficiency_g_per_w"].sel(lift=30.0).where(eff["feasible"].sel(lift=30.0))
+    gain = float(e30.max()) / float(e30.sel(ratio=0.0))
+    assert claims["C7"]["model"]["one-pass-neuralfoil:cz"]["30"] == pytest.approx(gain, rel=1e-9)
+    # the simulated Eq 26 ran on its coarser ratio grid, as its record says
+    eff_sim = xr.load_dataset(out / "efficiency_simulated.nc", engine="h5netcdf")
+    assert np.allclose(eff_sim["ratio"].values, SIMULATED_EFFICIENCY_RATIOS, rtol=0, atol=1e-12)
+    # mu against the ratio: Eq 25 of one-pass and the emergent mu where the crank turns
+    mu = xr.load_dataset(out / "mu_vs_ratio_simulated.nc", engine="h5netcdf")
+    assert np.array_equal(mu["mu_eq25"].values, base["mu"].values)
+    turning = sim["frequency_hz"].values > 0
+    assert turning[0] == False and turning[-1] == True  # noqa: E712 (numpy bools)
+    assert np.array_equal(mu["mu_simulated"].values[turning], sim["mu"].values[turning])
+    assert np.all(np.isnan(mu["mu_simulated"].values[~turning]))
+    # C2 under the simulated dynamics: the emergent mu's minimum where the crank turns
+    r = sim["ratio"].values
+    at = float(r[turning][int(np.argmin(sim["mu"].values[turning]))])
+    assert claims["C2"]["model"]["simulated:cz"]["mu_min_at"] == at
+    # the simulated Fig 14 is the sweep's own point at 15 W, 0.7 (no point solved twice)
+    f14 = xr.load_dataset(out / "fig14_simulated.nc", engine="h5netcdf")
+    point = json.loads(f14.attrs["point_json"])
+    assert point["mu"] == pytest.approx(float(sim["mu"].sel(ratio=0.7)), rel=1e-12)
+    assert point["frequency_hz"] == pytest.approx(float(sim["frequency_hz"].sel(ratio=0.7)),
+                                                  rel=1e-12)
+    assert f14["t"].size == DEFAULTS["dynamics"]["steps_per_cycle"]
+    # the report's paragraph per new reading speaks from these numbers and verdicts
+    page = html.unescape((out / "report.html").read_text("utf-8"))
+    fm = float(at0["figure_of_merit"])
+    assert f"lifts {float(at0['lift_g']):.0f} g at 15 W with a figure of merit of {fm:.3g}" in page
+    para = page.split("Under the simulated wing dynamics")[1].split("</p>")[0]
+    said = para.split("Claims the physics supports: ")[1].split(".")[0]
+    holding = {c["id"] for c in doc["claims"]
+               if c["holds"]["simulated:cz"] or c["holds"]["simulated:lift"]}
+    assert set(re.findall(r"C\d", said)) == holding
+    assert "no longer rests on pitch.rest_stop" in para and "coarser grid" in para

@@ -18,7 +18,13 @@ from hfwr.config import Config
 from hfwr.equilibrium import WarmStarts
 from hfwr.errors import InputError
 from hfwr.physics.power import check_ratio, idle_power, total_power
-from hfwr.point import EFFICIENCY_POWER, PointBatch, evaluate_points
+from hfwr.point import (
+    EFFICIENCY_POWER,
+    PointBatch,
+    evaluate_points,
+    point_figure_of_merit,
+    reynolds_range,
+)
 from hfwr.readings import Model, build_model
 from hfwr.solvers import refine
 from hfwr.status import Status, first_failure, reasons, where_failed
@@ -91,11 +97,11 @@ def _mu_rule(
 
 def _power_for_lift(
     model: Model, lf: FloatArray, rf: FloatArray, p_lo: float, p_hi: FloatArray, mu_at: MuAt
-) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], WarmStarts]:
     """Per flat (lift [g], ratio) point the power [W] in [p_lo, p_hi] whose lift is the
     target (bracketing root find on P), the lift shortfall at p_hi (``top`` = lift(p_hi) -
-    target [g]) and whether the target is reachable. Every solve after the first starts each
-    point from its previous solution at the last trial power
+    target [g]), whether the target is reachable, and each point's last solution. Every solve
+    after the first starts each point from its previous solution at the last trial power
     (:class:`hfwr.equilibrium.WarmStarts`: continuation in P)."""
     warm = WarmStarts(lf.size)
 
@@ -135,7 +141,15 @@ def _power_for_lift(
             fatol=1e-6,
         )
         power[sel] = root.x
-    return power, top, reachable
+    last = WarmStarts(lf.size)
+    if top_state is not None:
+        last.put(every, top_state)
+    if np.any(reachable) and np.all(warm.solved[np.flatnonzero(reachable)]):
+        sel = np.flatnonzero(reachable)
+        start = warm.get(sel)
+        assert start is not None
+        last.put(sel, start)
+    return power, top, reachable, last
 
 
 def _targets(
@@ -205,9 +219,17 @@ def _dataset(
         "feasible": ("1", "target reached inside the motors' range, converged"),
         "reason": ("", "why infeasible"),
         "status": ("1", "why infeasible as a code (hfwr.status.Status; 0 = feasible)"),
+        # issue 13: the figure of merit and the Reynolds range met at the solved power
+        "figure_of_merit": ("1", "figure of merit T^1.5 / sqrt(2 rho A) / P_shaft (shaft power)"),
+        "reynolds_min": ("1", "smallest element Reynolds number |W| c / nu over the cycle"),
+        "reynolds_max": ("1", "largest element Reynolds number |W| c / nu over the cycle"),
     }
+    re_lo, re_hi = reynolds_range(final)
     values = {
         **cols,
+        "figure_of_merit": point_figure_of_merit(final, model.cfg),
+        "reynolds_min": re_lo,
+        "reynolds_max": re_hi,
         "lift_g_model": final.lift_g,
         "mu": final.mu,
         "omega_rad_s": final.equilibrium.omega,
@@ -276,8 +298,11 @@ def efficiency(
     p_lo = idle_power(cfg.motors) * 1.001
     p_hi = max_power(rf, cfg)
     rule = _mu_rule(model, lift_t, r, p_lo, p_hi)
-    power, top, reachable = _power_for_lift(model, lf, rf, p_lo, p_hi, rule.mu_at)
-    final = evaluate_points(model, power, rf, rule.mu_at(power, np.arange(lf.size)))
+    power, top, reachable, last = _power_for_lift(model, lf, rf, p_lo, p_hi, rule.mu_at)
+    # where the wing dynamics are simulated, the final solve continues the root's last limit
+    # cycles (the same orbit, a fraction of the cost); the prescribed readings solve it afresh
+    start = last.get(np.arange(lf.size)) if model.wing_dynamics.emergent_mu else None
+    final = evaluate_points(model, power, rf, rule.mu_at(power, np.arange(lf.size)), guess=start)
     # an unreachable target overrides every other status; then the mu grid's convergence
     status = np.where(~reachable, Status.LIFT_NOT_REACHED, final.status)
     status = first_failure(status, where_failed(~rule.grid_ok, Status.MU_GRID_DIVERGED))
