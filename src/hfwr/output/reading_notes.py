@@ -56,7 +56,7 @@ def _opt15(res: ReadingResult, key: str = "ratio_max_cz") -> float | None:
 
 def key_physics_rows(results: dict[str, ReadingResult]) -> list[dict[str, Any]]:
     """Per converged reading, the 15 W points at ϑ = 0 and at the grid ratio nearest its C̄_Z
-    optimum: ``{"reading", "at_zero", "at_optimum"}``, each of :func:`_cells`."""
+    optimum: ``{"reading", "at_zero", "at_optimum"}``, each of ``_cells``."""
     rows = []
     for name, res in results.items():
         if not res.converged:

@@ -150,7 +150,11 @@ FIG14_SIMULATED = {"power_w": FIG_POWER, "ratio": 0.7}
 
 @dataclass
 class ReadingResult:
-    """Everything computed under one reading."""
+    """Everything computed under one reading. ``efficiency_seconds``: of ``seconds``, those
+    of Eq 26 and the gain decomposition [s] (0 where not solved); ``fig14_simulated``: the
+    simulated counterpart of Fig 14 (``fig14_simulated_data`` of
+    :mod:`hfwr.output.simulated_figures`) under a reading whose wing dynamics are simulated,
+    else None."""
 
     name: str
     cfg: Config
@@ -161,10 +165,7 @@ class ReadingResult:
     fig18: dict[str, Any] = field(default_factory=dict)
     decomposition: list[dict[str, Any]] | None = None
     seconds: float = 0.0
-    #: of :attr:`seconds`, those of Eq 26 and the gain decomposition [s] (0 where not solved)
     efficiency_seconds: float = 0.0
-    #: the simulated counterpart of Fig 14 (:func:`hfwr.output.simulated_figures.
-    #: fig14_simulated_data`) under a reading whose wing dynamics are simulated, else None
     fig14_simulated: dict[str, Any] | None = None
 
     @property
@@ -260,7 +261,7 @@ def run_reading(name: str, base: Config, updates: dict[str, Any]) -> ReadingResu
 
 
 def default_workers() -> int:
-    """Processes for the readings and the figures: :func:`_workers`."""
+    """Processes for the readings and the figures: ``_workers``."""
     return _workers()
 
 

@@ -95,7 +95,7 @@ class SimulatedDynamics:
     emergent_mu: ClassVar[bool] = True
 
     cfg: Config
-    _cache: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+    _cache: dict[str, Any] = field(default_factory=dict, init=False, compare=False, repr=False)
 
     @classmethod
     def build(cls, cfg: Config, blade: Blade) -> SimulatedDynamics:
