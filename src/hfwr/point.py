@@ -193,8 +193,8 @@ def point_figure_of_merit(batch: PointBatch, cfg: Config) -> FloatArray:
     """Figure of merit of each point [-] (issue 13), shaft-power based:
     FM = T^1.5 / sqrt(2 rho A) / P_shaft (``figure_of_merit`` of
     :mod:`hfwr.physics.aero.figure_of_merit`), T the cycle-mean lift [N], A = pi (e + span)^2
-    the disc of the momentum inflow, and P_shaft the mechanical power the two drives deliver to the wings:
-    ``power_rot_aero_w`` (Omega times the aerodynamic plus friction torque; under the
+    the disc of the momentum inflow, and P_shaft the mechanical power the two drives deliver
+    to the wings: ``power_rot_aero_w`` (Omega times the aerodynamic plus friction torque; under the
     simulated dynamics the rotation motor's mean shaft power) plus the flap drive's
     ``flap_drive_w`` (under the simulated dynamics the crank's mean power). Not the
     electrical power: motor losses are not the rotor's. 0 where T = 0, negative where T < 0."""
