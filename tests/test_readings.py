@@ -116,8 +116,16 @@ def test_the_counter_is_passed_in_and_counts_the_cycle_evaluations() -> None:
     n_el, n_t = model.blade.r.size, 2 * model.n_samples
     assert counter.point_evaluations > 2
     assert counter.sample_evaluations == counter.point_evaluations * n_el * n_t
+    # evaluations with exact derivatives (Newton) count as one each, and are tallied apart
+    assert 0 < counter.tangent_point_evaluations < counter.point_evaluations
+    assert counter.tangent_sample_evaluations == counter.tangent_point_evaluations * n_el * n_t
     counter.reset()
-    assert counter.as_dict() == {"point_evaluations": 0, "sample_evaluations": 0}
+    assert counter.as_dict() == {
+        "point_evaluations": 0,
+        "sample_evaluations": 0,
+        "tangent_point_evaluations": 0,
+        "tangent_sample_evaluations": 0,
+    }
     # a model without a counter evaluates the same numbers
     plain = evaluate_points(build_model(cfg), [12.0, 15.0], [0.3, 0.7], 0.5)
     again = evaluate_points(model, [12.0, 15.0], [0.3, 0.7], 0.5)

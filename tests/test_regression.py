@@ -39,7 +39,36 @@ SOLVER_PATH_CHANGED = (
     # the flapping frequency at the refined optimum a warning names (follows ratio_max_*)
     re.compile(r"^sweeps\.\w+\.optimum\[\d+\]\.warnings\[\d+\]\.frequency_hz$"),
     re.compile(r"^claims\.claims\[\d+\]\.model\."),
+    # Issue 16 phase B (exact derivatives): Newton takes the residuals' exact Jacobian, so it
+    # converges to the root to machine precision where finite differences and Broyden updates
+    # stopped within their tolerances (about 1e-11 relative, 2e-10 at points they converged
+    # slowly); the scans solve v_i at each trial Omega by Newton with the exact dT/dv_i instead
+    # of bracketing (v_i to 1e-12 m/s instead of 1e-9). These variables, everything computed
+    # from the solved (Omega, v_i, f), move by up to 3e-10 (measured); the points Newton
+    # cannot settle (C_L jumps) keep their earlier path and do not move. Every string, flag,
+    # closure and verdict stays exact.
+    re.compile(
+        r"^sweep\[\w+\]\.(alpha_(down_mean|up_integral|up_mean)_deg|c[dlxz]_(down|mean|up)"
+        r"|cf_up|efficiency_g_per_w|frequency_hz|induced_velocity_m_s|lift_[gn]|mu"
+        r"|omega_rad_s"
+        r"|power_(electrical|flap_aero|flap_drive|flap_electrical|rot_aero|rot_electrical)_w"
+        r"|(flap|rot)_motor_(loss_(brush|copper|gear|no_load)|power_shaft)_w)\[\d+\]$"
+    ),
+    re.compile(
+        r"^points\[\w+\]\[\d+\]\.(cf_up|cx_(mean|up)|cz_(down|mean|up)|efficiency_g_per_w"
+        r"|induced_velocity_m_s|lift_[gn]|omega_rad_s)$"
+    ),
+    re.compile(
+        r"^sweeps\.\w+\.points\[\d+\]\.(cz_mean|efficiency_g_per_w|frequency_hz|lift_g|mu"
+        r"|power_electrical_w)$"
+    ),
+    # the mu fixed point's published residual (its iterates follow the solves above)
+    re.compile(r"^claims\.readings\.[\w:-]+\.mu_residual$"),
 )
+
+# Issue 16 phase B: the solvers' iteration counts (a diagnostic of the path, not a result)
+# fall with exact derivatives (3566 -> 2805 over full.json); each may not rise.
+ITERATION_COUNTS = re.compile(r"\.iterations(\[\d+\])?$")
 
 
 def _rel(where: str) -> float:
@@ -62,6 +91,8 @@ def assert_same(got: Any, want: Any, where: str = "") -> None:
             assert_same(g, w, f"{where}[{i}]")
     elif isinstance(want, bool) or want is None or isinstance(want, str):
         assert got == want, f"{where}: {got!r} != {want!r}"
+    elif isinstance(want, int) and isinstance(got, int) and ITERATION_COUNTS.search(where):
+        assert 0 <= got <= want, f"{where}: {got} iterations, more than the stored {want}"
     elif isinstance(want, int) and isinstance(got, int):
         assert got == want, f"{where}: {got} != {want}"
     else:
@@ -136,6 +167,21 @@ def test_the_comparison_can_fail() -> None:
     with pytest.raises(AssertionError):
         assert_same({"x": [{"power_w": 1.0 + 2e-9}]}, {"x": [{"power_w": 1.0}]}, "efficiency")
     with pytest.raises(AssertionError):
-        assert_same({"omega_rad_s": [1.0 + 5e-10]}, {"omega_rad_s": [1.0]}, "sweep[default]")
+        assert_same({"throttle_rot": [1.0 + 5e-10]}, {"throttle_rot": [1.0]}, "sweep[default]")
+    with pytest.raises(AssertionError):
+        assert_same({"torque_nm": [1.0 + 5e-10]}, {"torque_nm": [1.0]}, "sweep[default]")
     with pytest.raises(AssertionError):
         assert_same({"power_w": 1.0 + 5e-10}, {"power_w": 1.0}, "sweeps.default.points[0]")
+    # issue 16 phase B: the solved state within 1e-9, never beyond
+    assert_same({"omega_rad_s": [1.0 + 5e-10]}, {"omega_rad_s": [1.0]}, "sweep[default]")
+    with pytest.raises(AssertionError):
+        assert_same({"omega_rad_s": [1.0 + 2e-9]}, {"omega_rad_s": [1.0]}, "sweep[default]")
+    with pytest.raises(AssertionError):
+        assert_same({"closure": ["torque"]}, {"closure": ["power"]}, "sweep[default]")
+    # iteration counts may fall, never rise; other integers stay exact
+    assert_same({"iterations": [3, 5]}, {"iterations": [7, 5]}, "sweep[default]")
+    assert_same([{"iterations": 2}], [{"iterations": 4}], "points[default]")
+    with pytest.raises(AssertionError):
+        assert_same({"iterations": [8]}, {"iterations": [7]}, "sweep[default]")
+    with pytest.raises(AssertionError):
+        assert_same({"status": [1]}, {"status": [0]}, "sweep[default]")

@@ -15,11 +15,20 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hfwr.physics.aero.kernel import HISTORY_FIELDS, span_sums
+from hfwr.physics.aero.kernel import HISTORY_FIELDS, cycle_tangents, span_sums
+from hfwr.physics.aero.reynolds_table import CODE_TABLE_RE
 from hfwr.physics.kinematics import WingMotion, stroke_phases
 from hfwr.readings import Model
 
-__all__ = ["CycleDetail", "CycleLoads", "cycle_detail", "cycle_loads", "evaluate_cycle"]
+__all__ = [
+    "CycleDetail",
+    "CycleLoads",
+    "CycleTangents",
+    "cycle_detail",
+    "cycle_loads",
+    "evaluate_cycle",
+    "evaluate_cycle_tangents",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -196,3 +205,68 @@ def cycle_detail(
         means=means,
         **c,
     )
+
+
+@dataclass(frozen=True)
+class CycleTangents:
+    """Exact derivatives of :class:`CycleLoads` in (Omega [rad/s], v_i [m/s], f [Hz]), shape
+    (3, P) each (rows: :data:`hfwr.physics.aero.kernel.TANGENT_DIRECTIONS`): e.g.
+    ``torque_nm[0]`` = dQ/dOmega [N m s/rad], ``thrust_n[1]`` = dT/dv_i [N s/m],
+    ``flap_drive_w[2]`` = dP_drive/df [W s]."""
+
+    thrust_n: FloatArray
+    torque_nm: FloatArray
+    flap_power_w: FloatArray
+    flap_drive_w: FloatArray
+
+
+def evaluate_cycle_tangents(
+    model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray, v_i: FloatArray
+) -> tuple[CycleLoads, CycleTangents]:
+    """:func:`evaluate_cycle` (without detail) and the loads' exact derivatives in (Omega,
+    v_i, f), from one pass of the compiled kernel (:func:`hfwr.physics.aero.kernel.cycle_tangents`)
+    and the flap drive's own (``model.flap_inertia.drive_power_tangents``). Counted as one
+    evaluation per point (``model.counter.add_tangent``)."""
+    cfg, blade, env = model.cfg, model.blade, model.cfg.environment
+    n = model.n_samples
+    if model.counter is not None:
+        model.counter.add_tangent(f.size, f.size * blade.r.size * 2 * n)
+    s, w = stroke_phases(mu, n)
+    motion = model.kinematics.cycle_motion(cfg.flap, cfg.pitch, f, mu, s)
+    polar = model.polar.kernel_args()
+    c = cycle_tangents(
+        blade.r,
+        blade.chord,
+        blade.dr,
+        float(blade.hinge_offset),
+        float(blade.n_wings),
+        float(env.air_density_kg_m3),
+        np.asarray(env.hub_inflow_m_s, dtype=np.float64),
+        float(np.radians(env.azimuth_deg)),
+        np.ascontiguousarray(omega, dtype=np.float64),
+        np.ascontiguousarray(v_i, dtype=np.float64),
+        np.ascontiguousarray(f, dtype=np.float64),
+        motion.beta,
+        motion.beta_dot,
+        motion.phi,
+        polar,
+        nu=float(polar[1][0]) if polar[0] == CODE_TABLE_RE else 1.0,
+    )
+    flap_power_w = np.sum(w * c.flap_power, axis=-1)
+    d_flap_power = np.sum(w * c.d_flap_power, axis=-1)
+    drive, d_drive = model.flap_inertia.drive_power_tangents(
+        c.flap_power, c.d_flap_power, flap_power_w, d_flap_power, w, motion, omega, f
+    )
+    loads = CycleLoads(
+        thrust_n=np.sum(w * c.thrust, axis=-1),
+        torque_nm=np.sum(w * c.torque, axis=-1),
+        flap_power_w=flap_power_w,
+        flap_drive_w=drive,
+    )
+    tangents = CycleTangents(
+        thrust_n=np.sum(w * c.d_thrust, axis=-1),
+        torque_nm=np.sum(w * c.d_torque, axis=-1),
+        flap_power_w=d_flap_power,
+        flap_drive_w=d_drive,
+    )
+    return loads, tangents

@@ -8,7 +8,12 @@ import dataclasses
 import numpy as np
 from numpy.typing import NDArray
 
-from hfwr.equilibrium.rotor import initial_guess, newton_equilibrium, solve_given_f
+from hfwr.equilibrium.rotor import (
+    exact_jacobian,
+    initial_guess,
+    newton_equilibrium,
+    solve_given_f,
+)
 from hfwr.equilibrium.state import Drive, Equilibrium, Guess, SolveRecord, WarmStart
 from hfwr.loads import evaluate_cycle
 from hfwr.physics.balance import crank_residual
@@ -116,13 +121,41 @@ def _newton_with_f(
     model: Model, drive: Drive, warm: WarmStart | None
 ) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray, FloatArray]:
     """Newton on (Omega, v_i, f) for the load-driven points ``drive`` (warm- or
-    cold-started; a warm start's record carries its Jacobian), once more from the given-f
-    equilibrium at Newton's last f where it fails (the rotor's balance can be non-monotone,
-    e.g. where flapping drives a passive rotor). Returns (Omega, v_i, f, converged,
-    Jacobian)."""
+    cold-started). With exact derivatives (:func:`hfwr.equilibrium.rotor.exact_jacobian`)
+    one Newton, and the points it cannot settle on the path they had before them
+    (:func:`_newton_retried`, finite differences and Broyden, a warm start's record carrying
+    its Jacobian), so that they reach the bracketing of f as they did. Returns (Omega, v_i, f,
+    converged, Jacobian)."""
     o0, v0, f0 = _start_with_f(model, drive, warm)
     jac0 = None if warm is None or warm.record is None else warm.record.newton_jacobian()
-    res = newton_equilibrium(model, drive, o0, v0, f0, jac0=jac0)
+    if not exact_jacobian(model):
+        return _newton_retried(model, drive, o0, v0, f0, jac0)
+    res = newton_equilibrium(model, drive, o0, v0, f0)
+    o_n, v_n, f_n = res.x[0].copy(), res.x[1].copy(), res.x[2].copy()
+    c_n, jac = res.converged.copy(), res.jacobian.copy()
+    b = np.flatnonzero(~c_n)
+    if b.size:
+        j_b = None if jac0 is None else jac0[:, :, b]
+        o_n[b], v_n[b], f_n[b], c_n[b], jac[:, :, b] = _newton_retried(
+            model, drive.sub(b), o0[b], v0[b], f0[b], j_b
+        )
+    jac[:, :, ~c_n] = np.nan
+    return o_n, v_n, f_n, c_n, jac
+
+
+def _newton_retried(
+    model: Model,
+    drive: Drive,
+    o0: FloatArray,
+    v0: FloatArray,
+    f0: FloatArray,
+    jac0: FloatArray | None,
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray, FloatArray]:
+    """Newton on (Omega, v_i, f) by finite differences and Broyden updates from (o0, v0, f0)
+    (``jac0``: a neighbour's Jacobian), once more from the given-f equilibrium at Newton's
+    last f where it fails (the rotor's balance can be non-monotone, e.g. where flapping drives
+    a passive rotor). Returns (Omega, v_i, f, converged, Jacobian)."""
+    res = newton_equilibrium(model, drive, o0, v0, f0, jac0=jac0, exact=False)
     o_n, v_n, f_n = res.x[0].copy(), res.x[1].copy(), res.x[2].copy()
     c_n, jac = res.converged.copy(), res.jacobian.copy()
     if not np.all(c_n):
@@ -130,7 +163,7 @@ def _newton_with_f(
         d_b = drive.sub(b)
         f_b = np.where(np.isfinite(f_n[b]), f_n[b], f0[b])
         eq_b = solve_given_f(model, d_b.given_f(f_b))
-        r_b = newton_equilibrium(model, d_b, eq_b.omega, eq_b.v_i, f_b)
+        r_b = newton_equilibrium(model, d_b, eq_b.omega, eq_b.v_i, f_b, exact=False)
         o_n[b], v_n[b], f_n[b], c_n[b] = r_b.x[0], r_b.x[1], r_b.x[2], r_b.converged
         jac[:, :, b] = r_b.jacobian
     jac[:, :, ~c_n] = np.nan

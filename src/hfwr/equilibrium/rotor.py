@@ -24,14 +24,20 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hfwr.equilibrium.screen import needs_screen, spin_up_screen
+from hfwr.equilibrium.inflow import InflowSolution, newton_inflow, solve_inflow
+from hfwr.equilibrium.screen import needs_screen, rises, spin_up_screen
 from hfwr.equilibrium.state import N_UNKNOWNS, Drive, Equilibrium, SolveRecord, WarmStart
-from hfwr.loads import CycleDetail, cycle_detail, evaluate_cycle
+from hfwr.loads import (
+    CycleDetail,
+    CycleLoads,
+    cycle_detail,
+    evaluate_cycle,
+    evaluate_cycle_tangents,
+)
 from hfwr.physics.balance import torque_residual
 from hfwr.readings import Model
 from hfwr.solvers import (
     NewtonResult,
-    bracket_and_refine,
     first_crossing,
     local_root,
     newton_broyden,
@@ -40,6 +46,7 @@ from hfwr.status import STATUS_DTYPE, Status, first_failure, where_failed
 
 __all__ = [
     "InflowSolution",
+    "exact_jacobian",
     "initial_guess",
     "newton_equilibrium",
     "solve_given_f",
@@ -54,55 +61,6 @@ StatusArray = NDArray[np.int8]
 
 def _f64(a: Any) -> FloatArray:
     return np.atleast_1d(np.asarray(a, dtype=float))
-
-
-# --------------------------------------------------------------------------- induced velocity
-
-
-@dataclass(frozen=True)
-class InflowSolution:
-    """Induced velocity per point and the solver's diagnostics."""
-
-    v_i: FloatArray
-    converged: BoolArray
-    iterations: IntArray
-
-
-def solve_inflow(model: Model, f: FloatArray, mu: FloatArray, omega: FloatArray) -> InflowSolution:
-    """Uniform momentum inflow: v_i with 2 rho A v_i |v_i| = T(v_i) for each point.
-
-    T is the cycle-mean vertical force the wings produce at that inflow; negative thrust gives
-    an upward (negative) v_i. Where the inflow is not solved (readings.inflow = "none"),
-    v_i = 0.
-    """
-    f, mu, omega = map(_f64, (f, mu, omega))
-    zero = np.zeros_like(omega)
-    if not model.inflow.solved:
-        return InflowSolution(zero, np.ones(omega.shape, bool), np.zeros(omega.shape, int))
-
-    def residual(v: FloatArray, f_: FloatArray, mu_: FloatArray, om: FloatArray) -> FloatArray:
-        return model.inflow.residual(evaluate_cycle(model, f_, mu_, om, v)[0].thrust_n, v)
-
-    t0 = evaluate_cycle(model, f, mu, omega, zero)[0].thrust_n
-    v_est = model.inflow.velocity(t0)
-    v = zero.copy()
-    conv = np.ones(omega.shape, bool)
-    nit = np.zeros(omega.shape, int)
-    act = np.abs(t0) > 0.0
-    if np.any(act):
-        lo = np.where(v_est[act] > 0, 0.0, 1.2 * v_est[act])
-        hi = np.where(v_est[act] > 0, 1.2 * v_est[act], 0.0)
-        root = bracket_and_refine(
-            residual,
-            lo,
-            hi,
-            (f[act], mu[act], omega[act]),
-            xatol=model.cfg.numerics.inflow_xtol_m_s,
-        )
-        v[act] = root.x
-        conv[act] = root.converged
-        nit[act] = root.iterations
-    return InflowSolution(v, conv, nit)
 
 
 # --------------------------------------------------------------------------- Newton
@@ -120,6 +78,36 @@ def _inert_identity(jac: FloatArray, live: BoolArray) -> FloatArray:
     return j
 
 
+def exact_jacobian(model: Model) -> bool:
+    """Whether Newton takes the residuals' exact Jacobian from the cycle evaluation's tangents
+    (:func:`hfwr.loads.evaluate_cycle_tangents`, one evaluation per iteration): every polar,
+    flap-inertia reading, inflow and motor model, but not the unsteady terms (issue 13:
+    ``aero.rotational_circulation``, ``aero.added_mass``), which the tangents do not carry,
+    nor the reference path (``numerics.cold_start = "bracket"``, kept as it was); there Newton
+    takes finite differences and Broyden updates."""
+    aero = model.cfg.aero
+    reference = model.cfg.numerics.cold_start == "bracket"
+    return not (reference or aero.rotational_circulation or aero.added_mass)
+
+
+def _residuals(
+    model: Model, d: Drive, x: FloatArray, loads: CycleLoads
+) -> tuple[FloatArray, FloatArray]:
+    """(residuals, scales) (3, m) of (torque balance, momentum, crank) at x = (Omega, v_i, f)."""
+    friction = model.cfg.motors.friction_torque_nm
+    q, t = loads.torque_nm, loads.thrust_n
+    r_torque = d.balance(x[0], friction, q)
+    r = np.stack([r_torque, model.inflow.residual(t, x[1]), d.crank(x[2], loads.flap_drive_w)])
+    scale = np.stack(
+        [
+            np.maximum(np.abs(r_torque + q) + np.abs(q), 1e-12),
+            np.maximum(np.abs(t), 1e-12),
+            np.abs(d.flap_torque_nm) + 1e-12,
+        ]
+    )
+    return r, scale
+
+
 def newton_equilibrium(
     model: Model,
     drive: Drive,
@@ -128,6 +116,7 @@ def newton_equilibrium(
     f0: FloatArray | None = None,
     jac0: FloatArray | None = None,
     maxiter: int = 30,
+    exact: bool | None = None,
 ) -> NewtonResult:
     """Warm-started Newton on (Omega, v_i, f): torque balance, momentum inflow and, where the
     flapping frequency follows from the flap motor's load (drive.flap_torque_nm > 0), the
@@ -135,14 +124,16 @@ def newton_equilibrium(
     stays drive.f, and v_i stays 0 where the inflow is not solved (inert unknowns).
 
     Steps are limited to 30 %, Omega kept in [0, omega_max] (a root at Omega = 0 is not
-    accepted) and f inside the crank's speed range. ``jac0`` (3, 3, n): a neighbour's
-    Jacobian to start from (no finite differences where it is finite). Returns the
+    accepted) and f inside the crank's speed range. With ``exact`` (default:
+    :func:`exact_jacobian`) every iterate takes the residuals' exact Jacobian from the same
+    evaluation (:func:`hfwr.loads.evaluate_cycle_tangents`); otherwise finite differences at
+    the first iterate and Broyden updates, ``jac0`` (3, 3, n): a neighbour's Jacobian to start
+    from (no finite differences where it is finite). Returns the
     :class:`hfwr.solvers.NewtonResult` with rows (Omega, v_i, f); points that fail go back to
     the bracketing solvers.
     """
     cfg = model.cfg
     nm = cfg.numerics
-    friction = cfg.motors.friction_torque_nm
     solved_v = model.inflow.solved
     n = omega0.size
     load = drive.flap_from_load
@@ -159,18 +150,20 @@ def newton_equilibrium(
 
     def fun(x: FloatArray, idx: IntArray) -> tuple[FloatArray, FloatArray]:
         d = drive.sub(idx)
-        loads = evaluate_cycle(model, x[2], d.mu, x[0], x[1])[0]
-        q, t = loads.torque_nm, loads.thrust_n
-        r_torque = d.balance(x[0], friction, q)
-        r = np.stack([r_torque, model.inflow.residual(t, x[1]), d.crank(x[2], loads.flap_drive_w)])
-        scale = np.stack(
+        return _residuals(model, d, x, evaluate_cycle(model, x[2], d.mu, x[0], x[1])[0])
+
+    def fun_jac(x: FloatArray, idx: IntArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        d = drive.sub(idx)
+        loads, tan = evaluate_cycle_tangents(model, x[2], d.mu, x[0], x[1])
+        r, scale = _residuals(model, d, x, loads)
+        jac = np.stack(
             [
-                np.maximum(np.abs(r_torque + q) + np.abs(q), 1e-12),
-                np.maximum(np.abs(t), 1e-12),
-                np.abs(d.flap_torque_nm) + 1e-12,
+                d.balance_tangents(x[0], tan.torque_nm),
+                model.inflow.residual_tangents(tan.thrust_n, x[1]),
+                d.crank_tangents(x[2], loads.flap_drive_w, tan.flap_drive_w),
             ]
         )
-        return r, scale
+        return r, scale, jac
 
     return newton_broyden(
         fun,
@@ -186,6 +179,7 @@ def newton_equilibrium(
         interior_rows=(0,),
         maxiter=maxiter,
         jac0=None if jac0 is None else _inert_identity(jac0, live),
+        exact=fun_jac if (exact_jacobian(model) if exact is None else exact) else None,
     )
 
 
@@ -240,13 +234,22 @@ class _Solve:
     # (v_i, converged) of every inflow the bracketing paths solved, by (Omega, f, mu)
     inflows: dict[tuple[float, float, float], tuple[float, bool]] = field(default_factory=dict)
     hint: FloatArray | None = None  # Newton's last Omega, where the scan looks first
+    # points on the path they had before exact derivatives (their brackets solve v_i by
+    # bracketing, as then): all under the reference path, those exact Newton cannot settle
+    reference: BoolArray | None = None
 
 
 def _torque_balance(
-    model: Model, friction: float, inflows: dict[tuple[float, float, float], tuple[float, bool]]
+    model: Model,
+    friction: float,
+    inflows: dict[tuple[float, float, float], tuple[float, bool]],
+    fast: bool,
 ) -> Any:
     """h(Omega, f, mu, M, P_limit, slope) = M_avail - Q at the momentum v_i of that Omega;
-    every v_i it solves is kept in ``inflows`` (the final loads need the one at the root)."""
+    every v_i it solves is kept in ``inflows`` (the final loads need the one at the root).
+    With ``fast`` v_i is solved by :func:`hfwr.equilibrium.inflow.newton_inflow` (exact
+    derivatives), which gives Q at its root with it; else by the bracketing
+    :func:`hfwr.equilibrium.inflow.solve_inflow` and one more evaluation."""
 
     def h(
         om: FloatArray,
@@ -256,12 +259,16 @@ def _torque_balance(
         p_: FloatArray,
         s_: FloatArray,
     ) -> FloatArray:
-        inflow = solve_inflow(model, f_, mu_, om)
+        if fast:
+            inflow, loads = newton_inflow(model, f_, mu_, om)
+            q = loads.torque_nm
+        else:
+            inflow = solve_inflow(model, f_, mu_, om)
+            q = evaluate_cycle(model, f_, mu_, om, inflow.v_i)[0].torque_nm
         for key, v, c in zip(
             zip(om, f_, mu_, strict=True), inflow.v_i, inflow.converged, strict=True
         ):
             inflows[(float(key[0]), float(key[1]), float(key[2]))] = (float(v), bool(c))
-        q = evaluate_cycle(model, f_, mu_, om, inflow.v_i)[0].torque_nm
         return torque_residual(m_, s_, p_, om, friction, q)
 
     return h
@@ -275,32 +282,52 @@ def _balance_args(d: Drive) -> tuple[FloatArray, ...]:
 #: under ten, so one still going after 15 is stuck on a balance it cannot settle (a C_L jump)
 WARM_MAXITER = 15
 
+#: the same with exact derivatives: from a neighbour they converge in 3-4 iterations (the (b)
+#: benchmark grid: 98 % of the points), so one still going after 6 is wandering across the
+#: steps C_L jumps put into the balance, where it can settle on a later crossing than the
+#: first; it is solved again as without continuation
+WARM_MAXITER_EXACT = 6
+
 
 def _run_newton(
     model: Model, d_n: Drive, w: WarmStart
-) -> tuple[FloatArray, FloatArray, BoolArray, IntArray, FloatArray, BoolArray]:
-    """Newton from ``w`` (its record's Jacobians where finite; :data:`WARM_MAXITER`
-    iterations from a neighbour's record), and again from ``w.retry`` (or cold) where that
-    fails: (Omega, v_i, converged, iterations, Jacobian (3, 3, m), retried) of every point."""
+) -> tuple[FloatArray, FloatArray, BoolArray, IntArray, FloatArray, BoolArray, BoolArray]:
+    """Newton from ``w`` (:data:`WARM_MAXITER` iterations from a neighbour's record), and
+    where that fails as without continuation: from ``w.retry`` (or cold). Returns (Omega,
+    v_i, converged, iterations, Jacobian (3, 3, m), retried, reference) of every point.
+
+    With exact derivatives (:func:`exact_jacobian`) each iteration is one evaluation. A point
+    they cannot settle (no exact root: a C_L jump) is solved on the path it had before them
+    (``reference``): finite differences and Broyden from the start it would have had without
+    continuation, so that its local bracket starts where it did and lands where it did."""
     m = w.omega.size
+    exact = exact_jacobian(model)
+    reference = np.zeros(m, bool)
     if w.record is None:
         res = newton_equilibrium(model, d_n, w.omega, w.v_i)
-        return res.x[0], res.x[1], res.converged, res.iterations, res.jacobian, np.zeros(m, bool)
-    jac0 = w.record.newton_jacobian()
-    res = newton_equilibrium(model, d_n, w.omega, w.v_i, jac0=jac0, maxiter=WARM_MAXITER)
-    o_n, v_n, c_n = res.x[0].copy(), res.x[1].copy(), res.converged.copy()
-    it_n, jac = res.iterations.copy(), res.jacobian.copy()
-    bad = np.flatnonzero(~c_n)
-    if bad.size:
-        d_b = d_n.sub(bad)
+        o_n, v_n, c_n = res.x[0].copy(), res.x[1].copy(), res.converged.copy()
+        it_n, jac = res.iterations.copy(), res.jacobian.copy()
+        bad = np.flatnonzero(~c_n) if exact else np.zeros(0, int)
+        retried = np.zeros(m, bool)
+        o0, v0 = w.omega[bad], w.v_i[bad]
+    else:
+        jac0 = None if exact else w.record.newton_jacobian()
+        maxiter = WARM_MAXITER_EXACT if exact else WARM_MAXITER
+        res = newton_equilibrium(model, d_n, w.omega, w.v_i, jac0=jac0, maxiter=maxiter)
+        o_n, v_n, c_n = res.x[0].copy(), res.x[1].copy(), res.converged.copy()
+        it_n, jac = res.iterations.copy(), res.jacobian.copy()
+        bad = np.flatnonzero(~c_n)
+        retried = ~res.converged
         if w.retry is None:
-            o0, v0 = initial_guess(model, d_b)
+            o0, v0 = initial_guess(model, d_n.sub(bad)) if bad.size else (bad * 0.0, bad * 0.0)
         else:
             o0, v0 = w.retry.omega[bad], w.retry.v_i[bad]
-        r_b = newton_equilibrium(model, d_b, o0, v0)
+    if bad.size:
+        r_b = newton_equilibrium(model, d_n.sub(bad), o0, v0, exact=False)
         o_n[bad], v_n[bad], c_n[bad] = r_b.x[0], r_b.x[1], r_b.converged
         it_n[bad], jac[:, :, bad] = r_b.iterations, r_b.jacobian
-    return o_n, v_n, c_n, it_n, jac, ~res.converged
+        reference[bad] = exact
+    return o_n, v_n, c_n, it_n, jac, retried, reference
 
 
 def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> None:
@@ -315,7 +342,9 @@ def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> Non
     fi = np.flatnonzero(st.free)
     d_n = drive.sub(st.free)
     w = warm.sub(fi)
-    o_n, v_n, c_n, it_n, jac, retried = _run_newton(model, d_n, w)
+    o_n, v_n, c_n, it_n, jac, retried, reference = _run_newton(model, d_n, w)
+    st.reference = np.zeros(st.omega.size, bool)
+    st.reference[fi] = reference
     m = fi.size
     screen = needs_screen(d_n, w.omega, w.record) | ~c_n | retried
     screened = np.ones(m, bool)
@@ -326,6 +355,11 @@ def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> Non
             model, d_n.sub(screen), o_n[screen], v_n[screen], friction
         )
         age[screen] = 0
+    if exact_jacobian(model):
+        # a root where h rises is not the first crossing (screen module docstring)
+        up = c_n & ~reference & rises(jac)
+        screened &= ~up
+        drag &= ~up
     c_n &= screened
     jac[:, :, ~c_n] = np.nan
     st.record.jacobian[fi] = np.moveaxis(jac, -1, 0)
@@ -342,7 +376,7 @@ def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> Non
     near = np.flatnonzero(~c_n & screened & (o_n > 0.0) & np.isfinite(o_n))
     if near.size:
         root, found, it = local_root(
-            _torque_balance(model, friction, st.inflows),
+            _torque_balance(model, friction, st.inflows, fast=False),
             o_n[near],
             _balance_args(d_n.sub(near)),
             lo_factor=0.98,
@@ -358,26 +392,33 @@ def _newton_path(model: Model, drive: Drive, warm: WarmStart, st: _Solve) -> Non
 def _scan_path(model: Model, drive: Drive, st: _Solve) -> None:
     """Spin-up rule: the rotor starts from rest and settles at the FIRST crossing of
     h = M_avail - Q (the lowest stable equilibrium; flapping-driven rotors can have several),
-    by a geometric scan from near zero (:func:`hfwr.solvers.first_crossing`)."""
+    by a geometric scan from near zero (:func:`hfwr.solvers.first_crossing`). v_i at each
+    trial Omega by Newton with exact derivatives where available, by bracketing on the
+    reference path and for the points on it (``st.reference``)."""
     nm = model.cfg.numerics
-    free = st.free
     om_max = nm.omega_max_rad_s
     grid = om_max * nm.omega_scan_ratio ** -np.arange(nm.omega_scan_points - 1, -1, -1, dtype=float)
-    cr = first_crossing(
-        _torque_balance(model, model.cfg.motors.friction_torque_nm, st.inflows),
-        grid,
-        _balance_args(drive.sub(free)),
-        xatol=nm.omega_xtol_rad_s,
-        hint=None if st.hint is None else st.hint[free],
-    )
-    # stalled (h <= 0 at rest): Omega = 0; no crossing: reported at omega_max, failed
-    st.omega[free] = cr.x
-    st.conv[free] = cr.converged
-    st.nit[free] = cr.iterations
-    st.status[free] = first_failure(
-        where_failed(cr.no_crossing, Status.NO_TORQUE_BALANCE),
-        where_failed(~cr.converged & ~cr.no_crossing, Status.TORQUE_BALANCE_DIVERGED),
-    )
+    ref = np.zeros(st.omega.size, bool) if st.reference is None else st.reference
+    exact = exact_jacobian(model)
+    parts = [(st.free & ~ref, True), (st.free & ref, False)] if exact else [(st.free, False)]
+    for part, fast in parts:
+        if not np.any(part):
+            continue
+        cr = first_crossing(
+            _torque_balance(model, model.cfg.motors.friction_torque_nm, st.inflows, fast),
+            grid,
+            _balance_args(drive.sub(part)),
+            xatol=nm.omega_xtol_rad_s,
+            hint=None if st.hint is None else st.hint[part],
+        )
+        # stalled (h <= 0 at rest): Omega = 0; no crossing: reported at omega_max, failed
+        st.omega[part] = cr.x
+        st.conv[part] = cr.converged
+        st.nit[part] = cr.iterations
+        st.status[part] = first_failure(
+            where_failed(cr.no_crossing, Status.NO_TORQUE_BALANCE),
+            where_failed(~cr.converged & ~cr.no_crossing, Status.TORQUE_BALANCE_DIVERGED),
+        )
 
 
 def _final_inflow(model: Model, drive: Drive, st: _Solve) -> InflowSolution:

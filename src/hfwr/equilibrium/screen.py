@@ -22,6 +22,13 @@ neighbour was not settled by Newton (the local bracket of a jump, the scan, a st
 rotation motor is off (a passive rotor) or its torque line is within 20 % of zero at the start
 (the DC motor's overrun), or (d) the screen is :data:`SCREEN_EVERY` steps old. Everywhere else
 a warm-started point skips the screen and inherits its neighbour's verdict.
+
+A root where h rises through zero (dh/dOmega > 0 along the inflow's balance, read off the
+exact Jacobian Newton used: :func:`rises`) is never the first crossing: h is positive at rest
+(else the rotor stalls) and negative just below that root, so it fell through zero before.
+Such a root (an unstable equilibrium next to a fold of h, e.g. near ratio 1, where two roots
+can lie within 0.1 % of each other and the screen's three speeds miss the dip between them)
+fails the screen without an evaluation.
 """
 
 from __future__ import annotations
@@ -33,7 +40,7 @@ from hfwr.equilibrium.state import Drive, SolveRecord
 from hfwr.loads import evaluate_cycle
 from hfwr.readings import Model
 
-__all__ = ["SCREEN_EVERY", "SCREEN_FRACTIONS", "needs_screen", "spin_up_screen"]
+__all__ = ["SCREEN_EVERY", "SCREEN_FRACTIONS", "needs_screen", "rises", "spin_up_screen"]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -86,3 +93,13 @@ def needs_screen(drive: Drive, omega0: FloatArray, record: SolveRecord | None) -
     # drag_like holds only where the neighbour was settled by Newton and screened (or carried)
     safe = record.drag_like & (record.screen_age < SCREEN_EVERY - 1)
     return np.asarray(~safe | (motor <= 0.0) | overrun_near)
+
+
+def rises(jacobian: FloatArray) -> BoolArray:
+    """Where h = M_avail - Q rises through its root: dh/dOmega > 0 with v_i on its momentum
+    balance, J00 - J01 J10 / J11 from the (torque, momentum) rows and (Omega, v_i) columns of
+    Newton's Jacobian (3, 3, m) (J00 alone where v_i is inert: identity row and column)."""
+    j = np.asarray(jacobian, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = j[0, 0] - j[0, 1] * j[1, 0] / j[1, 1]
+    return np.asarray(np.isfinite(slope) & (slope > 0.0))

@@ -11,7 +11,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hfwr.loads import CycleDetail, CycleLoads
-from hfwr.physics.balance import available_torque, crank_residual, torque_residual
+from hfwr.physics.balance import (
+    available_torque,
+    available_torque_slope,
+    crank_residual,
+    crank_residual_tangents,
+    torque_residual,
+)
 from hfwr.status import reasons
 
 __all__ = ["Drive", "Equilibrium", "Guess", "SolveRecord", "WarmStart", "WarmStarts"]
@@ -99,6 +105,27 @@ class Drive:
             friction,
             aero_torque_nm,
         )
+
+    def balance_tangents(self, omega: FloatArray, d_aero_torque: FloatArray) -> FloatArray:
+        """Derivatives (3, n) of :meth:`balance` in (Omega, v_i, f) from the aerodynamic
+        torque's ``d_aero_torque`` (3, n): -dQ, plus dM_avail/dOmega in Omega
+        (:func:`hfwr.physics.balance.available_torque_slope`)."""
+        d = -np.asarray(d_aero_torque, float)
+        d[0] += available_torque_slope(
+            self.torque_fit_nm, self.torque_slope_nm_s, self.power_limit_w, omega
+        )
+        return d
+
+    def crank_tangents(
+        self, f: FloatArray, drive_power_w: FloatArray, d_drive_power_w: FloatArray
+    ) -> FloatArray:
+        """Derivatives (3, n) of :meth:`crank` in (Omega, v_i, f) from the drive power's
+        (:func:`hfwr.physics.balance.crank_residual_tangents`); 0 where f is given."""
+        load = self.flap_from_load
+        d = crank_residual_tangents(
+            self.flap_slope_nm_s, np.where(load, f, 1.0), drive_power_w, d_drive_power_w
+        )
+        return np.asarray(np.where(load, d, 0.0))
 
     def crank(self, f: FloatArray, drive_power_w: FloatArray) -> FloatArray:
         """Crank balance [N m] where f follows from the load, 0 elsewhere

@@ -17,9 +17,12 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "available_torque",
+    "available_torque_slope",
     "crank_residual",
+    "crank_residual_tangents",
     "momentum_constant",
     "momentum_residual",
+    "momentum_residual_slope",
     "momentum_velocity",
     "torque_residual",
 ]
@@ -49,6 +52,27 @@ def available_torque(
     return np.asarray(np.minimum(line, cap) - friction_nm)
 
 
+def available_torque_slope(
+    torque_nm: ArrayLike,
+    slope_nm_s: ArrayLike,
+    power_limit_w: ArrayLike,
+    omega: ArrayLike,
+) -> FloatArray:
+    """d/dOmega of :func:`available_torque` [N m s/rad], on the branch its value takes: -slope
+    on the torque line, -P_limit / Omega^2 on the power cap (where the cap is strictly below
+    the line), 0 with the motor off or the line clipped at zero (one-sided at the switches)."""
+    om = np.asarray(omega, float)
+    m = np.asarray(torque_nm)
+    s = np.asarray(slope_nm_s)
+    p = np.asarray(power_limit_w)
+    cap = np.divide(p, om, out=np.full_like(om, np.inf), where=om > 0)
+    raw = m - s * om
+    line = np.where(m > 0, np.maximum(raw, 0.0), 0.0)
+    d_line = np.where((m > 0) & (raw > 0.0), -s, 0.0)
+    d_cap = -np.divide(p, np.square(om), out=np.zeros_like(om), where=(om > 0) & np.isfinite(cap))
+    return np.asarray(np.where(cap < line, d_cap, d_line))
+
+
 def torque_residual(
     torque_nm: ArrayLike,
     slope_nm_s: ArrayLike,
@@ -74,6 +98,12 @@ def momentum_residual(thrust_n: ArrayLike, v_i: ArrayLike, k_mom: float) -> Floa
     return np.asarray(np.asarray(thrust_n) - k_mom * v * np.abs(v))
 
 
+def momentum_residual_slope(v_i: ArrayLike, k_mom: float) -> FloatArray:
+    """d/dv_i of :func:`momentum_residual` at fixed thrust, -2 rho A |v_i| [kg/s] (``k_mom`` =
+    2 rho A [kg/m])."""
+    return np.asarray(-2.0 * k_mom * np.abs(np.asarray(v_i, float)))
+
+
 def momentum_velocity(thrust_n: ArrayLike, k_mom: float) -> FloatArray:
     """The induced velocity [m/s] that balances a given thrust T [N]: sign(T) sqrt(|T| / k_mom);
     negative thrust gives an upward (negative) v_i."""
@@ -93,3 +123,19 @@ def crank_residual(
     w = 2.0 * np.pi * np.asarray(f_hz)
     p = np.asarray(drive_power_w)
     return np.asarray(np.asarray(torque_nm) - np.asarray(slope_nm_s) * w - p / w)
+
+
+def crank_residual_tangents(
+    slope_nm_s: ArrayLike,
+    f_hz: ArrayLike,
+    drive_power_w: ArrayLike,
+    d_drive_power_w: FloatArray,
+) -> FloatArray:
+    """Derivatives (3, n) of :func:`crank_residual` in (Omega, v_i, f) from those of the drive
+    power ``d_drive_power_w`` (3, n) [W per unit of each]: -(dP_drive)/(2 pi f), and in f also
+    -2 pi slope + P_drive / (2 pi f^2)."""
+    w = 2.0 * np.pi * np.asarray(f_hz, float)
+    p = np.asarray(drive_power_w)
+    d = -np.asarray(d_drive_power_w) / w
+    d[2] += -2.0 * np.pi * np.asarray(slope_nm_s) + 2.0 * np.pi * p / np.square(w)
+    return np.asarray(d)

@@ -150,21 +150,34 @@ class EvaluationCounter:
 
     point_evaluations: int = 0
     sample_evaluations: int = 0
+    #: of those, evaluations with the exact derivatives (:func:`hfwr.loads.evaluate_cycle_tangents`)
+    tangent_point_evaluations: int = 0
+    tangent_sample_evaluations: int = 0
 
     def add(self, points: int, samples: int) -> None:
         """Count ``points`` cycle evaluations of ``samples`` samples in all."""
         self.point_evaluations += points
         self.sample_evaluations += samples
 
+    def add_tangent(self, points: int, samples: int) -> None:
+        """Count ``points`` cycle evaluations with their derivatives (each one evaluation, as
+        :meth:`add`, and also tallied apart: a sample with derivatives costs more)."""
+        self.add(points, samples)
+        self.tangent_point_evaluations += points
+        self.tangent_sample_evaluations += samples
+
     def reset(self) -> None:
         """Back to zero."""
         self.point_evaluations = self.sample_evaluations = 0
+        self.tangent_point_evaluations = self.tangent_sample_evaluations = 0
 
     def as_dict(self) -> dict[str, int]:
         """The counts by name."""
         return {
             "point_evaluations": self.point_evaluations,
             "sample_evaluations": self.sample_evaluations,
+            "tangent_point_evaluations": self.tangent_point_evaluations,
+            "tangent_sample_evaluations": self.tangent_sample_evaluations,
         }
 
 

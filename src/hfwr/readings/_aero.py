@@ -11,7 +11,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Config
 from hfwr.physics.aero.blade_element import Blade
-from hfwr.physics.balance import momentum_constant, momentum_residual, momentum_velocity
+from hfwr.physics.balance import (
+    momentum_constant,
+    momentum_residual,
+    momentum_residual_slope,
+    momentum_velocity,
+)
 from hfwr.readings._registry import Registry
 
 __all__ = [
@@ -55,6 +60,15 @@ class MomentumInflow(_Disc):
         """T - 2 rho A v_i |v_i| [N] (:func:`hfwr.physics.balance.momentum_residual`)."""
         return momentum_residual(thrust_n, v_i, self.k_mom)
 
+    def residual_tangents(
+        self, d_thrust: FloatArray, v_i: ArrayLike
+    ) -> FloatArray:
+        """Derivatives (3, n) of :meth:`residual` in (Omega, v_i, f) from the thrust's,
+        ``d_thrust`` (3, n): dT, less 2 rho A |v_i| in v_i."""
+        d = np.array(d_thrust, dtype=float)
+        d[1] += momentum_residual_slope(v_i, self.k_mom)
+        return d
+
 
 @dataclass(frozen=True)
 class NoInflow(_Disc):
@@ -67,6 +81,10 @@ class NoInflow(_Disc):
     def residual(self, thrust_n: ArrayLike, v_i: ArrayLike) -> FloatArray:
         """0 [N]: v_i is not an unknown."""
         return np.zeros(np.shape(thrust_n))
+
+    def residual_tangents(self, d_thrust: FloatArray, v_i: ArrayLike) -> FloatArray:
+        """0 (3, n): the residual is 0 everywhere."""
+        return np.zeros(np.shape(d_thrust))
 
 
 Inflow = MomentumInflow | NoInflow

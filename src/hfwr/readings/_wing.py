@@ -126,6 +126,37 @@ class DissipatedInertia:
         drive_t = flap_power_t + self.n_wings * m_in * motion.beta_dot
         return np.asarray(np.sum(weight * np.maximum(drive_t, 0.0), axis=-1))
 
+    def drive_power_tangents(
+        self,
+        flap_power_t: FloatArray,
+        d_flap_power_t: FloatArray,
+        flap_power_w: FloatArray,
+        d_flap_power_w: FloatArray,
+        weight: FloatArray,
+        motion: WingMotion,
+        omega: FloatArray,
+        f: FloatArray,
+    ) -> tuple[FloatArray, FloatArray]:
+        """:meth:`drive_power` and its derivatives (3, P) in (Omega, v_i, f), from the flap
+        power's per sample ``d_flap_power_t`` (3, P, 2n). The positive part differentiates as
+        its branch: H(P_t) dP_t (0 where the drive delivers nothing). The inertial moment
+        depends on Omega (centrifugal, 2 Omega sin(beta) (e S_b + I_b cos(beta))) and on f
+        (beta'' = f^2 x phase, beta' = f x phase: d/df of m_in beta' = (2 I_b beta'' + m_in)
+        beta' / f); beta itself depends on the phase only."""
+        i_b, s_b = self.inertia_kg_m2, self.first_moment_kg_m
+        b = motion.beta
+        arm = np.sin(b) * (self.hinge_offset_m * s_b + i_b * np.cos(b))
+        m_in = i_b * motion.beta_ddot + np.square(omega)[:, None] * arm
+        drive_t = flap_power_t + self.n_wings * m_in * motion.beta_dot
+        on = weight * (drive_t > 0.0)
+        value = np.asarray(np.sum(weight * np.maximum(drive_t, 0.0), axis=-1))
+        f_ = np.asarray(f, float)
+        inv_f = np.divide(1.0, f_, out=np.zeros_like(f_), where=f_ > 0)[:, None]
+        d_t = d_flap_power_t.copy()
+        d_t[0] += self.n_wings * 2.0 * omega[:, None] * arm * motion.beta_dot
+        d_t[2] += self.n_wings * (2.0 * i_b * motion.beta_ddot + m_in) * motion.beta_dot * inv_f
+        return value, np.asarray(np.sum(on * d_t, axis=-1))
+
 
 @dataclass(frozen=True)
 class RecoveredInertia:
@@ -149,6 +180,21 @@ class RecoveredInertia:
     ) -> FloatArray:
         """Mean power the flap drive delivers [W]: the mean aerodynamic flap power."""
         return flap_power_w
+
+    def drive_power_tangents(
+        self,
+        flap_power_t: FloatArray,
+        d_flap_power_t: FloatArray,
+        flap_power_w: FloatArray,
+        d_flap_power_w: FloatArray,
+        weight: FloatArray,
+        motion: WingMotion,
+        omega: FloatArray,
+        f: FloatArray,
+    ) -> tuple[FloatArray, FloatArray]:
+        """:meth:`drive_power` and its derivatives (3, P) in (Omega, v_i, f): those of the
+        mean aerodynamic flap power, ``d_flap_power_w``."""
+        return flap_power_w, d_flap_power_w
 
 
 FlapInertia = DissipatedInertia | RecoveredInertia

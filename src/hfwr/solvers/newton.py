@@ -1,12 +1,13 @@
-"""Batched Newton-Broyden for a small system of k unknowns at each of n points.
+"""Batched Newton(-Broyden) for a small system of k unknowns at each of n points.
 
 The points advance together, one batch of residual evaluations per iteration, and each point
-stops on its own. The Jacobian is taken by forward differences at the first iterate (or given,
-e.g. a solved neighbour's, for a continuation) and then carried by Broyden's rank-one update;
-it is refreshed by differences where a step stopped reducing the (scaled) residual or the
-carried Jacobian is singular. Steps are limited to a
-fraction of each unknown and the iterates kept inside bounds. Nothing here knows what the
-unknowns are.
+stops on its own. Where the caller gives the exact Jacobian with the residual (``exact``), each
+iteration is one evaluation of both and nothing is approximated. Otherwise the Jacobian is
+taken by forward differences at the first iterate (or given, e.g. a solved neighbour's, for a
+continuation) and then carried by Broyden's rank-one update; it is refreshed by differences
+where a step stopped reducing the (scaled) residual or the carried Jacobian is singular.
+Steps are limited to a fraction of each unknown and the iterates kept inside bounds. Nothing
+here knows what the unknowns are.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["NewtonResult", "newton_broyden"]
+__all__ = ["NewtonResult", "Residual", "ResidualJacobian", "newton_broyden"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
@@ -26,6 +27,10 @@ BoolArray = NDArray[np.bool_]
 #: ``fun(x, idx) -> (r, scale)``: residuals ``r`` (k, m) of the trial points ``x`` (k, m), whose
 #: columns belong to the points ``idx`` (m,), and the scale (k, m) each residual is judged by.
 Residual = Callable[[FloatArray, IntArray], tuple[FloatArray, FloatArray]]
+
+#: ``exact(x, idx) -> (r, scale, jac)``: a :data:`Residual` with its exact Jacobian ``jac``
+#: (k, k, m), ``jac[i, j]`` = d r_i / d x_j, from one evaluation.
+ResidualJacobian = Callable[[FloatArray, IntArray], tuple[FloatArray, FloatArray, FloatArray]]
 
 
 @dataclass(frozen=True)
@@ -73,6 +78,7 @@ def newton_broyden(
     interior_rows: Sequence[int] = (),
     maxiter: int = 30,
     jac0: FloatArray | None = None,
+    exact: ResidualJacobian | None = None,
 ) -> NewtonResult:
     """Solve r(x) = 0 at every point from ``x0`` (k, n).
 
@@ -100,6 +106,11 @@ def newton_broyden(
         A starting Jacobian (e.g. a solved neighbour's): points where it is finite skip the
         finite differences of the first iterate (one evaluation instead of 1 + live unknowns);
         it is corrected by Broyden's update and refreshed by differences like any other.
+    exact : callable, optional
+        ``exact(x, idx) -> (r, scale, jac)`` (see :data:`ResidualJacobian`): the residual and
+        its exact Jacobian in one evaluation, called instead of ``fun`` at every iterate (one
+        evaluation per point and iteration: no finite differences, no Broyden update;
+        ``jac0`` is not needed). Unknowns that are not live get an identity row and column.
 
     Returns
     -------
@@ -138,29 +149,40 @@ def newton_broyden(
     for _ in range(maxiter):
         if not np.any(st.act):
             break
-        _iterate(fun, st, live_, lo, hi, opts, step_frac, rows)
+        _iterate(fun, st, live_, lo, hi, opts, step_frac, rows, exact)
     return NewtonResult(st.x, st.conv, st.nit, st.last_r, st.jac, st.nev)
 
 
-def _iterate(
+def _exact_jacobian(
+    exact: ResidualJacobian, st: _State, a: IntArray, xa: FloatArray, lv: BoolArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(r, scale, Jacobian (k, k, m)) of the active points ``a`` from one evaluation of the
+    exact callback; identity rows and columns for the unknowns that are not live."""
+    r, scale, jac = exact(xa, a)
+    st.nev[a] += 1
+    dead = ~lv  # (k, m)
+    j_a = np.where(dead[:, None, :] | dead[None, :, :], 0.0, jac)
+    k = xa.shape[0]
+    for u in range(k):
+        j_a[u, u] = np.where(dead[u], 1.0, j_a[u, u])
+    return r, scale, j_a
+
+
+def _fd_broyden_jacobian(
     fun: Residual,
     st: _State,
-    live: NDArray[np.bool_],
-    lo: FloatArray,
-    hi: FloatArray,
+    a: IntArray,
+    xa: FloatArray,
+    lv: BoolArray,
+    fd: BoolArray,
     opts: dict[str, FloatArray],
-    step_frac: float,
-    rows: list[int],
-) -> None:
-    """One Newton-Broyden iteration of the active points, updating ``st`` in place."""
-    k = st.x.shape[0]
-    a = np.flatnonzero(st.act)
-    xa = st.x[:, a]
-    fd = st.fresh[a]
-    lv = live[:, a]
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(r, scale, Jacobian (k, k, m)) of the active points ``a``: one batch of evaluations,
+    with the finite-difference columns of the points ``fd`` that take a fresh Jacobian; the
+    others carry theirs by Broyden's rank-one update."""
+    k = xa.shape[0]
     h = opts["fd_rel"] * np.maximum(np.abs(xa), opts["fd_floor"])
-    # one evaluation per point, more where a fresh Jacobian is needed: one batch; perturbed
-    # columns: the live unknowns of the points that take a fresh Jacobian
+    # perturbed columns: the live unknowns of the points that take a fresh Jacobian
     cols = [np.flatnonzero(fd & lv[j]) for j in range(k)]
     xs = [xa]
     for j, idx in enumerate(cols):
@@ -173,9 +195,8 @@ def _iterate(
     na = a.size
     r = r_all[:, :na]
     j_a = st.jac[:, :, a]
-    started = st.started[a]
     # Broyden's rank-one update where the Jacobian is carried over from a previous iterate
-    b_idx = np.flatnonzero(~fd & started)
+    b_idx = np.flatnonzero(~fd & st.started[a])
     if b_idx.size:
         dx = st.last_dx[:, a[b_idx]]
         dr = r[:, b_idx] - st.last_r[:, a[b_idx]]
@@ -191,6 +212,33 @@ def _iterate(
             if idx.size:
                 j_a[:, j, idx] = (r_all[:, off : off + idx.size] - r[:, idx]) / h[j, idx]
             off += idx.size
+    return r, scale[:, :na], j_a
+
+
+def _iterate(
+    fun: Residual,
+    st: _State,
+    live: NDArray[np.bool_],
+    lo: FloatArray,
+    hi: FloatArray,
+    opts: dict[str, FloatArray],
+    step_frac: float,
+    rows: list[int],
+    exact: ResidualJacobian | None = None,
+) -> None:
+    """One Newton(-Broyden) iteration of the active points, updating ``st`` in place."""
+    k = st.x.shape[0]
+    a = np.flatnonzero(st.act)
+    xa = st.x[:, a]
+    lv = live[:, a]
+    if exact is not None:
+        fd = np.ones(a.size, bool)  # every iterate has its own (exact) Jacobian
+        r, norm, j_a = _exact_jacobian(exact, st, a, xa, lv)
+    else:
+        fd = st.fresh[a]
+        r, norm, j_a = _fd_broyden_jacobian(fun, st, a, xa, lv, fd, opts)
+    na = a.size
+    started = st.started[a]
     jm = np.moveaxis(j_a, -1, 0)
     det = np.linalg.det(jm)
     ok = np.isfinite(det) & (det != 0.0)
@@ -208,8 +256,7 @@ def _iterate(
         done &= x_new[i] > lo[i, a]
         on_bound |= (x_new[i] == lo[i, a]) & (xa[i] == lo[i, a])
     # a carried Jacobian that stopped reducing the residual, or a singular one, is refreshed
-    # by finite differences at the next iterate; a fresh singular one fails
-    norm = scale[:, :na]
+    # by finite differences at the next iterate; a fresh (or exact) singular one fails
     r_norm = np.sqrt(np.sum(np.square(r / norm), axis=0))
     prev_norm = np.sqrt(np.sum(np.square(st.last_r[:, a] / norm), axis=0))
     worse = ~fd & started & (r_norm > prev_norm)

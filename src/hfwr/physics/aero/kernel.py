@@ -42,6 +42,11 @@ from hfwr.physics.aero.reynolds_table import (
     reynolds_number_scalar,
     tabulated_re_scalar,
 )
+from hfwr.physics.aero.tangents import (
+    element_partials_scalar,
+    polar_tangent_scalar,
+    tabulated_re_tangent_scalar,
+)
 from hfwr.physics.aero.unsteady import (
     added_mass_force_scalar,
     added_mass_parts_scalar,
@@ -54,14 +59,15 @@ from hfwr.physics.aero.unsteady import (
 __all__ = [
     "EXTRA_HISTORY_FIELDS",
     "HISTORY_FIELDS",
+    "TANGENT_DIRECTIONS",
     "TERM_ADDED_MASS",
     "TERM_ROTATIONAL",
     "CycleSums",
+    "CycleTangents",
     "cycle_sums",
+    "cycle_tangents",
     "span_sums",
 ]
-
-__all__ = ["HISTORY_FIELDS", "span_sums"]
 
 FloatArray = NDArray[np.float64]
 
@@ -415,3 +421,163 @@ def cycle_sums(
         int(cop_code), re_range, extra,
     )
     return CycleSums(thrust, torque, flap, re_range, extra)
+
+
+# --------------------------------------------------------------------------- tangents
+
+#: the directions :func:`cycle_tangents` differentiates in (first axis of its derivatives):
+#: the unknowns of the equilibrium, Omega [rad/s], v_i [m/s] and f [Hz]
+TANGENT_DIRECTIONS: tuple[str, ...] = ("omega", "v_i", "f")
+
+
+@njit(cache=True)
+def _tangent_kernel(
+    r: FloatArray,
+    chord: FloatArray,
+    dr: FloatArray,
+    hinge_offset: float,
+    n_wings: float,
+    rho: float,
+    hub_inflow: FloatArray,
+    psi: float,
+    omega: FloatArray,
+    v_i: FloatArray,
+    f: FloatArray,
+    beta: FloatArray,
+    beta_dot: FloatArray,
+    phi: FloatArray,
+    code: int,
+    params: FloatArray,
+    t_alpha: FloatArray,
+    t_cl: FloatArray,
+    t_cd: FloatArray,
+    nu: float,
+    re_table: FloatArray | None,
+) -> tuple[FloatArray, FloatArray]:
+    """The compiled loop behind :func:`cycle_tangents`: (sums (3, P, T), tangents (3, 3, P,
+    T)), quantities (thrust, torque, flap power) first, then directions (TANGENT_DIRECTIONS).
+
+    Forward mode through :func:`element_partials_scalar`: the relative wind moves with
+    dW_x/dOmega = -(e + r cos beta), dW_z/dv_i = -cos beta and dW_z/df = -r beta_dot / f
+    (beta and phi depend on the phase only, beta_dot is proportional to f); the flap power's
+    own factor beta_dot adds -dF_z r beta_dot / f in f."""
+    n_p, n_t = beta.shape
+    n_e = r.size
+    vx, vy, vz = hub_inflow[0], hub_inflow[1], hub_inflow[2]
+    sin_psi, cos_psi = math.sin(psi), math.cos(psi)
+    sums = np.empty((3, n_p, n_t))
+    tan = np.empty((3, 3, n_p, n_t))
+    for p in range(n_p):
+        om, vi = omega[p], v_i[p]
+        inv_f = 1.0 / f[p] if f[p] > 0.0 else 0.0
+        for t in range(n_t):
+            b, b_dot, ph = beta[p, t], beta_dot[p, t], phi[p, t]
+            cb, sb = math.cos(b), math.sin(b)
+            b_dot_f = b_dot * inv_f  # d beta_dot / d f
+            s_z = s_x = s_f = 0.0
+            z_om = z_v = z_f = x_om = x_v = x_f = p_om = p_v = p_f = 0.0
+            for k in range(n_e):
+                rk = r[k]
+                w_x, _, w_z = velocity_scalar(
+                    rk, hinge_offset, om, cb, sb, b_dot, vi, vx, vy, vz, sin_psi, cos_psi
+                )
+                alpha = effective_aoa_scalar(ph, inflow_angle_scalar(w_x, w_z))
+                if re_table is None:  # a 1-D polar (inline, as in _kernel)
+                    c_l, c_d, dcl, dcd = polar_tangent_scalar(
+                        code, params, t_alpha, t_cl, t_cd, alpha
+                    )
+                    dcl_re = dcd_re = 0.0
+                else:
+                    re = reynolds_number_scalar(w_x, w_z, chord[k], nu)
+                    c_l, c_d, dcl, dcd, dcl_re, dcd_re = tabulated_re_tangent_scalar(
+                        alpha, re, re_table, t_alpha, t_cl, t_cd
+                    )
+                cos_bs, sin_bs = inflow_direction_scalar(w_x, w_z)
+                f_z, f_x, z_wx, z_wz, x_wx, x_wz = element_partials_scalar(
+                    c_l, c_d, dcl, dcd, dcl_re, dcd_re, cos_bs, sin_bs, w_x, w_z, rho,
+                    chord[k], dr[k],
+                )
+                radius = hinge_offset + rk * cb
+                lever = rk * b_dot
+                # dF in each direction (Omega, v_i, f) from dW_x, dW_z
+                fz_om, fx_om = -radius * z_wx, -radius * x_wx
+                fz_v, fx_v = -cb * z_wz, -cb * x_wz
+                fz_f, fx_f = -rk * b_dot_f * z_wz, -rk * b_dot_f * x_wz
+                s_z += f_z * cb
+                z_om += fz_om * cb
+                z_v += fz_v * cb
+                z_f += fz_f * cb
+                s_x += f_x * radius
+                x_om += fx_om * radius
+                x_v += fx_v * radius
+                x_f += fx_f * radius
+                s_f -= f_z * lever
+                p_om -= fz_om * lever
+                p_v -= fz_v * lever
+                p_f -= fz_f * lever + f_z * rk * b_dot_f
+            sums[0, p, t] = n_wings * s_z
+            sums[1, p, t] = n_wings * s_x
+            sums[2, p, t] = n_wings * s_f
+            tan[0, 0, p, t], tan[0, 1, p, t], tan[0, 2, p, t] = (
+                n_wings * z_om, n_wings * z_v, n_wings * z_f
+            )
+            tan[1, 0, p, t], tan[1, 1, p, t], tan[1, 2, p, t] = (
+                n_wings * x_om, n_wings * x_v, n_wings * x_f
+            )
+            tan[2, 0, p, t], tan[2, 1, p, t], tan[2, 2, p, t] = (
+                n_wings * p_om, n_wings * p_v, n_wings * p_f
+            )
+    return sums, tan
+
+
+class CycleTangents(NamedTuple):
+    """What :func:`cycle_tangents` returns: ``thrust``, ``torque``, ``flap_power`` of all wings
+    per time sample (P, T) [N, N m, W] as :func:`span_sums` gives them, and their derivatives
+    (3, P, T) in (Omega [rad/s], v_i [m/s], f [Hz]) (TANGENT_DIRECTIONS), e.g. ``d_thrust[0]``
+    = dT/dOmega [N s/rad]."""
+
+    thrust: FloatArray
+    torque: FloatArray
+    flap_power: FloatArray
+    d_thrust: FloatArray
+    d_torque: FloatArray
+    d_flap_power: FloatArray
+
+
+def cycle_tangents(
+    r: FloatArray,
+    chord: FloatArray,
+    dr: FloatArray,
+    hinge_offset: float,
+    n_wings: float,
+    rho: float,
+    hub_inflow: FloatArray,
+    psi: float,
+    omega: FloatArray,
+    v_i: FloatArray,
+    f: FloatArray,
+    beta: FloatArray,
+    beta_dot: FloatArray,
+    phi: FloatArray,
+    polar_args: tuple[int, FloatArray, FloatArray, FloatArray, FloatArray],
+    *,
+    nu: float,
+) -> CycleTangents:
+    """Thrust, torque and flap power per time sample (as :func:`span_sums`, Eqs 1-2, 13-16)
+    and their exact derivatives in (Omega, v_i, f), in one pass (forward mode, three tangent
+    directions; issue 16).
+
+    Arguments as :func:`cycle_sums` (the flapping frequency ``f`` [Hz] per point added after
+    ``v_i``: beta_dot is proportional to it, beta and phi are not). The polar's slopes are those
+    of :mod:`hfwr.physics.aero.tangents` (one-sided at its jumps and kinks). The unsteady
+    terms of :func:`cycle_sums` are not differentiated here: a caller with them on takes the
+    derivatives otherwise (finite differences).
+    """
+    code, params, t_alpha, t_cl, t_cd = polar_args
+    re_table = np.ascontiguousarray(params[1:]) if code == CODE_TABLE_RE else None
+    sums, tan = _tangent_kernel(
+        r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow, float(psi),
+        omega, v_i, f, beta, beta_dot, phi, code, params, t_alpha, t_cl, t_cd, float(nu),
+        re_table,
+    )
+    return CycleTangents(sums[0], sums[1], sums[2], tan[0], tan[1], tan[2])
