@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import elementwise
 
 from hfwr.solvers import (
     bracket_and_refine,
@@ -13,9 +14,11 @@ from hfwr.solvers import (
     local_root,
     newton_broyden,
     refine,
+    scipy_root_finders,
     solve_fixed_point,
     waves,
 )
+from hfwr.solvers.chandrupatla import chandrupatla
 
 # --------------------------------------------------------------------------- Newton-Broyden
 
@@ -123,6 +126,64 @@ def test_newton_from_a_carried_jacobian_skips_the_differences() -> None:
     nan = _newton(lambda x, i: _circle_line(x, i, c), x0, jac0=np.full((2, 2, 3), np.nan))
     np.testing.assert_array_equal(nan.x, cold.x)
     np.testing.assert_array_equal(nan.evaluations, cold.evaluations)
+
+
+def _circle_line_jac(x: np.ndarray, idx: np.ndarray, c: np.ndarray, calls: list[int]):  # type: ignore[no-untyped-def]
+    """_circle_line with its exact Jacobian; ``calls`` collects each call's batch size."""
+    calls.append(x.shape[1])
+    r, scale = _circle_line(x, idx, c)
+    jac = np.zeros((2, 2, x.shape[1]))
+    jac[0, 0], jac[0, 1], jac[1, 0], jac[1, 1] = 2 * x[0], 2 * x[1], 1.0, -1.0
+    return r, scale, jac
+
+
+def test_newton_with_the_exact_jacobian_takes_one_evaluation_per_iteration() -> None:
+    """The callback gives the residual and its Jacobian: one call per iteration for the
+    active points, no differences, the same root; quadratic convergence takes fewer
+    iterations than differences and Broyden."""
+    c = np.array([1.0, 2.0, 5.0, 0.3])
+    x0 = np.stack([c * 0.9 + 0.2, c * 0.6 + 0.1])
+    calls: list[int] = []
+
+    def never(x: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        raise AssertionError("the residual without Jacobian is not called")
+
+    res = _newton(never, x0, exact=lambda x, i: _circle_line_jac(x, i, c, calls))
+    fd = _newton(lambda x, i: _circle_line(x, i, c), x0)
+    assert np.all(res.converged)
+    np.testing.assert_allclose(res.x, np.stack([c, c]) / math.sqrt(2.0), rtol=1e-14)
+    np.testing.assert_array_equal(res.evaluations, res.iterations)
+    assert len(calls) == int(res.iterations.max()) and sum(calls) == int(res.evaluations.sum())
+    assert np.all(res.iterations <= fd.iterations)
+    assert np.sum(res.evaluations) < np.sum(fd.evaluations)
+
+
+def test_newton_with_the_exact_jacobian_keeps_inert_unknowns_and_fails_singular_points() -> None:
+    """A dead unknown gets an identity row and column whatever the callback says (here NaN);
+    a point whose exact Jacobian is singular fails at once."""
+
+    def fun(x: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r = np.stack([x[0] ** 3 - 8.0, np.zeros(x.shape[1])])
+        jac = np.full((2, 2, x.shape[1]), np.nan)
+        jac[0, 0] = 3 * x[0] ** 2
+        jac[0, 0, idx == 2] = 0.0  # singular at the third point
+        return r, np.ones_like(r), jac
+
+    x0 = np.array([[0.5, 9.0, 3.0], [3.0, -4.0, 1.0]])
+    live = np.array([[True, True, True], [False, False, False]])
+    res = _newton(
+        lambda x, i: (_ for _ in ()).throw(AssertionError()),
+        x0,
+        live=live,
+        lower=np.array([[0.0] * 3, [-np.inf] * 3]),
+        upper=np.array([[10.0] * 3, [np.inf] * 3]),
+        interior_rows=(0,),
+        exact=fun,
+    )
+    assert list(res.converged) == [True, True, False]
+    np.testing.assert_allclose(res.x[0, :2], 2.0, rtol=1e-14)
+    assert list(res.x[1]) == [3.0, -4.0, 1.0]
+    assert res.iterations[2] == 1
 
 
 def test_waves_cover_the_grid_each_from_its_predecessor() -> None:
@@ -277,3 +338,70 @@ def test_fixed_point_without_solution_is_unconverged() -> None:
     assert not fp.converged
     assert fp.residual == pytest.approx(1.0)
     assert np.all((fp.x >= -5.0) & (fp.x <= 5.0))
+
+
+# --------------------------------------------------------------------------- Chandrupatla
+
+
+def _problems(n: int, seed: int) -> tuple[np.ndarray, ...]:
+    """Random cubics c3 x^3 + c1 x + c0 (one real root in most brackets), a step (no root:
+    a jump across zero), brackets of random width; some without a sign change."""
+    rng = np.random.default_rng(seed)
+    c = rng.normal(size=(3, n))
+    lo = rng.uniform(-3, 0, n)
+    hi = lo + rng.uniform(1e-6, 5, n)
+    kind = rng.integers(0, 3, n).astype(float)
+    return lo, hi, c[0], c[1], c[2], kind
+
+
+def _f(x: np.ndarray, c0, c1, c3, kind) -> np.ndarray:  # type: ignore[no-untyped-def]
+    smooth = c3 * x**3 + c1 * x + c0
+    step = np.where(x < c0, 1.0, -1.0) * (1 + 0.1 * x**2)
+    return np.where(kind == 2, step, smooth)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_chandrupatla_is_scipys_find_root_bit_for_bit(seed: int) -> None:
+    lo, hi, *args = _problems(500, seed)
+    for tol in ({}, {"xatol": 1e-7, "xrtol": 4 * np.finfo(float).eps}, {"xatol": 1e-3}):
+        for maxiter in (None, 5, 200):
+            want = elementwise.find_root(_f, (lo, hi), args=tuple(args), tolerances=tol,
+                                         maxiter=maxiter)
+            got = chandrupatla(_f, lo, hi, tuple(args), maxiter=maxiter, **tol)
+            for name in ("x", "f_x", "status", "nit", "nfev"):
+                np.testing.assert_array_equal(getattr(got, name), getattr(want, name), name)
+            for k in range(2):
+                np.testing.assert_array_equal(got.bracket[k], want.bracket[k])
+                np.testing.assert_array_equal(got.f_bracket[k], want.f_bracket[k])
+            np.testing.assert_array_equal(got.success, want.success)
+            # the ends' values given instead of evaluated: the same
+            given = chandrupatla(_f, lo, hi, tuple(args), fa=_f(lo, *args), fb=_f(hi, *args),
+                                 maxiter=maxiter, **tol)
+            np.testing.assert_array_equal(given.x, want.x)
+
+
+def test_the_bracketing_calls_give_scipys_results_with_and_without_scipy() -> None:
+    lo, hi, *args = _problems(300, 7)
+    a = bracket_and_refine(_f, lo, hi, tuple(args), xatol=1e-9)
+    b = refine(_f, lo, hi, tuple(args), xatol=1e-9, maxiter=100)
+    c = first_crossing(lambda x, s: np.cos(x * s) - 0.3, np.geomspace(1e-3, 10, 20),
+                       (np.linspace(0.5, 3, 40),), xatol=1e-9)
+    d = local_root(lambda x, s: 2.0 - x * s, np.full(30, 2.0), (np.linspace(0.9, 1.1, 30),),
+                   lo_factor=0.9, hi_factor=1.15, xatol=1e-10)
+    with scipy_root_finders():
+        a2 = bracket_and_refine(_f, lo, hi, tuple(args), xatol=1e-9)
+        b2 = refine(_f, lo, hi, tuple(args), xatol=1e-9, maxiter=100)
+        c2 = first_crossing(lambda x, s: np.cos(x * s) - 0.3, np.geomspace(1e-3, 10, 20),
+                            (np.linspace(0.5, 3, 40),), xatol=1e-9)
+        d2 = local_root(lambda x, s: 2.0 - x * s, np.full(30, 2.0), (np.linspace(0.9, 1.1, 30),),
+                        lo_factor=0.9, hi_factor=1.15, xatol=1e-10)
+    for got, want in ((a, a2), (b, b2)):
+        for name in ("x", "converged", "iterations", "residual"):
+            np.testing.assert_array_equal(getattr(got, name), getattr(want, name), name)
+        np.testing.assert_array_equal(got.bracket, want.bracket)
+        np.testing.assert_array_equal(got.f_bracket, want.f_bracket)
+    assert np.any(~a.converged) and np.any(a.converged)  # brackets with and without a root
+    for name in ("x", "converged", "iterations", "at_start", "no_crossing"):
+        np.testing.assert_array_equal(getattr(c, name), getattr(c2, name))
+    for got_d, want_d in zip(d, d2, strict=True):
+        np.testing.assert_array_equal(got_d, want_d)

@@ -29,7 +29,6 @@ from hfwr.equilibrium.screen import needs_screen, rises, spin_up_screen
 from hfwr.equilibrium.state import N_UNKNOWNS, Drive, Equilibrium, SolveRecord, WarmStart
 from hfwr.loads import (
     CycleDetail,
-    CycleLoads,
     cycle_detail,
     evaluate_cycle,
     evaluate_cycle_tangents,
@@ -46,6 +45,7 @@ from hfwr.status import STATUS_DTYPE, Status, first_failure, where_failed
 
 __all__ = [
     "InflowSolution",
+    "equilibrium_residuals",
     "exact_jacobian",
     "initial_guess",
     "newton_equilibrium",
@@ -90,22 +90,41 @@ def exact_jacobian(model: Model) -> bool:
     return not (reference or aero.rotational_circulation or aero.added_mass)
 
 
-def _residuals(
-    model: Model, d: Drive, x: FloatArray, loads: CycleLoads
-) -> tuple[FloatArray, FloatArray]:
-    """(residuals, scales) (3, m) of (torque balance, momentum, crank) at x = (Omega, v_i, f)."""
+def equilibrium_residuals(
+    model: Model, drive: Drive, x: FloatArray, jacobian: bool = False
+) -> tuple[FloatArray, FloatArray, FloatArray | None]:
+    """The residuals (3, m) of the equilibrium Newton at x = (Omega [rad/s], v_i [m/s], f [Hz])
+    (3, m): torque balance [N m], momentum inflow [N] and crank balance [N m] (0 where f is
+    given), the scale (3, m) each is judged by, and with ``jacobian`` their exact Jacobian
+    (3, 3, m), ``jac[i, j]`` = d r_i / d x_j, from the same evaluation
+    (:func:`hfwr.loads.evaluate_cycle_tangents`; None without)."""
     friction = model.cfg.motors.friction_torque_nm
+    if jacobian:
+        loads, tan = evaluate_cycle_tangents(model, x[2], drive.mu, x[0], x[1])
+    else:
+        loads = evaluate_cycle(model, x[2], drive.mu, x[0], x[1])[0]
     q, t = loads.torque_nm, loads.thrust_n
-    r_torque = d.balance(x[0], friction, q)
-    r = np.stack([r_torque, model.inflow.residual(t, x[1]), d.crank(x[2], loads.flap_drive_w)])
+    r_torque = drive.balance(x[0], friction, q)
+    r = np.stack(
+        [r_torque, model.inflow.residual(t, x[1]), drive.crank(x[2], loads.flap_drive_w)]
+    )
     scale = np.stack(
         [
             np.maximum(np.abs(r_torque + q) + np.abs(q), 1e-12),
             np.maximum(np.abs(t), 1e-12),
-            np.abs(d.flap_torque_nm) + 1e-12,
+            np.abs(drive.flap_torque_nm) + 1e-12,
         ]
     )
-    return r, scale
+    if not jacobian:
+        return r, scale, None
+    jac = np.stack(
+        [
+            drive.balance_tangents(x[0], tan.torque_nm),
+            model.inflow.residual_tangents(tan.thrust_n, x[1]),
+            drive.crank_tangents(x[2], loads.flap_drive_w, tan.flap_drive_w),
+        ]
+    )
+    return r, scale, jac
 
 
 def newton_equilibrium(
@@ -149,20 +168,12 @@ def newton_equilibrium(
     live = np.stack([np.ones(n, bool), np.full(n, solved_v), load])
 
     def fun(x: FloatArray, idx: IntArray) -> tuple[FloatArray, FloatArray]:
-        d = drive.sub(idx)
-        return _residuals(model, d, x, evaluate_cycle(model, x[2], d.mu, x[0], x[1])[0])
+        r, scale, _ = equilibrium_residuals(model, drive.sub(idx), x)
+        return r, scale
 
     def fun_jac(x: FloatArray, idx: IntArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        d = drive.sub(idx)
-        loads, tan = evaluate_cycle_tangents(model, x[2], d.mu, x[0], x[1])
-        r, scale = _residuals(model, d, x, loads)
-        jac = np.stack(
-            [
-                d.balance_tangents(x[0], tan.torque_nm),
-                model.inflow.residual_tangents(tan.thrust_n, x[1]),
-                d.crank_tangents(x[2], loads.flap_drive_w, tan.flap_drive_w),
-            ]
-        )
+        r, scale, jac = equilibrium_residuals(model, drive.sub(idx), x, jacobian=True)
+        assert jac is not None
         return r, scale, jac
 
     return newton_broyden(

@@ -17,6 +17,7 @@ from hfwr.solvers.bracket import (
     first_crossing,
     local_root,
     refine,
+    scipy_root_finders,
 )
 from hfwr.solvers.continuation import waves
 from hfwr.solvers.fixed_point import FixedPoint, solve_fixed_point
@@ -32,6 +33,7 @@ __all__ = [
     "local_root",
     "newton_broyden",
     "refine",
+    "scipy_root_finders",
     "solve_fixed_point",
     "waves",
 ]

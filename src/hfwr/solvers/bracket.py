@@ -7,12 +7,21 @@ element, ``args`` arrays of the same length), and solves all problems together.
   [0, grid[-1]], by a scan over an increasing grid and a bracketed refinement;
 - :func:`local_root`: a root inside [lo_factor x, hi_factor x] around an estimate x;
 - :func:`bracket_and_refine`: scipy's bracket expansion from a start interval, then refinement;
-- :func:`refine`: Chandrupatla's method (``elementwise.find_root``) on a given bracket.
+- :func:`refine`: Chandrupatla's method on a given bracket.
+
+Chandrupatla's method is :func:`hfwr.solvers.chandrupatla.chandrupatla`, scipy's
+``elementwise.find_root`` bit for bit with less overhead per iteration, and it takes the
+function values at the bracket's ends where they are known (each evaluation here can be a
+nested root solve). :func:`bracket_and_refine` asks scipy's ``bracket_root`` only where the
+start interval does not bracket already (there it returns the start interval, and nothing
+else happens). :func:`scipy_root_finders` switches both back to scipy's own calls (for the
+tests that compare, and the benchmark's per-point loop, defined with them).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,7 +29,17 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import elementwise
 
-__all__ = ["Crossing", "Root", "bracket_and_refine", "first_crossing", "local_root", "refine"]
+from hfwr.solvers.chandrupatla import chandrupatla
+
+__all__ = [
+    "Crossing",
+    "Root",
+    "bracket_and_refine",
+    "first_crossing",
+    "local_root",
+    "refine",
+    "scipy_root_finders",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
@@ -28,6 +47,21 @@ BoolArray = NDArray[np.bool_]
 Fun = Callable[..., Any]
 
 EPS = float(np.finfo(float).eps)
+
+_SCIPY = {"on": False}  # scipy_root_finders() in force
+
+
+@contextmanager
+def scipy_root_finders() -> Iterator[None]:
+    """Within the block, :func:`refine` and :func:`bracket_and_refine` call scipy's
+    ``elementwise.find_root`` and ``bracket_root`` themselves (the same results, scipy's
+    overhead)."""
+    before = _SCIPY["on"]
+    _SCIPY["on"] = True
+    try:
+        yield
+    finally:
+        _SCIPY["on"] = before
 
 
 @dataclass(frozen=True)
@@ -58,11 +92,23 @@ def refine(
     xrtol: float | None = None,
     fatol: float | None = None,
     maxiter: int | None = None,
+    f_lo: ArrayLike | None = None,
+    f_hi: ArrayLike | None = None,
 ) -> Root:
     """A root of ``fun`` in each bracket [lo, hi] (signs must differ), by Chandrupatla's method
-    with the given tolerances (scipy's defaults where None)."""
-    tol = {k: v for k, v in (("xatol", xatol), ("xrtol", xrtol), ("fatol", fatol)) if v is not None}
-    res = elementwise.find_root(fun, (lo, hi), args=args, tolerances=tol, maxiter=maxiter)
+    with the given tolerances (scipy's defaults where None); ``f_lo``, ``f_hi``: fun at the
+    ends where the caller has it (not evaluated again)."""
+    res: Any
+    if _SCIPY["on"]:
+        tol = {
+            k: v for k, v in (("xatol", xatol), ("xrtol", xrtol), ("fatol", fatol)) if v is not None
+        }
+        res = elementwise.find_root(fun, (lo, hi), args=args, tolerances=tol, maxiter=maxiter)
+    else:
+        res = chandrupatla(
+            fun, lo, hi, args, fa=f_lo, fb=f_hi, xatol=xatol, xrtol=xrtol, fatol=fatol,
+            maxiter=maxiter,
+        )
     return Root(
         x=res.x,
         converged=res.success,
@@ -85,12 +131,54 @@ def bracket_and_refine(
     maxiter: int = 100,
 ) -> Root:
     """Expand [lo, hi] until ``fun`` changes sign (scipy ``bracket_root``), then refine; a
-    problem converges when both succeed."""
-    br = elementwise.bracket_root(fun, lo, hi, args=args, maxiter=bracket_maxiter)
-    res = refine(fun, br.bracket[0], br.bracket[1], args, xatol=xatol, xrtol=xrtol, maxiter=maxiter)
+    problem converges when both succeed.
+
+    scipy's expansion stops at once, returning [lo, hi] with its values, where fun at lo and
+    hi is finite and has opposite signs or a zero; those problems are not passed to it (the
+    same result, without its overhead), and the refinement takes the end values it has.
+    """
+    if _SCIPY["on"]:
+        br = elementwise.bracket_root(fun, lo, hi, args=args, maxiter=bracket_maxiter)
+        res = refine(
+            fun, br.bracket[0], br.bracket[1], args, xatol=xatol, xrtol=xrtol, maxiter=maxiter
+        )
+        return Root(
+            x=res.x,
+            converged=br.success & res.converged,
+            iterations=res.iterations,
+            residual=res.residual,
+            bracket=res.bracket,
+            f_bracket=res.f_bracket,
+        )
+    lo_, hi_, *argv = np.broadcast_arrays(
+        np.asarray(lo, float), np.asarray(hi, float), *(np.asarray(a) for a in args)
+    )
+    lo_, hi_ = lo_.astype(float).ravel(), hi_.astype(float).ravel()
+    argv = [np.asarray(a).ravel() for a in argv]
+    n = lo_.size
+    both = np.asarray(fun(np.concatenate([lo_, hi_]), *(np.concatenate([a, a]) for a in argv)))
+    f_lo, f_hi = both[:n].astype(float), both[n:].astype(float)
+    s_lo, s_hi = np.sign(f_lo), np.sign(f_hi)
+    done = (
+        np.isfinite(f_lo) & np.isfinite(f_hi) & (lo_ < hi_)
+        & ((s_lo == -s_hi) | (s_lo == 0) | (s_hi == 0))
+    )
+    ok = done.copy()
+    rest = np.flatnonzero(~done)
+    if rest.size:
+        br = elementwise.bracket_root(
+            fun, lo_[rest], hi_[rest], args=tuple(a[rest] for a in argv), maxiter=bracket_maxiter
+        )
+        lo_[rest], hi_[rest] = br.bracket
+        f_lo[rest], f_hi[rest] = br.f_bracket
+        ok[rest] = br.success
+    res = refine(
+        fun, lo_, hi_, tuple(argv), xatol=xatol, xrtol=xrtol, maxiter=maxiter, f_lo=f_lo,
+        f_hi=f_hi,
+    )
     return Root(
         x=res.x,
-        converged=br.success & res.converged,
+        converged=ok & res.converged,
         iterations=res.iterations,
         residual=res.residual,
         bracket=res.bracket,
@@ -158,10 +246,21 @@ def first_crossing(
     x[none] = grid[-1]
     go = ~at_start & crossed
     if np.any(go):
-        lo_b = np.where(first[go] > 0, grid[np.maximum(first[go] - 1, 0)], 0.0)
-        hi_b = grid[first[go]]
+        k = first[go]
+        lo_b = np.where(k > 0, grid[np.maximum(k - 1, 0)], 0.0)
+        hi_b = grid[k]
+        rows = np.flatnonzero(go)
+        f_lo = np.where(k > 0, fs[rows, np.maximum(k - 1, 0)], f0[go])
         res = refine(
-            fun, lo_b, hi_b, tuple(a[go] for a in args), xatol=xatol, xrtol=xrtol, maxiter=maxiter
+            fun,
+            lo_b,
+            hi_b,
+            tuple(a[go] for a in args),
+            xatol=xatol,
+            xrtol=xrtol,
+            maxiter=maxiter,
+            f_lo=f_lo,
+            f_hi=fs[rows, k],
         )
         x[go] = np.where(res.converged, res.nonnegative_end, res.x)
         conv[go] = res.converged
@@ -212,6 +311,8 @@ def local_root(
             xatol=xatol,
             xrtol=xrtol,
             maxiter=maxiter,
+            f_lo=both[:n][ok],
+            f_hi=both[n:][ok],
         )
         i = np.flatnonzero(ok)[res.converged]
         root[i] = res.nonnegative_end[res.converged]
