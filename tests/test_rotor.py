@@ -380,16 +380,16 @@ def test_newton_that_cannot_settle_is_bracketed_locally_and_matches_the_scan(
     from hfwr.point import evaluate_points
 
     widths: list[np.ndarray] = []
-    find_root = bracket_mod.elementwise.find_root
+    find_root = bracket_mod.chandrupatla  # every refinement (scipy's method, ported)
 
-    def spy(f, init, **kw):  # type: ignore[no-untyped-def]
-        lo, hi = (np.asarray(x, float) for x in init)
+    def spy(f, a, b, *args, **kw):  # type: ignore[no-untyped-def]
+        lo, hi = np.asarray(a, float), np.asarray(b, float)
         widths.append(hi / np.where(lo > 0, lo, np.nan))
-        return find_root(f, init, **kw)
+        return find_root(f, a, b, *args, **kw)
 
     cfg = default_config()
     p, r = np.array([12.621, 19.28]), np.array([0.03408, 0.8474])
-    monkeypatch.setattr(bracket_mod.elementwise, "find_root", spy)
+    monkeypatch.setattr(bracket_mod, "chandrupatla", spy)
     fast = evaluate_points(build_model(cfg), p, r, 0.5)
     monkeypatch.undo()
     # the local bracket (0.98, 1.02) x Omega_Newton was used, for both points
