@@ -71,17 +71,17 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-# Per-element histories the kernel writes when asked (first axis of ``hist``).
 HISTORY_FIELDS: tuple[str, ...] = ("w_x", "w_z", "b_star", "alpha", "c_l", "c_d", "c_z", "c_x")
+"""Per-element histories the kernel writes when asked (first axis of ``hist``)."""
 
-# Per-element extra histories of cycle_sums (first axis of ``extra_hist``): the Reynolds number
-# [-], the rotational and added-mass forces normal to the chord [N] and the aerodynamic moment
-# about the pitch axis [N m], positive nose-up.
+#: Per-element extra histories of cycle_sums (first axis of ``extra_hist``): the Reynolds number
+#: [-], the rotational and added-mass forces normal to the chord [N] and the aerodynamic moment
+#: about the pitch axis [N m], positive nose-up.
 EXTRA_HISTORY_FIELDS: tuple[str, ...] = ("re", "f_rot", "f_am", "m_pitch")
 
 # Bit flags of the kernel's ``terms``: which unsteady forces join Eq 16's.
-TERM_ROTATIONAL = 1  # the rotational force (aero.rotational_circulation)
-TERM_ADDED_MASS = 2  # the added-mass force (aero.added_mass)
+TERM_ROTATIONAL = 1  #: the rotational force (aero.rotational_circulation)
+TERM_ADDED_MASS = 2  #: the added-mass force (aero.added_mass)
 
 
 @njit(cache=True)
