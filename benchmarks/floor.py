@@ -195,14 +195,19 @@ def measure_floor() -> Floor:
     return Floor(fma, loop_rate, simd_rate, simd, scalar)
 
 
-def kernel_ns_per_sample(model: Any, points: int = 64, repeat: int = 5) -> float:
+def kernel_ns_per_sample(
+    model: Any, points: int = 64, repeat: int = 5, tangents: bool = False
+) -> float:
     """The cycle evaluation's measured time per (element, time) sample [ns], on a batch of
     ``points`` typical points (f = 20 Hz, mu = 0.5, Omega = 100 rad/s, v_i = 1 m/s); give a
-    model without a counter."""
-    from hfwr.loads import evaluate_cycle
+    model without a counter. ``tangents``: the evaluation with its exact derivatives in
+    (Omega, v_i, f) (:func:`hfwr.loads.evaluate_cycle_tangents`, Newton's), which the
+    counters count as one evaluation too."""
+    from hfwr.loads import evaluate_cycle, evaluate_cycle_tangents
 
     f, mu = np.full(points, 20.0), np.full(points, 0.5)
     om, v = np.full(points, 100.0), np.full(points, 1.0)
-    t = _best(lambda: evaluate_cycle(model, f, mu, om, v), repeat)
+    fn = evaluate_cycle_tangents if tangents else evaluate_cycle
+    t = _best(lambda: fn(model, f, mu, om, v), repeat)
     samples = points * model.blade.r.size * 2 * model.n_samples
     return 1e9 * t / samples

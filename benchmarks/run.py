@@ -22,7 +22,10 @@ samples):
 
 - ``floor s``: the processor's floor for the kernel's instruction mix (:mod:`floor`: FMA
   throughput and the SIMD rate of sin, cos, atan2, sqrt and division, measured in this run,
-  times the flops and calls per sample read off the kernel's scalar functions);
+  times the flops and calls per sample read off the kernel's scalar functions); an evaluation
+  with the exact derivatives (Newton's, counted as one in ``evals/pt`` and tallied in the note
+  as "with derivatives") is charged the same floor, although it does more work (the kernel line
+  gives its measured cost against a plain one);
 - ``np floor s``: the floor of the first four runs in RESULTS.md, numpy's elementwise rate
   (multiply-add on cache-resident arrays, 2 flops per element) times 93 flops per sample.
 """
@@ -98,14 +101,17 @@ COUNTER = SiteCounter()
 
 
 def _count_fd_columns() -> None:
-    """Wrap Newton's iteration to count its finite-difference columns (breakdown only)."""
+    """Wrap Newton's iteration to count its finite-difference columns (breakdown only; an
+    iteration with the exact Jacobian, ``exact`` given, takes none)."""
     import hfwr.solvers.newton as nw
 
     orig = nw._iterate
 
     def counted(fun: Any, st: Any, live: Any, *args: Any) -> None:
-        a = np.flatnonzero(st.act)
-        COUNTER.fd_columns += int(np.sum(st.fresh[a] & live[:, a]))
+        exact = args[5] if len(args) > 5 else None
+        if exact is None:
+            a = np.flatnonzero(st.act)
+            COUNTER.fd_columns += int(np.sum(st.fresh[a] & live[:, a]))
         orig(fun, st, live, *args)
 
     nw._iterate = counted
@@ -278,7 +284,8 @@ def print_table(rows: list[Row], floor_s: float, np_rate: float, samples: int) -
         print(
             f"{name:33} {n:>8,} {dt:>7.2f} {n / dt:>7.0f} {loop_s:>8.1f} {loop_s / dt:>7.0f}x"
             f" {fl:>8.3f} {dt / fl:>6.1f}x {np_fl:>7.3f} {dt / np_fl:>6.1f}x"
-            f" {work['point_evaluations'] / n:>8.1f}  {note}"
+            f" {work['point_evaluations'] / n:>8.1f}  {note}; "
+            f"{work.get('tangent_point_evaluations', 0) / n:.1f}/pt with derivatives"
         )
     for name in FUTURE_ROWS:
         print(f"{name:33} {'(not yet built)':>8}")
@@ -422,6 +429,7 @@ def main() -> None:
     fl = measure_floor()
     np_rate = numpy_rate()
     kernel_ns = kernel_ns_per_sample(build_model(cfg))
+    tangent_ns = kernel_ns_per_sample(build_model(cfg), tangents=True)
     rng = np.random.default_rng(20261214)
     n_base = 6 if args.quick else 12
     rows = [case_a(cfg, rng, n_base), *case_b(cfg, rng, n_base)]
@@ -437,7 +445,8 @@ def main() -> None:
     print(
         f"kernel: {kernel_ns:.1f} ns per sample measured (64-point batch), "
         f"{kernel_ns / (fl.simd_s * 1e9):.1f}x the SIMD floor, "
-        f"{kernel_ns / (fl.scalar_s * 1e9):.1f}x the scalar-libm floor"
+        f"{kernel_ns / (fl.scalar_s * 1e9):.1f}x the scalar-libm floor; with the exact "
+        f"derivatives (Newton's evaluations) {tangent_ns:.1f} ns, {tangent_ns / kernel_ns:.2f}x"
     )
     print_table(rows, fl.simd_s, np_rate, f"{samples} samples per point-evaluation")
     print(startup_line(runs=5 if args.quick else 11))
