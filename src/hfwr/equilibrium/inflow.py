@@ -26,7 +26,13 @@ from hfwr.loads import CycleLoads, evaluate_cycle, evaluate_cycle_tangents
 from hfwr.readings import Model
 from hfwr.solvers import bracket_and_refine
 
-__all__ = ["NEWTON_INFLOW_MAXITER", "InflowSolution", "newton_inflow", "solve_inflow"]
+__all__ = [
+    "NEWTON_INFLOW_MAXITER",
+    "NEWTON_INFLOW_TOL_FRACTION",
+    "InflowSolution",
+    "newton_inflow",
+    "solve_inflow",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

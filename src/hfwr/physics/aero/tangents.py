@@ -90,7 +90,7 @@ def _dickinson_fit_slopes(alpha_deg: float) -> tuple[float, float]:
 @njit(cache=True)
 def dickinson_tangent_scalar(alpha: float, odd: bool) -> tuple[float, float, float, float]:
     """(C_L, C_D, dC_L/dalpha, dC_D/dalpha) of the Dickinson fit at alpha [rad]
-    (:func:`hfwr.physics.aero.coefficients.dickinson_scalar`). Under ``odd`` the fold
+    (``dickinson_scalar`` of :mod:`hfwr.physics.aero.coefficients`). Under ``odd`` the fold
     a' = |wrapped| or 180 deg - |wrapped| has slope s or -s (s = sign of the wrapped angle), and
     C_L = s (+-1) CL_fit(a'), so dC_L/dalpha = CL_fit'(a') and dC_D/dalpha = (+-s) CD_fit'(a')."""
     a_deg = alpha * _DEG_PER_RAD
