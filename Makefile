@@ -43,9 +43,11 @@ test: $(TEST_STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
-# the documentation site into docs/_build/html: every warning is an error (docs/about.md)
+# the documentation site into docs/_build/html: every warning is an error (docs/about.md);
+# -E reads every page again, so a second build reports the warnings of unchanged pages too
+# (an incremental build printed none and passed)
 docs: $(DOCS_STAMP)
-	$(BIN)/sphinx-build -W --keep-going -n -q -b html docs docs/_build/html
+	$(BIN)/sphinx-build -E -W --keep-going -n -q -b html docs docs/_build/html
 	@echo "docs: docs/_build/html/index.html"
 
 # the release as a new user gets it: the wheel and the sdist, each in a fresh venv with pip's
