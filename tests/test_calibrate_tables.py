@@ -143,17 +143,32 @@ def test_a_file_of_too_many_rows_is_refused(
 
 
 def test_reading_is_linear_in_the_rows(tmp_path: Path) -> None:
-    """Item 14: the reader's time per row does not grow with the file (linear time)."""
-    import time
+    """Item 14: the reader's work per row does not grow with the file (linear time). Counted,
+    not timed (a timed ratio failed under load): every Python and C call the reader makes,
+    traced with sys.setprofile, is an affine function of the rows, the same number per row
+    from 800 to 8,000 as from 8,000 to 80,000 rows. A reader that re-scanned earlier rows per
+    row (a quadratic one) makes ten times more calls per row in the second step."""
+    import sys
 
-    def per_row(n: int) -> float:
+    def calls(n: int) -> int:
         rows = "".join(f"{10 + i % 80},{1 + i % 7},{3 + i % 5}\n" for i in range(n))
         path = write(tmp_path / f"d{n}.csv", "throttle_pct,current_a,voltage_v\n" + rows)
-        best = float("inf")
-        for _ in range(3):
-            t = time.perf_counter()
-            assert load_bench_csv(path).n_rows == n
-            best = min(best, time.perf_counter() - t)
-        return best / n
+        count = 0
 
-    assert per_row(80_000) < 3.0 * per_row(8_000)
+        def profile(frame: object, event: str, arg: object) -> None:
+            nonlocal count
+            if event in ("call", "c_call"):
+                count += 1
+
+        sys.setprofile(profile)
+        try:
+            table = load_bench_csv(path)
+        finally:
+            sys.setprofile(None)
+        assert table.n_rows == n
+        return count
+
+    c1, c2, c3 = calls(800), calls(8_000), calls(80_000)
+    per_row_low, per_row_high = (c2 - c1) / 7_200, (c3 - c2) / 72_000
+    assert per_row_low > 1  # the counter sees the per-row work
+    assert per_row_high == pytest.approx(per_row_low, rel=0.01)
