@@ -94,11 +94,19 @@ def test_plot_option_writes_a_png(command: list[str], tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("command", [["sweep", "--power", "15"], ["efficiency", "--lift", "30"]])
-def test_plot_suffix_is_checked_before_solving(command: list[str], tmp_path: Path) -> None:
-    import time
+def test_plot_suffix_is_checked_before_solving(
+    command: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The bad suffix is refused before any model is built (no model: nothing was solved;
+    checked by a build_model that fails, not by a time limit)."""
+    import hfwr.readings
 
-    t0 = time.perf_counter()
+    def no_model(*args: object, **kwargs: object) -> None:
+        raise AssertionError("a model was built before --plot was checked")
+
+    monkeypatch.setattr(hfwr.readings, "build_model", no_model)
     res = runner.invoke(cli.app, [*command, "--plot", str(tmp_path / "f.txt")])
     assert res.exit_code == 2 and "--plot" in res.stderr and ".png" in res.stderr
-    assert time.perf_counter() - t0 < 2.0  # nothing was solved
     assert not list(tmp_path.iterdir())
+    ok = runner.invoke(cli.app, [*command, "--ratios", "0,1", "--plot", str(tmp_path / "f.png")])
+    assert isinstance(ok.exception, AssertionError)  # the guard does see a real solve
