@@ -152,9 +152,16 @@ def solve_mu_fixed_point(
     count = {"n": 0}
     hi_mu = 1.0 - floor
 
+    last: dict[str, FloatArray] = {}
+
     def cf(mu: FloatArray) -> FloatArray:
+        m = np.clip(np.asarray(mu, float), floor, hi_mu)
+        if "mu" in last and np.array_equal(m, last["mu"]):
+            # the Newton-type solve asks for the Jacobian where it has just evaluated the map
+            return last["cf"]
         count["n"] += 1
-        return np.asarray(cf_at(np.clip(np.asarray(mu, float), floor, hi_mu), idx_all), float)
+        last["mu"], last["cf"] = m.copy(), np.asarray(cf_at(m, idx_all), float)
+        return last["cf"]
 
     def gmap(mu: FloatArray) -> FloatArray:
         g = upstroke_fraction(cf(mu).reshape(shape), factor, floor=floor, strict=False)
