@@ -152,6 +152,7 @@ def solve_sweep(
     # it had before continuation (measured: with records 30 % fewer evaluations, and a
     # non-converged fixed point's final residual moves by 2e-9 relative).
     warm = WarmStarts(p_flat.size)
+    last: dict[str, Any] = {}
 
     def cf_at(mu: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
         start = warm.get(idx)
@@ -162,6 +163,7 @@ def solve_sweep(
         else:
             b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=start)
         warm.put(idx, b.warm_start())
+        last["mu"], last["batch"] = (mu.copy(), b) if idx.size == p_flat.size else (None, None)
         return b.cf_up
 
     sol = solve_mu_fixed_point(
@@ -174,6 +176,9 @@ def solve_sweep(
         damped_steps=cfg.numerics.mu_damped_steps,
         mu0=c.mu_fixed,
     )
+    if last.get("mu") is not None and np.array_equal(last["mu"], sol.mu.ravel()):
+        # the fixed point's last map evaluation was at the solved mu: its points are the result
+        return SweepSolution(powers, ratios, last["batch"], sol.mu, sol.mu, sol)
     final = warm.get(np.arange(p_flat.size))
     assert final is not None
     if not carry_records:
