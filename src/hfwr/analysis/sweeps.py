@@ -122,15 +122,15 @@ def _distance(coords: FloatArray, a: NDArray[np.int_], b: NDArray[np.int_]) -> F
 
 
 def solve_sweep(
-    model: Model, powers: FloatArray, ratios: FloatArray, *, carry_records: bool = False
+    model: Model, powers: FloatArray, ratios: FloatArray, *, carry_records: bool = True
 ) -> SweepSolution:
     """Solve a (power, ratio) grid under the model's mu coupling (Eqs 3-25): one pass at
     ``cycle.mu_fixed`` with Eq 25's mu as Eq 23's weight, or the self-consistent mu
     (:func:`hfwr.physics.cycle.solve_mu_fixed_point`). The grid is solved by continuation
     along the ratio (:func:`solve_grid`); every solve of the fixed point then starts each point
-    from its own previous (Omega, v_i), and with ``carry_records`` from its whole previous
-    solution (:class:`hfwr.equilibrium.WarmStarts`: Newton's Jacobian and the spin-up screen
-    too, about half the evaluations per solve)."""
+    from its own previous (Omega, v_i), and with ``carry_records`` (the default) from its
+    whole previous solution (:class:`hfwr.equilibrium.WarmStarts`: Newton's Jacobian and the
+    spin-up screen too, about a third fewer evaluations per solve)."""
     cfg = model.cfg
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     shape = pp.shape
@@ -146,11 +146,12 @@ def solve_sweep(
         return SweepSolution(powers, ratios, batch, mu_w, mu_k, None)
 
     p_flat, r_flat = pp.ravel(), rr.ravel()
-    # Without carry_records each solve starts from the last one's (Omega, v_i) only: where the
+    # Without carry_records each solve starts from the last one's (Omega, v_i) only. Where the
     # fixed point has no solution its last iterate follows every bit of the equilibria, and
-    # the sweep's fixed-point residual is published (claims), so the sweep stays on the path
-    # it had before continuation (measured: with records 30 % fewer evaluations, and a
-    # non-converged fixed point's final residual moves by 2e-9 relative).
+    # the sweep's fixed-point residual is published (claims); with exact derivatives the
+    # records no longer move it (measured, issue 16: the periodic reading's unconverged
+    # residual is the same to the last digit with and without them, the paper's 5 x 11 sweep
+    # costs 109 instead of 150 evaluations per point), so they are carried by default.
     warm = WarmStarts(p_flat.size)
     last: dict[str, Any] = {}
 
