@@ -159,6 +159,11 @@ def solve_sweep(
         start = warm.get(idx)
         if start is not None and not carry_records:
             start = WarmStart(start.omega, start.v_i)
+        elif start is not None and idx.size == p_flat.size and last.get("mu") is not None:
+            solved, solved_mu = start, last["mu"]
+            if "older" in last:
+                start = _predicted(solved, last["older"], mu, solved_mu, last["older_mu"])
+            last["older"], last["older_mu"] = solved, solved_mu
         if start is None and idx.size == p_flat.size:
             b = solve_grid(model, pp, rr, mu.reshape(shape), axis=1)
         else:
@@ -186,6 +191,19 @@ def solve_sweep(
         final = WarmStart(final.omega, final.v_i)
     batch = evaluate_points(model, p_flat, r_flat, sol.mu.ravel(), guess=final)
     return SweepSolution(powers, ratios, batch, sol.mu, sol.mu, sol)
+
+
+def _predicted(
+    solved: WarmStart, older: WarmStart, mu: FloatArray, mu_solved: FloatArray, mu_older: FloatArray
+) -> WarmStart:
+    """A start at ``mu`` from each point's last two solutions along the fixed point's
+    iterates (at ``mu_solved`` and ``mu_older``): the secant in its own mu
+    (:meth:`hfwr.equilibrium.WarmStart.extrapolated`; a point depends on its own mu only).
+    ``retry`` stays the last solution, so a point Newton cannot settle keeps its path."""
+    step = mu_solved - mu_older
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(step != 0.0, (mu - mu_solved) / step, np.nan)
+    return solved.extrapolated(older, ratio)
 
 
 def _point_arrays(sol: SweepSolution, cfg: Config) -> dict[str, NDArray[Any]]:
