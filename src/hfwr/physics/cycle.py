@@ -109,6 +109,10 @@ def upstroke_fraction_jacobian(
     return full
 
 
+#: map evaluations of the mu fixed point kept for reuse at the same mu
+RECENT_MAPS = 4
+
+
 @dataclass(frozen=True)
 class MuSolution:
     """Self-consistent mu over a sweep and the solver's diagnostics.
@@ -152,16 +156,20 @@ def solve_mu_fixed_point(
     count = {"n": 0}
     hi_mu = 1.0 - floor
 
-    last: dict[str, FloatArray] = {}
+    # the latest evaluations: the Newton-type solve evaluates the map again where it has just
+    # done so (scipy checks the map and the Jacobian at the start before MINPACK asks for
+    # both; the Jacobian is asked for where the map was evaluated)
+    recent: list[tuple[FloatArray, FloatArray]] = []
 
     def cf(mu: FloatArray) -> FloatArray:
         m = np.clip(np.asarray(mu, float), floor, hi_mu)
-        if "mu" in last and np.array_equal(m, last["mu"]):
-            # the Newton-type solve asks for the Jacobian where it has just evaluated the map
-            return last["cf"]
+        for seen, c_seen in recent:
+            if np.array_equal(m, seen):
+                return c_seen
         count["n"] += 1
-        last["mu"], last["cf"] = m.copy(), np.asarray(cf_at(m, idx_all), float)
-        return last["cf"]
+        c_new = np.asarray(cf_at(m, idx_all), float)
+        recent[:] = [(m.copy(), c_new), *recent[: RECENT_MAPS - 1]]
+        return c_new
 
     def gmap(mu: FloatArray) -> FloatArray:
         g = upstroke_fraction(cf(mu).reshape(shape), factor, floor=floor, strict=False)
