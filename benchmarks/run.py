@@ -187,11 +187,13 @@ def case_a(cfg: Config, rng: np.random.Generator, n_base: int) -> Row:
     dt, sol, work = timed(lambda: solve_sweep(model_a, powers, ratios))
     assert sol.mu_solution is not None
     pts = powers.size * ratios.size
+    # the map's evaluations and, unless its last one was at the solved mu (its batch is then
+    # the result), one final solve: at most this many
     solves = sol.mu_solution.evaluations + 1
     idx = rng.choice(pts, n_base, replace=False)
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     loop = per_point_loop(cfg_a, pp.ravel()[idx], rr.ravel()[idx], sol.mu_kinematic.ravel()[idx])
-    note = f"{solves} equilibrium solves, mu residual {sol.mu_solution.residual:.1e}"
+    note = f"<= {solves} equilibrium solves, mu residual {sol.mu_solution.residual:.1e}"
     return "(a) 5x11 sweep, mu fixed point", pts, dt, loop * pts * solves, work, note
 
 
