@@ -168,3 +168,34 @@ def test_readings_in_two_processes_equal_the_readings_in_one() -> None:
         assert one[k].optimum == two[k].optimum
         assert one[k].targets == two[k].targets
         assert one[k].decomposition == two[k].decomposition
+
+
+def test_the_mu_fixed_point_with_records_and_predictor_equals_it_from_bare_starts() -> None:
+    """solve_sweep under the self-consistent-printed reading: carrying each point's record,
+    the secant start in its own mu and the reused last batch (the default) against bare
+    (Omega, v_i) starts: the same mu and equilibria, with fewer evaluations."""
+    from hfwr.analysis.sweeps import solve_sweep
+
+    cfg = default_config().with_updates(
+        {"readings.mu_coupling": "kinematic", "readings.kinematics": "paper"}
+    )
+    powers, ratios = np.array([10.0, 20.0]), np.round(np.linspace(0, 1, 11), 10)
+    work = {}
+    sols = {}
+    for carry in (True, False):
+        counter = EvaluationCounter()
+        sols[carry] = solve_sweep(
+            build_model(cfg, counter=counter), powers, ratios, carry_records=carry
+        )
+        work[carry] = counter.point_evaluations
+    new, old = sols[True], sols[False]
+    assert new.mu_solution is not None and old.mu_solution is not None
+    assert new.mu_solution.converged and old.mu_solution.converged
+    np.testing.assert_allclose(new.mu_kinematic, old.mu_kinematic, rtol=1e-12, atol=0)
+    # the result's points were solved at the solved mu
+    np.testing.assert_array_equal(new.batch.mu, new.mu_kinematic.ravel())
+    np.testing.assert_allclose(
+        new.batch.equilibrium.omega, old.batch.equilibrium.omega, rtol=1e-9, atol=0
+    )
+    np.testing.assert_allclose(new.batch.cf_up, old.batch.cf_up, rtol=1e-9, atol=0)
+    assert work[True] < 0.8 * work[False], work

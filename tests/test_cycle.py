@@ -14,6 +14,7 @@ from hypothesis.extra import numpy as hnp
 
 from hfwr.errors import InputError
 from hfwr.physics.cycle import (
+    RECENT_MAPS,
     cycle_lift_coefficient,
     solve_mu_fixed_point,
     upstroke_force_coefficient,
@@ -229,6 +230,20 @@ def test_fixed_point_converges_to_known_solution() -> None:
     assert seen.min() >= FLOOR and seen.max() <= 1.0 - FLOOR
     assert sol.evaluations == model.calls
     assert sol.iterations >= 8  # the damped steps are counted
+
+
+def test_fixed_point_asks_the_model_once_per_mu() -> None:
+    # scipy evaluates the map and the Jacobian at the start before MINPACK asks for both, and
+    # the Jacobian is taken where the map was just evaluated: the recent evaluations are
+    # reused, so no two of the latest RECENT_MAPS calls are at the same mu
+    model = LinearCf([[1.0, 2.0, 3.0], [0.5, 0.8, 0.6]], [[0.0, 0.1, 0.0], [0.05, -0.1, 0.2]])
+    sol = _solve(model)
+    assert sol.converged
+    seen = model.mu_seen
+    for i in range(len(seen)):
+        for j in range(max(0, i - RECENT_MAPS + 1), i):
+            assert not np.array_equal(seen[i], seen[j]), (i, j)
+    np.testing.assert_allclose(sol.mu, hand_fixed_point(), rtol=0, atol=1e-8)
 
 
 def test_fixed_point_constant_cf_is_one_pass() -> None:

@@ -23,6 +23,7 @@ from hfwr.errors import InputError
 from hfwr.solvers.fixed_point import solve_fixed_point
 
 __all__ = [
+    "RECENT_MAPS",
     "MuSolution",
     "cycle_lift_coefficient",
     "solve_mu_fixed_point",
