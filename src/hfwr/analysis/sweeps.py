@@ -122,15 +122,15 @@ def _distance(coords: FloatArray, a: NDArray[np.int_], b: NDArray[np.int_]) -> F
 
 
 def solve_sweep(
-    model: Model, powers: FloatArray, ratios: FloatArray, *, carry_records: bool = False
+    model: Model, powers: FloatArray, ratios: FloatArray, *, carry_records: bool = True
 ) -> SweepSolution:
     """Solve a (power, ratio) grid under the model's mu coupling (Eqs 3-25): one pass at
     ``cycle.mu_fixed`` with Eq 25's mu as Eq 23's weight, or the self-consistent mu
     (:func:`hfwr.physics.cycle.solve_mu_fixed_point`). The grid is solved by continuation
     along the ratio (:func:`solve_grid`); every solve of the fixed point then starts each point
-    from its own previous (Omega, v_i), and with ``carry_records`` from its whole previous
-    solution (:class:`hfwr.equilibrium.WarmStarts`: Newton's Jacobian and the spin-up screen
-    too, about half the evaluations per solve)."""
+    from its own previous (Omega, v_i), and with ``carry_records`` (the default) from its
+    whole previous solution (:class:`hfwr.equilibrium.WarmStarts`: Newton's Jacobian and the
+    spin-up screen too, about a third fewer evaluations per solve)."""
     cfg = model.cfg
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     shape = pp.shape
@@ -146,22 +146,30 @@ def solve_sweep(
         return SweepSolution(powers, ratios, batch, mu_w, mu_k, None)
 
     p_flat, r_flat = pp.ravel(), rr.ravel()
-    # Without carry_records each solve starts from the last one's (Omega, v_i) only: where the
+    # Without carry_records each solve starts from the last one's (Omega, v_i) only. Where the
     # fixed point has no solution its last iterate follows every bit of the equilibria, and
-    # the sweep's fixed-point residual is published (claims), so the sweep stays on the path
-    # it had before continuation (measured: with records 30 % fewer evaluations, and a
-    # non-converged fixed point's final residual moves by 2e-9 relative).
+    # the sweep's fixed-point residual is published (claims); with exact derivatives the
+    # records no longer move it (measured, issue 16: the periodic reading's unconverged
+    # residual is the same to the last digit with and without them, the paper's 5 x 11 sweep
+    # costs 109 instead of 150 evaluations per point), so they are carried by default.
     warm = WarmStarts(p_flat.size)
+    last: dict[str, Any] = {}
 
     def cf_at(mu: FloatArray, idx: NDArray[np.int_]) -> FloatArray:
         start = warm.get(idx)
         if start is not None and not carry_records:
             start = WarmStart(start.omega, start.v_i)
+        elif start is not None and idx.size == p_flat.size and last.get("mu") is not None:
+            solved, solved_mu = start, last["mu"]
+            if "older" in last:
+                start = _predicted(solved, last["older"], mu, solved_mu, last["older_mu"])
+            last["older"], last["older_mu"] = solved, solved_mu
         if start is None and idx.size == p_flat.size:
             b = solve_grid(model, pp, rr, mu.reshape(shape), axis=1)
         else:
             b = evaluate_points(model, p_flat[idx], r_flat[idx], mu, guess=start)
         warm.put(idx, b.warm_start())
+        last["mu"], last["batch"] = (mu.copy(), b) if idx.size == p_flat.size else (None, None)
         return b.cf_up
 
     sol = solve_mu_fixed_point(
@@ -174,12 +182,28 @@ def solve_sweep(
         damped_steps=cfg.numerics.mu_damped_steps,
         mu0=c.mu_fixed,
     )
+    if last.get("mu") is not None and np.array_equal(last["mu"], sol.mu.ravel()):
+        # the fixed point's last map evaluation was at the solved mu: its points are the result
+        return SweepSolution(powers, ratios, last["batch"], sol.mu, sol.mu, sol)
     final = warm.get(np.arange(p_flat.size))
     assert final is not None
     if not carry_records:
         final = WarmStart(final.omega, final.v_i)
     batch = evaluate_points(model, p_flat, r_flat, sol.mu.ravel(), guess=final)
     return SweepSolution(powers, ratios, batch, sol.mu, sol.mu, sol)
+
+
+def _predicted(
+    solved: WarmStart, older: WarmStart, mu: FloatArray, mu_solved: FloatArray, mu_older: FloatArray
+) -> WarmStart:
+    """A start at ``mu`` from each point's last two solutions along the fixed point's
+    iterates (at ``mu_solved`` and ``mu_older``): the secant in its own mu
+    (:meth:`hfwr.equilibrium.WarmStart.extrapolated`; a point depends on its own mu only).
+    ``retry`` stays the last solution, so a point Newton cannot settle keeps its path."""
+    step = mu_solved - mu_older
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(step != 0.0, (mu - mu_solved) / step, np.nan)
+    return solved.extrapolated(older, ratio)
 
 
 def _point_arrays(sol: SweepSolution, cfg: Config) -> dict[str, NDArray[Any]]:

@@ -23,6 +23,7 @@ from hfwr.errors import InputError
 from hfwr.solvers.fixed_point import solve_fixed_point
 
 __all__ = [
+    "RECENT_MAPS",
     "MuSolution",
     "cycle_lift_coefficient",
     "solve_mu_fixed_point",
@@ -109,6 +110,10 @@ def upstroke_fraction_jacobian(
     return full
 
 
+#: map evaluations of the mu fixed point kept for reuse at the same mu
+RECENT_MAPS = 4
+
+
 @dataclass(frozen=True)
 class MuSolution:
     """Self-consistent mu over a sweep and the solver's diagnostics.
@@ -152,9 +157,20 @@ def solve_mu_fixed_point(
     count = {"n": 0}
     hi_mu = 1.0 - floor
 
+    # the latest evaluations: the Newton-type solve evaluates the map again where it has just
+    # done so (scipy checks the map and the Jacobian at the start before MINPACK asks for
+    # both; the Jacobian is asked for where the map was evaluated)
+    recent: list[tuple[FloatArray, FloatArray]] = []
+
     def cf(mu: FloatArray) -> FloatArray:
+        m = np.clip(np.asarray(mu, float), floor, hi_mu)
+        for seen, c_seen in recent:
+            if np.array_equal(m, seen):
+                return c_seen
         count["n"] += 1
-        return np.asarray(cf_at(np.clip(np.asarray(mu, float), floor, hi_mu), idx_all), float)
+        c_new = np.asarray(cf_at(m, idx_all), float)
+        recent[:] = [(m.copy(), c_new), *recent[: RECENT_MAPS - 1]]
+        return c_new
 
     def gmap(mu: FloatArray) -> FloatArray:
         g = upstroke_fraction(cf(mu).reshape(shape), factor, floor=floor, strict=False)
