@@ -106,6 +106,25 @@ def _prescribed_pitch(d: FloatArray, psi: float) -> tuple[float, float, float]:
 
 
 @njit(cache=True)
+def _difference(a: FloatArray, b: FloatArray) -> FloatArray:
+    """a - b of two 3 x 3 matrices (a loop: no broadcasting checks to compile)."""
+    out = np.empty((3, 3))
+    for i in range(3):
+        for k in range(3):
+            out[i, k] = a[i, k] - b[i, k]
+    return out
+
+
+@njit(cache=True)
+def _finite(y: FloatArray) -> bool:
+    """Whether every entry of ``y`` is finite."""
+    for v in y:
+        if not math.isfinite(v):
+            return False
+    return True
+
+
+@njit(cache=True)
 def _solve(a: FloatArray, b: FloatArray, free: NDArray[np.bool_]) -> FloatArray:
     """x with a[free][:, free] x[free] = b[free] (Gaussian elimination, partial pivoting);
     x = 0 elsewhere."""
@@ -194,13 +213,14 @@ def _constrained(
 
 @njit(cache=True)
 def _rhs(
-    y: FloatArray, hs: int, pp: FloatArray, d: FloatArray, wm: FloatArray, c: FloatArray,
-    r: FloatArray, chord: FloatArray, dr: FloatArray, code: int, params: FloatArray,
-    t_alpha: FloatArray, t_cl: FloatArray, t_cd: FloatArray, out: FloatArray,
+    y: FloatArray, hs: int, in_psi: bool, pp: FloatArray, d: FloatArray, wm: FloatArray,
+    c: FloatArray, r: FloatArray, chord: FloatArray, dr: FloatArray, code: int,
+    params: FloatArray, t_alpha: FloatArray, t_cl: FloatArray, t_cd: FloatArray, out: FloatArray,
 ) -> tuple[float, float, float, float, float]:
-    """dy/dt into ``out`` at state ``y`` with hinge state ``hs`` (0 free, +1 on phi_max, -1 on
-    phi_min); returns (pitch reaction [N m] that holds a stuck or prescribed wing, thrust
-    [N], one wing's aerodynamic hinge moment [N m], flap current [A], rotation current [A])."""
+    """dy/dt (dy/dpsi where ``in_psi``) into ``out`` at state ``y`` with hinge state ``hs`` (0
+    free, +1 on phi_max, -1 on phi_min); returns (pitch reaction [N m] that holds a stuck or
+    prescribed wing, thrust [N], one wing's aerodynamic hinge moment [N m], flap current [A],
+    rotation current [A])."""
     n, e = d[D_NW], d[D_E]
     psi, psid, om = y[Y_PSI], y[Y_PSID], y[Y_OM]
     beta, db, ddb = _stroke(d, psi)
@@ -245,7 +265,7 @@ def _rhs(
             quad_phi += qd[i] * m_phi[i, k] * qd[k]
     rhs[0] += 0.5 * quad_psi
     rhs[1] += 0.5 * quad_phi
-    mt = mm - kk
+    mt = _difference(mm, kk)
     free = np.ones(3, np.bool_)
     acc = np.zeros(3)
     if crank != CRANK_MOTOR:
@@ -291,23 +311,11 @@ def _rhs(
     out[Y_ROTW] = t_r * om
     out[Y_CONTACT] = 0.0
     out[Y_ROTTQ] = t_r
-    return react[1], thrust, mp, i_f, i_r
-
-
-@njit(cache=True)
-def _deriv(
-    y: FloatArray, hs: int, in_psi: bool, pp: FloatArray, d: FloatArray, wm: FloatArray,
-    c: FloatArray, r: FloatArray, chord: FloatArray, dr: FloatArray, code: int,
-    params: FloatArray, t_alpha: FloatArray, t_cl: FloatArray, t_cd: FloatArray, out: FloatArray,
-) -> float:
-    """dy/d(independent variable) into ``out`` (by psi where ``in_psi``, else by time);
-    returns the pitch reaction of a stuck wing [N m]."""
-    react = _rhs(y, hs, pp, d, wm, c, r, chord, dr, code, params, t_alpha, t_cl, t_cd, out)[0]
-    if in_psi:
+    if in_psi:  # by the crank angle: dy/dpsi = (dy/dt) / psi_dot
         inv = 1.0 / y[Y_PSID]
         for i in range(NY):
             out[i] *= inv
-    return react
+    return react[1], thrust, mp, i_f, i_r
 
 
 @njit(cache=True)
@@ -321,12 +329,24 @@ def _rk4(
     k2 = np.empty(NY)
     k3 = np.empty(NY)
     k4 = np.empty(NY)
+    yk = np.empty(NY)
+    y1 = np.empty(NY)
     args = (pp, d, wm, c, r, chord, dr, code, params, t_alpha, t_cl, t_cd)
-    _deriv(y, hs, in_psi, *args, k1)
-    _deriv(y + 0.5 * h * k1, hs, in_psi, *args, k2)
-    _deriv(y + 0.5 * h * k2, hs, in_psi, *args, k3)
-    _deriv(y + h * k3, hs, in_psi, *args, k4)
-    y1 = y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    half, sixth = 0.5 * h, h / 6.0
+    # explicit loops (the same operations as the array expressions y + 0.5 h k1 ..., without
+    # their broadcasting checks, which cost the compile more than the loop itself)
+    _rhs(y, hs, in_psi, *args, k1)
+    for i in range(NY):
+        yk[i] = y[i] + half * k1[i]
+    _rhs(yk, hs, in_psi, *args, k2)
+    for i in range(NY):
+        yk[i] = y[i] + half * k2[i]
+    _rhs(yk, hs, in_psi, *args, k3)
+    for i in range(NY):
+        yk[i] = y[i] + h * k3[i]
+    _rhs(yk, hs, in_psi, *args, k4)
+    for i in range(NY):
+        y1[i] = y[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     if hs != 0:  # a stuck wing stays exactly on its stop
         y1[Y_PHI] = d[D_PHMAX] if hs > 0 else d[D_PHMIN]
         y1[Y_PHID] = 0.0
@@ -355,7 +375,7 @@ def _impact(
     kk[0, 0], kk[0, 1] = n * db * al[A_MB_DPSI], n * db * al[A_MB_DPHI]
     kk[1, 0], kk[1, 1] = n * al[A_MP_DPSI], n * al[A_MP_DPHI]
     kk[2, 0], kk[2, 1] = -n * al[A_Q_DPSI], -n * al[A_Q_DPHI]
-    mt = mm - kk
+    mt = _difference(mm, kk)
     free = np.ones(3, np.bool_)
     crank = int(pp[PP_CRANK])
     rot = int(pp[PP_ROT])
@@ -367,9 +387,12 @@ def _impact(
     stick = abs(phid) < d[D_STICK] or d[D_REST] <= 0.0
     target = 0.0 if stick else -d[D_REST] * phid
     lam = (target - phid) / u[1]
-    dq = lam * u
     qd = np.array([psid, phid, om])
-    avg = qd + 0.5 * dq
+    dq = np.empty(3)
+    avg = np.empty(3)
+    for i in range(3):
+        dq[i] = lam * u[i]
+        avg[i] = qd[i] + 0.5 * dq[i]
     y[Y_CONTACT] += -lam * avg[1]
     w_air = 0.0
     for i in range(3):
@@ -407,7 +430,8 @@ def _reaction(
 ) -> float:
     """The stop's reaction on a stuck wing, signed so that >= 0 means it holds [N m]."""
     tmp = np.empty(NY)
-    lam = _rhs(y, hs, pp, d, wm, c, r, chord, dr, code, params, t_alpha, t_cl, t_cd, tmp)[0]
+    lam = _rhs(y, hs, False, pp, d, wm, c, r, chord, dr, code, params, t_alpha, t_cl, t_cd,
+               tmp)[0]
     return -lam if hs > 0 else lam
 
 
@@ -494,7 +518,7 @@ def integrate(
         psi_mode = in_psi[p]
         for step in range(n_steps + 1):
             if record:
-                _, thrust, hinge, i_f, i_r = _rhs(y, hs, *args, tmp)
+                _, thrust, hinge, i_f, i_r = _rhs(y, hs, False, *args, tmp)
                 beta, db, _ = _stroke(d, y[Y_PSI])
                 rr = rec[p, step]
                 rr[R_T], rr[R_PSI], rr[R_PSID] = y[Y_T], y[Y_PSI], y[Y_PSID]
@@ -510,12 +534,13 @@ def integrate(
             if flag != F_OK:
                 flags[p] = flag
                 break
-            if not np.all(np.isfinite(y)):
+            if not _finite(y):
                 flags[p] = F_NONFINITE
                 break
             if psi_mode and y[Y_PSID] <= 1e-9:
                 flags[p] = F_STALLED
                 break
-        y_end[p] = y
+        for i in range(y.size):  # a loop: no broadcasting checks to compile
+            y_end[p, i] = y[i]
         hs_end[p] = hs
     return y_end, hs_end, flags
