@@ -29,7 +29,7 @@ from hfwr.dynamics.params import Packed
 from hfwr.readings import Model
 from hfwr.solvers import newton_broyden
 
-__all__ = ["WINDOW_S", "CycleRun", "Shooter"]
+__all__ = ["WINDOW_S", "CycleRun", "Shooter", "compile_kernel"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -240,3 +240,13 @@ class Shooter:
             v_i[act] = np.where(done, v_i[act], v_new)
             act = act[~done]
         return y, hs, v_i, used
+
+
+def compile_kernel(packed: Packed) -> None:
+    """Compile the integrator (or load it from numba's cache) for the argument types every
+    :meth:`Shooter.run` passes, integrating no point: a process can then write numba's cache
+    before others that share it start (the readings' pool, :mod:`hfwr.output.runs`)."""
+    K.integrate(  # type: ignore[call-arg]
+        np.zeros((0, K.NY)), np.zeros(0, np.int64), np.zeros(0), 1, np.zeros(0, bool),
+        np.zeros((0, K.NPP)), *packed.kernel_args(), np.zeros((0, 1, K.NREC)), False,
+    )

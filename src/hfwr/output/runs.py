@@ -20,7 +20,9 @@ Readings (on top of the user's configuration):
 
 The readings run in two processes, each costly one split into its sweep and its Eq 26 part
 (:data:`SPLIT`), the jobs started costliest first (:data:`COST_ORDER`); side jobs (the
-robustness screen) join the same pool.
+robustness screen) join the same pool. A job of :data:`AFTER_COMPILE` starts only once the
+sweep of its reading has compiled the dynamics kernel (or loaded it from numba's cache), so
+that a first run after an install compiles it once, not in both processes at the same time.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ import multiprocessing
 import os
 import time
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -47,6 +49,7 @@ if TYPE_CHECKING:
     import xarray as xr
 
 __all__ = [
+    "AFTER_COMPILE",
     "COMPUTED",
     "COST_ORDER",
     "FIG14_SIMULATED",
@@ -140,6 +143,12 @@ COST_ORDER = (
 """The jobs from the costliest to the cheapest (measured: CPU seconds on the 2-core machine
 about 12, 12, 4.5, 3.7, 2.2, 2.2, 0.5, 0.5, 0.4), the order they are started in when they run
 in parallel (a greedy longest-first schedule over the two processes)."""
+
+AFTER_COMPILE = {"simulated:efficiency": "simulated:sweep"}
+"""Job -> the job that compiles its kernel first: in a pool, the job starts only once that one
+has compiled (or loaded) the dynamics kernel (about 13 s of one core on a first run, 1 s from
+numba's cache), the other process meanwhile solving the next jobs of :data:`COST_ORDER`; the
+results are the same either way (the kernel is the same)."""
 
 FIG_POWER = 15.0
 """The total power [W] of the single-power figures (17-19) and claims (C2-C5)."""
@@ -288,8 +297,34 @@ def run_readings(
     return run_jobs(base, readings, say, workers)[0]
 
 
+_COMPILED: Any = None
+"""In a pool's worker: the event set once the dynamics kernel is compiled (:func:`_init_worker`)."""
+
+
+def _init_worker(compiled: Any) -> None:
+    """The pool's worker initialiser: keep the shared "kernel compiled" event."""
+    global _COMPILED
+    _COMPILED = compiled
+
+
+def _compile_kernels(cfg: Config) -> None:
+    """Compile (or load) the dynamics kernel of a simulated reading, solving nothing."""
+    model = build_model(cfg)
+    if model.wing_dynamics.emergent_mu:
+        from hfwr.dynamics.limit_cycle import compile_kernel
+        from hfwr.dynamics.params import pack
+
+        compile_kernel(pack(model))
+
+
 def _job(kind: str, name: str, base: Config, updates: dict[str, Any]) -> Any:
-    """One job of the pool: a whole reading, its sweep part or its Eq 26 part."""
+    """One job of the pool: a whole reading, its sweep part or its Eq 26 part. A sweep part
+    in a pool first compiles its kernel and says so (:data:`AFTER_COMPILE`)."""
+    if kind == "sweep" and _COMPILED is not None:
+        try:
+            _compile_kernels(base.with_updates(updates))
+        finally:  # a failure is the sweep's to report: the waiting jobs start regardless
+            _COMPILED.set()
     if kind == "sweep":
         return _sweep_part(name, base, updates)
     if kind == "efficiency":
@@ -334,13 +369,17 @@ def run_jobs(
             # compile (or load) the kernels once here: forked workers inherit them, instead of
             # each compiling its own on the first run after an install
             evaluate_points(build_model(base), 15.0, 0.5, 0.5)
-        with ProcessPoolExecutor(max_workers=n) as pool:
-            futures = {
-                k: pool.submit(_job, *jobs[k], base, readings[jobs[k][1]])
-                if k in jobs
-                else pool.submit(side[k])
-                for k in order
-            }
+        compiled = multiprocessing.get_context().Event()
+        with ProcessPoolExecutor(
+            max_workers=n, initializer=_init_worker, initargs=(compiled,)
+        ) as pool:
+
+            def submit(k: str) -> Future[Any]:
+                if k in jobs:
+                    return pool.submit(_job, *jobs[k], base, readings[jobs[k][1]])
+                return pool.submit(side[k])
+
+            futures = _schedule(order, submit, n, compiled)
             done = {k: futures[k].result() for k in jobs}
             side_done = {k: futures[k].result() for k in side}
     out: dict[str, ReadingResult] = {}
@@ -351,3 +390,29 @@ def run_jobs(
         else:
             out[name] = done[name]
     return out, side_done
+
+
+def _schedule(
+    order: list[str], submit: Callable[[str], Future[Any]], n: int, compiled: Any
+) -> dict[str, Future[Any]]:
+    """Start the jobs in ``order`` with at most ``n`` running, each free process taking the
+    first job that may start: a job of :data:`AFTER_COMPILE` once ``compiled`` is set or the
+    job it waits for has ended (or is not in ``order``). Returns every job's future, all done."""
+    futures: dict[str, Future[Any]] = {}
+    pending = list(order)
+
+    def may_start(k: str) -> bool:
+        first = AFTER_COMPILE.get(k)
+        if first is None or first not in order or compiled.is_set():
+            return True
+        return first in futures and futures[first].done()
+
+    while pending or any(not f.done() for f in futures.values()):
+        running = [f for f in futures.values() if not f.done()]
+        for k in [k for k in pending if may_start(k)][: n - len(running)]:
+            pending.remove(k)
+            futures[k] = submit(k)
+            running.append(futures[k])
+        if running:  # wake on a job's end, and now and then for the compiled event
+            wait(running, timeout=0.05 if pending else None, return_when=FIRST_COMPLETED)
+    return futures
