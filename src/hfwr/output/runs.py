@@ -132,17 +132,18 @@ two processes share their cost."""
 COST_ORDER = (
     "simulated:efficiency",
     "simulated:sweep",
+    "one-pass-neuralfoil",
     "self-consistent-printed",
     "robustness",
-    "self-consistent",
     "one-pass-dc",
-    "one-pass",
-    "one-pass-neuralfoil",
+    "self-consistent",
     "one-pass-rest-max",
+    "one-pass",
 )
-"""The jobs from the costliest to the cheapest (measured: CPU seconds on the 2-core machine
-about 12, 12, 4.5, 3.7, 2.2, 2.2, 0.5, 0.5, 0.4), the order they are started in when they run
-in parallel (a greedy longest-first schedule over the two processes)."""
+"""The jobs from the costliest to the cheapest (measured: seconds on the 2-core machine about
+12, 12, 7, 7, 5, 2.7, 2.1, 0.5, 0.3), the order they are started in when they run in parallel
+(a greedy longest-first schedule over the two processes; :data:`AFTER_COMPILE` holds a job back
+until its kernel is compiled)."""
 
 AFTER_COMPILE = {"simulated:efficiency": "simulated:sweep"}
 """Job -> the job that compiles its kernel first: in a pool, the job starts only once that one
@@ -366,8 +367,8 @@ def run_jobs(
         names = ", ".join(repr(k) for k in [*readings, *side])
         say(f"solving readings {names} in {n} processes")
         if multiprocessing.get_start_method() == "fork":
-            # compile (or load) the kernels once here: forked workers inherit them, instead of
-            # each compiling its own on the first run after an install
+            # compile (or load) the aero kernels once here: forked workers inherit them, instead
+            # of each compiling its own on the first run after an install
             evaluate_points(build_model(base), 15.0, 0.5, 0.5)
         compiled = multiprocessing.get_context().Event()
         with ProcessPoolExecutor(
