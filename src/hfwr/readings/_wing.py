@@ -119,13 +119,20 @@ class DissipatedInertia:
         per sample ``flap_power_t`` (P, 2n) [W], its mean ``flap_power_w``, the samples'
         cycle weights and the motion: hinge moment I_b beta'' plus the centrifugal moment
         Omega^2 sin(beta) (e S_b + I_b cos(beta)) (docs/model.md)."""
+        drive_t, _ = self._drive_samples(flap_power_t, motion, omega)
+        return np.asarray(np.sum(weight * np.maximum(drive_t, 0.0), axis=-1))
+
+    def _drive_samples(
+        self, flap_power_t: FloatArray, motion: WingMotion, omega: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """The drive's power per sample (P, 2n) [W], aerodynamic plus inertial, and the
+        inertial hinge moment m_in (P, 2n) [N m] it comes from."""
         i_b, s_b = self.inertia_kg_m2, self.first_moment_kg_m
         b = motion.beta
         m_in = i_b * motion.beta_ddot + np.square(omega)[:, None] * np.sin(b) * (
             self.hinge_offset_m * s_b + i_b * np.cos(b)
         )
-        drive_t = flap_power_t + self.n_wings * m_in * motion.beta_dot
-        return np.asarray(np.sum(weight * np.maximum(drive_t, 0.0), axis=-1))
+        return flap_power_t + self.n_wings * m_in * motion.beta_dot, m_in
 
     def drive_power_tangents(
         self,
@@ -147,8 +154,7 @@ class DissipatedInertia:
         i_b, s_b = self.inertia_kg_m2, self.first_moment_kg_m
         b = motion.beta
         arm = np.sin(b) * (self.hinge_offset_m * s_b + i_b * np.cos(b))
-        m_in = i_b * motion.beta_ddot + np.square(omega)[:, None] * arm
-        drive_t = flap_power_t + self.n_wings * m_in * motion.beta_dot
+        drive_t, m_in = self._drive_samples(flap_power_t, motion, omega)
         on = weight * (drive_t > 0.0)
         value = np.asarray(np.sum(weight * np.maximum(drive_t, 0.0), axis=-1))
         f_ = np.asarray(f, float)
