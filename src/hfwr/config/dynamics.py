@@ -111,6 +111,14 @@ class Dynamics(BaseModel):
         "spin-up time simulated from rest before the steady state of a standing crank is "
         "polished [s]; numerical: several rotor time constants",
     )
+    settle_tol: float = real(
+        1e-2,
+        Range(0.0, 1.0),
+        "spin-up tolerance of a standing crank [-]: the spin-up ends at the first window "
+        "that changes the state by less than this (scaled as periodic_tol), or after "
+        "settle_time_s, and Newton then solves the steady state; numerical: the wing has "
+        "chosen its stop long before (0: always the whole settle_time_s)",
+    )
     transient_cycles: int = count(
         4,
         Range(0, 1000, integer=True),

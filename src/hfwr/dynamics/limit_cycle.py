@@ -176,16 +176,22 @@ class Shooter:
             [y[:, K.Y_PSID], y[:, K.Y_PHI], y[:, K.Y_PHID], y[:, K.Y_OM], v_i.astype(float)]
         )
 
-    def newton(self, x0: FloatArray, idx: IntArray) -> FloatArray:
-        """Newton-Broyden on the return map from x0 (5, m); the last iterate."""
+    def newton(self, x0: FloatArray, idx: IntArray) -> tuple[FloatArray, IntArray]:
+        """Newton-Broyden on the return map from x0 (5, m): the last iterate and the cycles
+        (return-map evaluations) each point cost."""
         dyn = self.model.cfg.dynamics
         m = idx.size
         turning = self.turning[idx]
         free_hinge = self.pp[idx, K.PP_HINGE] <= 0.0
         rot_free = self.pp[idx, K.PP_ROT] != K.ROT_CONSTANT
         crank_free = self.pp[idx, K.PP_CRANK] == K.CRANK_MOTOR
+        # a wing stuck on a stop at the section: its (phi, phi_dot) there are the stop's and
+        # 0, not unknowns (a perturbation into the stop is clipped away: a zero Jacobian
+        # column); the wing must still be stuck there after the cycle (the residual checks)
+        _, hs0 = self.start_state(x0, idx)
+        free_pitch = free_hinge & (hs0 == 0)
         live = np.stack(
-            [turning & crank_free, free_hinge, free_hinge, rot_free,
+            [turning & crank_free, free_pitch, free_pitch, rot_free,
              np.full(m, self.model.inflow.solved)]
         )
 
@@ -213,7 +219,7 @@ class Shooter:
             step_floor=[5.0, 0.05, 20.0, 5.0, 0.2],
             maxiter=dyn.newton_iterations,
         )
-        return res.x
+        return res.x, np.asarray(res.evaluations, np.int64)
 
     def momentum_step(self, run: CycleRun) -> FloatArray:
         """A damped update of v_i towards the momentum velocity of the cycle's mean thrust."""

@@ -144,14 +144,24 @@ def _solve_group(sh: Shooter, idx: NDArray[np.int64], x0: FloatArray, settle: in
     y, hs = sh.start_state(x0, idx)
     v = x0[4].copy()
     cycles = np.zeros(idx.size, np.int64)
+    stalled = np.zeros(idx.size, bool)
     if settle > 0:
         if sh.turning[idx[0]]:
             run = sh.run(y, hs, v, idx, cycles=settle)
             y, hs = run.y1, run.hs1
-        else:  # spin-up in windows, the inflow following the window's thrust
-            y, hs, v, _ = sh.fallback(y, hs, v, idx, settle, -1.0)
-        cycles += settle
-    x = sh.newton(sh.unknowns(y, v), idx)
+            stalled = run.flags == K.F_STALLED
+            cycles += settle
+        else:  # spin-up in windows, the inflow following the window's thrust, until a
+            # window changes the state by less than dynamics.settle_tol (Newton polishes)
+            y, hs, v, used = sh.fallback(y, hs, v, idx, settle, sh.model.cfg.dynamics.settle_tol)
+            cycles += used
+    # a crank that stalled in the transient has no cycle: it goes on to the recorded run
+    # below (which stalls again and reports it), without a Newton solve that cannot converge
+    x = sh.unknowns(y, v)
+    go = np.flatnonzero(~stalled)
+    if go.size:
+        x[:, go], evals = sh.newton(x[:, go], idx[go])
+        cycles[go] += evals
     y, hs = sh.start_state(x, idx)
     v = x[4]
     run = sh.run(y, hs, v, idx, record=True)
