@@ -6,7 +6,7 @@ crank (standing where its throttle is 0 or below its friction); the rotation dri
 ``readings.motor_model`` turns the rotor (off at Thr_rot = 0: Omega passive); the limit cycle
 (:mod:`hfwr.dynamics.limit_cycle`) gives the periodic state, from which f, mu, k, Omega, lift,
 the powers and the energy balance follow. The start is the prescribed reading's equilibrium
-with the load-driven f at mu = 0.5; a point given a solved neighbour's state (continuation,
+at mu = 0.5 (Eq 18's f; the transient revolutions take the crank to its own rate); a point given a solved neighbour's state (continuation,
 e.g. a root find on the power: :meth:`SimulatedPointBatch.warm_start`) starts from that limit
 cycle instead, without the transient revolutions or the spin-up from rest, where it turns
 (or stands) as that neighbour did.
@@ -124,8 +124,8 @@ def _plain(v: Any) -> Any:
 
 def _guess(model: Model, guess_model: Model, p: FloatArray, r: FloatArray,
            guess: tuple[FloatArray, ...] | None) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """(f [Hz], Omega [rad/s], v_i [m/s]) to start from: the prescribed reading with the
-    load-driven f at mu = 0.5; a given (Omega, v_i) replaces its own."""
+    """(f [Hz], Omega [rad/s], v_i [m/s]) to start from: the prescribed reading at mu = 0.5
+    (Eq 18's f); a given (Omega, v_i) replaces its own."""
     from hfwr.point import evaluate_points
 
     b = evaluate_points(guess_model, p, r, 0.5)

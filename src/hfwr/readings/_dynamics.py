@@ -106,13 +106,15 @@ class SimulatedDynamics:
         return EmergentCoupling()
 
     def guess_model(self) -> Any:
-        """The prescribed reading with the load-driven f (the limit cycle's start), built once."""
+        """The prescribed reading (Eq 18's f), the limit cycle's start, built once. Not the
+        load-driven f: that start cost a third of a simulated sweep (its nested bracketing at
+        the C_L jump) and reaches the same limit cycles within 3e-8 (docs/model.md)."""
         if "guess" not in self._cache:
             from hfwr.readings import build_model
 
             self._cache["guess"] = build_model(
                 self.cfg.with_updates(
-                    {"readings.wing_dynamics": "prescribed", "readings.flap_frequency": "load"}
+                    {"readings.wing_dynamics": "prescribed"}
                 )
             )
         return self._cache["guess"]
