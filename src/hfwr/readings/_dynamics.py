@@ -106,17 +106,22 @@ class SimulatedDynamics:
         return EmergentCoupling()
 
     def guess_model(self) -> Any:
-        """The prescribed reading (Eq 18's f), the limit cycle's start, built once. Not the
-        load-driven f: that start cost a third of a simulated sweep (its nested bracketing at
-        the C_L jump) and reaches the same limit cycles within 3e-8 (docs/model.md)."""
+        """The prescribed reading the limit cycle starts from, built once: with Eq 18's f
+        where the crank and the rotor move under their motors, with the load-driven f where
+        either is held at constant speed (``dynamics.crank`` / ``dynamics.rotor``: the speeds
+        they are held at are that reading's by definition). Not the load-driven f for the
+        free case: as a mere start it cost a third of a simulated sweep (its nested
+        bracketing at the C_L jump) and reaches the same limit cycles within 3e-8
+        (docs/model.md)."""
         if "guess" not in self._cache:
             from hfwr.readings import build_model
 
-            self._cache["guess"] = build_model(
-                self.cfg.with_updates(
-                    {"readings.wing_dynamics": "prescribed"}
-                )
-            )
+            dyn = self.cfg.dynamics
+            held = dyn.crank == "constant_speed" or dyn.rotor == "constant_speed"
+            updates = {"readings.wing_dynamics": "prescribed"}
+            if held:
+                updates["readings.flap_frequency"] = "load"
+            self._cache["guess"] = build_model(self.cfg.with_updates(updates))
         return self._cache["guess"]
 
     def evaluate(self, prescribed: Callable[..., Any], model: Any, *args: Any) -> Any:
