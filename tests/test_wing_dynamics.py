@@ -209,3 +209,30 @@ def test_sweep_reports_the_emergent_mu_and_the_new_variables(sim_model) -> None:
         assert key in ds
     assert np.isfinite(ds["rest_pitch_deg"].values[0, 0])
     assert np.isnan(ds["rest_pitch_deg"].values[0, 1])
+
+
+def test_newton_settles_a_wing_stuck_at_the_section(point_15_07) -> None:  # type: ignore[no-untyped-def]
+    """At 15 W, theta = 0.7 the wing rests on phi_max at the section: Newton solves the other
+    unknowns to the last digits (before, the clipped pitch column made its Jacobian singular
+    and the plain revolutions stopped at 8.6e-8 after 25 cycles)."""
+    b = point_15_07
+    d = b.dynamics
+    assert d.state[0, 1] == pytest.approx(default_config().pitch.phi_max, abs=0.0)
+    assert d.state[0, 2] == 0.0
+    assert d.periodic_residual[0] < 1e-12
+    assert d.cycles[0] <= 20  # transient, Newton's evaluations, the recorded cycle
+
+
+def test_a_standing_crank_settles_to_the_same_state_with_or_without_the_spin_up_tolerance() -> None:
+    """settle_tol ends the spin-up of a standing crank early; Newton reaches the steady state
+    the whole settle_time_s would have reached, in fewer windows."""
+    p, r = np.array([10.0, 30.0]), np.array([0.0, 0.0])
+    cfg = default_config().with_updates(SIM)
+    early = evaluate_points(build_model(cfg), p, r, 0.5)
+    full = evaluate_points(build_model(cfg.with_updates({"dynamics.settle_tol": 0.0})), p, r,
+                           0.5)
+    for a_, b_ in ((early.lift_g, full.lift_g), (early.equilibrium.omega, full.equilibrium.omega),
+                   (early.dynamics.rest_pitch_deg, full.dynamics.rest_pitch_deg)):
+        np.testing.assert_allclose(a_, b_, rtol=1e-9)
+    assert np.all(early.dynamics.periodic_residual < 1e-10)
+    assert np.all(early.dynamics.cycles < full.dynamics.cycles)

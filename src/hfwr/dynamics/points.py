@@ -6,10 +6,12 @@ crank (standing where its throttle is 0 or below its friction); the rotation dri
 ``readings.motor_model`` turns the rotor (off at Thr_rot = 0: Omega passive); the limit cycle
 (:mod:`hfwr.dynamics.limit_cycle`) gives the periodic state, from which f, mu, k, Omega, lift,
 the powers and the energy balance follow. The start is the prescribed reading's equilibrium
-at mu = 0.5 (Eq 18's f; the transient revolutions take the crank to its own rate); a point given a solved neighbour's state (continuation,
-e.g. a root find on the power: :meth:`SimulatedPointBatch.warm_start`) starts from that limit
-cycle instead, without the transient revolutions or the spin-up from rest, where it turns
-(or stands) as that neighbour did.
+at mu = 0.5 (Eq 18's f, or the load-driven f where a speed is held:
+:meth:`hfwr.readings.SimulatedDynamics.guess_model`; the transient revolutions take the crank
+to its own rate); a point given a solved neighbour's state (continuation, e.g. a root find on
+the power: :meth:`SimulatedPointBatch.warm_start`) starts from that limit cycle instead,
+without the transient revolutions or the spin-up from rest, where it turns (or stands) as that
+neighbour did.
 """
 
 from __future__ import annotations
