@@ -330,7 +330,7 @@ def _run_newton(
         bad = np.flatnonzero(~c_n)
         retried = ~res.converged
         if w.retry is None:
-            o0, v0 = initial_guess(model, d_n.sub(bad)) if bad.size else (bad * 0.0, bad * 0.0)
+            o0, v0 = initial_guess(model, d_n.sub(bad)) if bad.size else (np.zeros(0), np.zeros(0))
         else:
             o0, v0 = w.retry.omega[bad], w.retry.v_i[bad]
     if bad.size:
