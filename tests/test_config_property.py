@@ -25,6 +25,7 @@ import hfwr
 from hfwr.config import Config, default_config, validate_config
 from hfwr.config.messages import section_type
 from hfwr.errors import ConfigError, HfwrError
+from hfwr.point import FM_UNDEFINED
 
 PROTOTYPE = default_config().model_dump(exclude={"source_dir"})
 RATIOS = (0.0, 0.5, 1.0)
@@ -227,6 +228,8 @@ def check_point(cfg: Config, outcomes: list[str] | None = None) -> list[str]:
             continue
         outcomes.append("feasible" if s["feasible"] else "infeasible")
         bad = _number_problems(s)
+        if s["reason"] == FM_UNDEFINED:  # no hover merit where the air drives the rotor
+            bad = [b for b in bad if b != "figure_of_merit = None"]
         if s["feasible"] and bad:
             failures.append(f"ratio {ratio}: feasible with {', '.join(bad)}")
         unexplained = not s["feasible"] or not s["converged"] or bad

@@ -11,7 +11,7 @@ import pytest
 from hfwr.config import default_config
 from hfwr.physics.aero.blade_element import discretise
 from hfwr.physics.aero.figure_of_merit import figure_of_merit, ideal_power
-from hfwr.point import operating_point
+from hfwr.point import FM_UNDEFINED, operating_point
 
 
 def test_ideal_power_is_momentum_theory():
@@ -44,6 +44,26 @@ def test_a_wing_without_chord_or_stroke_has_a_figure_of_merit_of_zero():
     assert s["feasible"] and s["lift_n"] == 0.0
     assert s["power_rot_aero_w"] + s["power_flap_drive_w"] == 0.0
     assert s["figure_of_merit"] == 0.0
+
+
+def test_a_rotor_the_air_drives_has_no_figure_of_merit_and_says_why():
+    """The property test's case (2026-12-25): a 16 m/s edgewise hub inflow windmills the rotor
+    at theta = 0 (DC drives, no hinge offset): feasible, thrust != 0, no shaft power into the
+    air; the figure of merit is null with a reason, every other number finite."""
+    cfg = default_config().with_updates(
+        {
+            "geometry.hinge_offset_m": 0.0,
+            "environment.hub_inflow_m_s": [0.0, 16.0, 0.0],
+            "readings.motor_model": "dc",
+        }
+    )
+    s = operating_point(cfg, 15.0, 0.0).summary()
+    assert s["feasible"] and s["converged"] and s["lift_n"] != 0.0
+    assert s["power_rot_aero_w"] + s["power_flap_drive_w"] <= 0.0
+    assert s["figure_of_merit"] is None and s["reason"] == FM_UNDEFINED
+    others = [v for k, v in s.items() if k not in ("figure_of_merit", "reason", "closure",
+                                                     "efficiency_power")]
+    assert all(isinstance(v, (bool, str)) or math.isfinite(float(v)) for v in others)
 
 
 @pytest.mark.parametrize("power", [8.0, 15.0, 25.0])

@@ -189,6 +189,14 @@ def merge_batches(parts: list[PointBatch], index: list[NDArray[np.int_]]) -> Poi
     return _take(_concat(parts), order)
 
 
+FM_UNDEFINED = (
+    "figure_of_merit undefined: the air drives the rotor (no shaft power into the air for "
+    "the thrust)"
+)
+"""The reason a feasible point gives for a null figure of merit (:func:`point_figure_of_merit`
+is NaN where T != 0 and the shaft power is <= 0)."""
+
+
 def point_figure_of_merit(batch: PointBatch, cfg: Config) -> FloatArray:
     """Figure of merit of each point [-] (issue 13), shaft-power based:
     FM = T^1.5 / sqrt(2 rho A) / P_shaft (``figure_of_merit`` of
@@ -500,6 +508,10 @@ class OperatingPoint:
         out = {k: getattr(self, k) for k in keys}
         for k in ("figure_of_merit", "reynolds_min", "reynolds_max"):  # undefined: null
             out[k] = out[k] if np.isfinite(out[k]) else None
+        if out["figure_of_merit"] is None and self.feasible and not out["reason"]:
+            # T != 0 with no shaft power into the air (e.g. a hub inflow windmilling the
+            # rotor): a hover figure of merit has no value there, and the output says why
+            out["reason"] = FM_UNDEFINED
         return {**out, **self.extra}
 
 
