@@ -6,10 +6,12 @@ crank (standing where its throttle is 0 or below its friction); the rotation dri
 ``readings.motor_model`` turns the rotor (off at Thr_rot = 0: Omega passive); the limit cycle
 (:mod:`hfwr.dynamics.limit_cycle`) gives the periodic state, from which f, mu, k, Omega, lift,
 the powers and the energy balance follow. The start is the prescribed reading's equilibrium
-with the load-driven f at mu = 0.5; a point given a solved neighbour's state (continuation,
-e.g. a root find on the power: :meth:`SimulatedPointBatch.warm_start`) starts from that limit
-cycle instead, without the transient revolutions or the spin-up from rest, where it turns
-(or stands) as that neighbour did.
+at mu = 0.5 (Eq 18's f, or the load-driven f where a speed is held:
+:meth:`hfwr.readings.SimulatedDynamics.guess_model`; the transient revolutions take the crank
+to its own rate); a point given a solved neighbour's state (continuation, e.g. a root find on
+the power: :meth:`SimulatedPointBatch.warm_start`) starts from that limit cycle instead,
+without the transient revolutions or the spin-up from rest, where it turns (or stands) as that
+neighbour did.
 """
 
 from __future__ import annotations
@@ -124,8 +126,8 @@ def _plain(v: Any) -> Any:
 
 def _guess(model: Model, guess_model: Model, p: FloatArray, r: FloatArray,
            guess: tuple[FloatArray, ...] | None) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """(f [Hz], Omega [rad/s], v_i [m/s]) to start from: the prescribed reading with the
-    load-driven f at mu = 0.5; a given (Omega, v_i) replaces its own."""
+    """(f [Hz], Omega [rad/s], v_i [m/s]) to start from: the prescribed reading at mu = 0.5
+    (Eq 18's f); a given (Omega, v_i) replaces its own."""
     from hfwr.point import evaluate_points
 
     b = evaluate_points(guess_model, p, r, 0.5)
@@ -144,14 +146,24 @@ def _solve_group(sh: Shooter, idx: NDArray[np.int64], x0: FloatArray, settle: in
     y, hs = sh.start_state(x0, idx)
     v = x0[4].copy()
     cycles = np.zeros(idx.size, np.int64)
+    stalled = np.zeros(idx.size, bool)
     if settle > 0:
         if sh.turning[idx[0]]:
             run = sh.run(y, hs, v, idx, cycles=settle)
             y, hs = run.y1, run.hs1
-        else:  # spin-up in windows, the inflow following the window's thrust
-            y, hs, v, _ = sh.fallback(y, hs, v, idx, settle, -1.0)
-        cycles += settle
-    x = sh.newton(sh.unknowns(y, v), idx)
+            stalled = run.flags == K.F_STALLED
+            cycles += settle
+        else:  # spin-up in windows, the inflow following the window's thrust, until a
+            # window changes the state by less than dynamics.settle_tol (Newton polishes)
+            y, hs, v, used = sh.fallback(y, hs, v, idx, settle, sh.model.cfg.dynamics.settle_tol)
+            cycles += used
+    # a crank that stalled in the transient has no cycle: it goes on to the recorded run
+    # below (which stalls again and reports it), without a Newton solve that cannot converge
+    x = sh.unknowns(y, v)
+    go = np.flatnonzero(~stalled)
+    if go.size:
+        x[:, go], evals = sh.newton(x[:, go], idx[go])
+        cycles[go] += evals
     y, hs = sh.start_state(x, idx)
     v = x[4]
     run = sh.run(y, hs, v, idx, record=True)
