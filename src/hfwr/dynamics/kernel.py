@@ -17,6 +17,15 @@ it stands. The pitch stops are unilateral contacts handled by event location:
 
 Every energy flow is integrated with the state (the accumulators ``Y_*``), and the contacts'
 impulses add their losses exactly, so a cycle's energy balance checks the integration.
+
+No right-hand side is evaluated twice at one state and hinge state: the RK4 steps from one
+state (a step, the secant's trials, a release's redone step) share their first stage k1; the
+stop's reaction at a step's start is k1's by-product; the RHS at a stuck step's end, which
+decides the release, is carried over as the next step's k1 (first same as last); the loads a
+recording takes at a step boundary are that k1's too. What is carried is dy/dt with the
+values :func:`_rhs` returns (which do not depend on the variable of integration); k1 by psi is
+formed from it by the same division as :func:`_rhs`'s, so the results are those of evaluating
+every stage afresh, bit for bit.
 """
 
 from __future__ import annotations
@@ -51,6 +60,7 @@ from hfwr.physics.kinematics import pitch_angle_scalar
 __all__ = ["NREC", "NY", "integrate"]
 
 FloatArray = NDArray[np.float64]
+Info = tuple[float, float, float, float, float]
 
 # state
 Y_T, Y_PSI, Y_PSID, Y_PHI, Y_PHID, Y_OM = 0, 1, 2, 3, 4, 5
@@ -322,10 +332,10 @@ def _rhs(
 def _rk4(
     y: FloatArray, hs: int, h: float, in_psi: bool, pp: FloatArray, d: FloatArray,
     wm: FloatArray, c: FloatArray, r: FloatArray, chord: FloatArray, dr: FloatArray, code: int,
-    params: FloatArray, t_alpha: FloatArray, t_cl: FloatArray, t_cd: FloatArray,
+    params: FloatArray, t_alpha: FloatArray, t_cl: FloatArray, t_cd: FloatArray, k1: FloatArray,
 ) -> FloatArray:
-    """One classical RK4 step of length ``h`` [rad or s] from ``y``."""
-    k1 = np.empty(NY)
+    """One classical RK4 step of length ``h`` [rad or s] from ``y``, whose first stage ``k1``
+    (the RHS at ``y`` in the step's variable, see :func:`_in_mode`) the caller supplies."""
     k2 = np.empty(NY)
     k3 = np.empty(NY)
     k4 = np.empty(NY)
@@ -335,7 +345,6 @@ def _rk4(
     half, sixth = 0.5 * h, h / 6.0
     # explicit loops (the same operations as the array expressions y + 0.5 h k1 ..., without
     # their broadcasting checks, which cost the compile more than the loop itself)
-    _rhs(y, hs, in_psi, *args, k1)
     for i in range(NY):
         yk[i] = y[i] + half * k1[i]
     _rhs(yk, hs, in_psi, *args, k2)
@@ -423,36 +432,53 @@ def _impact(
 
 
 @njit(cache=True)
-def _reaction(
-    y: FloatArray, hs: int, in_psi: bool, pp: FloatArray, d: FloatArray, wm: FloatArray,
-    c: FloatArray, r: FloatArray, chord: FloatArray, dr: FloatArray, code: int,
-    params: FloatArray, t_alpha: FloatArray, t_cl: FloatArray, t_cd: FloatArray,
-) -> float:
-    """The stop's reaction on a stuck wing, signed so that >= 0 means it holds [N m]."""
-    tmp = np.empty(NY)
-    lam = _rhs(y, hs, False, pp, d, wm, c, r, chord, dr, code, params, t_alpha, t_cl, t_cd,
-               tmp)[0]
+def _held(lam: float, hs: int) -> float:
+    """The stop's reaction ``lam`` (the RHS's first value) on a wing stuck on ``hs``, signed
+    so that >= 0 means it holds [N m]."""
     return -lam if hs > 0 else lam
 
 
 @njit(cache=True)
+def _in_mode(ev: FloatArray, y: FloatArray, in_psi: bool, k1: FloatArray) -> None:
+    """k1 = dy/dt ``ev`` at ``y`` in the step's variable: dy/dpsi = ev / psi_dot where
+    ``in_psi`` (the product :func:`_rhs` forms with in_psi, so the same bits)."""
+    if in_psi:
+        inv = 1.0 / y[Y_PSID]
+        for i in range(NY):
+            k1[i] = ev[i] * inv
+    else:
+        for i in range(NY):
+            k1[i] = ev[i]
+
+
+@njit(cache=True)
 def _advance(
-    y: FloatArray, hs: int, h: float, in_psi: bool, pp: FloatArray, d: FloatArray,
-    wm: FloatArray, c: FloatArray, r: FloatArray, chord: FloatArray, dr: FloatArray, code: int,
-    params: FloatArray, t_alpha: FloatArray, t_cl: FloatArray, t_cd: FloatArray,
-) -> tuple[FloatArray, int, int]:
-    """One macro step of length ``h`` with its contact events: (state, hinge state, flag)."""
+    y: FloatArray, hs: int, h: float, in_psi: bool, have: bool, info: Info, ev: FloatArray,
+    pp: FloatArray, d: FloatArray, wm: FloatArray, c: FloatArray, r: FloatArray,
+    chord: FloatArray, dr: FloatArray, code: int, params: FloatArray, t_alpha: FloatArray,
+    t_cl: FloatArray, t_cd: FloatArray,
+) -> tuple[FloatArray, int, int, bool, Info]:
+    """One macro step of length ``h`` with its contact events: (state, hinge state, flag,
+    have, info). Where ``have``, ``ev`` holds dy/dt at (``y``, ``hs``) and ``info`` the values
+    :func:`_rhs` returned with it; the returned ``have`` says the same of the returned state
+    (``ev`` is overwritten)."""
     args = (pp, d, wm, c, r, chord, dr, code, params, t_alpha, t_cl, t_cd)
     ph_lo, ph_hi = d[D_PHMIN], d[D_PHMAX]
     free_hinge = pp[PP_HINGE] <= 0.0
     locked = ph_hi <= ph_lo  # coinciding stops: a rigidly locked hinge never releases
+    k1 = np.empty(NY)
     remaining = h
     for _ in range(16):
         if remaining <= 1e-12 * abs(h):
-            return y, hs, F_OK
-        if free_hinge and hs != 0 and not locked and _reaction(y, hs, in_psi, *args) < 0.0:
+            return y, hs, F_OK, have, info
+        if not have:
+            info = _rhs(y, hs, False, *args, ev)
+            have = True
+        if free_hinge and hs != 0 and not locked and _held(info[0], hs) < 0.0:
             hs = 0  # the stop no longer holds: released at the step's start
-        y1 = _rk4(y, hs, remaining, in_psi, *args)
+            info = _rhs(y, hs, False, *args, ev)
+        _in_mode(ev, y, in_psi, k1)  # every RK4 step from (y, hs) below shares this k1
+        y1 = _rk4(y, hs, remaining, in_psi, *args, k1)
         if free_hinge and hs == 0 and (y1[Y_PHI] > ph_hi or y1[Y_PHI] < ph_lo):
             side = 1 if y1[Y_PHI] > ph_hi else -1
             stop = ph_hi if side > 0 else ph_lo
@@ -462,7 +488,7 @@ def _advance(
             ye = y1
             for _k in range(40):  # regula falsi (Illinois) on the step's fraction
                 theta = lo + (hi - lo) * g_lo / (g_lo - g_hi) if g_lo != g_hi else 0.5 * (lo + hi)
-                ye = _rk4(y, hs, theta * remaining, in_psi, *args)
+                ye = _rk4(y, hs, theta * remaining, in_psi, *args, k1)
                 g = ye[Y_PHI] - stop
                 if abs(g) < 1e-13 or hi - lo < 1e-14:
                     break
@@ -476,19 +502,25 @@ def _advance(
             hs = _impact(ye, side, *args)
             remaining -= theta * remaining
             y = ye
+            have = False
             continue
         if free_hinge and hs != 0 and not locked:
-            lam1 = _reaction(y1, hs, in_psi, *args)
+            # the RHS at the step's (clamped) end: its reaction decides, and it is the next
+            # step's k1 if the wing stays
+            info1 = _rhs(y1, hs, False, *args, ev)
+            lam1 = _held(info1[0], hs)
             if lam1 < 0.0:  # released within the step: at the reaction's zero
-                lam0 = _reaction(y, hs, in_psi, *args)
+                lam0 = _held(info[0], hs)
                 theta = lam0 / (lam0 - lam1) if lam0 > lam1 else 0.0
                 theta = min(max(theta, 0.0), 1.0)
-                y = _rk4(y, hs, theta * remaining, in_psi, *args)
+                y = _rk4(y, hs, theta * remaining, in_psi, *args, k1)
                 remaining -= theta * remaining
                 hs = 0
+                have = False
                 continue
-        return y1, hs, F_OK
-    return y, hs, F_EVENTS
+            return y1, hs, F_OK, True, info1
+        return y1, hs, F_OK, False, info
+    return y, hs, F_EVENTS, have, info
 
 
 @njit(cache=True)
@@ -509,16 +541,21 @@ def integrate(
     y_end = np.empty_like(y0)
     hs_end = np.empty(n_p, np.int64)
     flags = np.zeros(n_p, np.int64)
-    tmp = np.empty(NY)
+    ev = np.empty(NY)
     for p in range(n_p):
         args = (pp[p], d, wm, c, r, chord, dr, code, params, t_alpha, t_cl, t_cd)
         y = y0[p].copy()
         hs = int(hs0[p])
         h = span[p] / n_steps
         psi_mode = in_psi[p]
+        have = False  # whether ev holds dy/dt at (y, hs) (see _advance)
+        info = (0.0, 0.0, 0.0, 0.0, 0.0)
         for step in range(n_steps + 1):
             if record:
-                _, thrust, hinge, i_f, i_r = _rhs(y, hs, False, *args, tmp)
+                if not have:
+                    info = _rhs(y, hs, False, *args, ev)
+                    have = True
+                _, thrust, hinge, i_f, i_r = info
                 beta, db, _ = _stroke(d, y[Y_PSI])
                 rr = rec[p, step]
                 rr[R_T], rr[R_PSI], rr[R_PSID] = y[Y_T], y[Y_PSI], y[Y_PSID]
@@ -530,7 +567,7 @@ def integrate(
                 rr[R_BETA], rr[R_BDOT] = beta, db * y[Y_PSID]
             if step == n_steps:
                 break
-            y, hs, flag = _advance(y, hs, h, psi_mode, *args)
+            y, hs, flag, have, info = _advance(y, hs, h, psi_mode, have, info, ev, *args)
             if flag != F_OK:
                 flags[p] = flag
                 break
