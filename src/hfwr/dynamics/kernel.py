@@ -249,7 +249,7 @@ def _rhs(
     al = aero_loads(c, r, chord, dr, code, params, t_alpha, t_cl, t_cd, om, pp[PP_VI], beta,
                     beta_dot, ddb * psid * psid, db, phi, phid)
     mm, m_psi, m_phi = mass_matrix(wm, e, n, d[D_JC], d[D_JR], beta, db, ddb, phi)
-    qd = np.array([psid, phid, om])
+    qd = (psid, phid, om)
     rot = int(pp[PP_ROT])
     t_c, p_f, l_f, fr_f, i_f, t_r, p_r, l_r, fr_r, i_r = _drives(pp, crank, rot, psid, om)
     bearing = d[D_FRIC_ROT] * om / math.sqrt(om * om + 1e-6)

@@ -103,43 +103,48 @@ def wing_mass(
     )
 
 
+Terms = tuple[float, float, float, float, float, float]
+
+
 @njit(cache=True)
-def wing_terms(
-    wm: FloatArray, e: float, beta: float, phi: float
-) -> tuple[FloatArray, FloatArray, FloatArray]:
+def wing_terms(wm: FloatArray, e: float, beta: float, phi: float) -> tuple[Terms, Terms, Terms]:
     """(A, B, C, D, E, F) of one wing (module docstring) and their derivatives by beta and by
-    phi, at hinge offset ``e`` [m]; ``wm`` = (M, S_b, I_b, S_d, P, J)."""
+    phi, at hinge offset ``e`` [m]; ``wm`` = (M, S_b, I_b, S_d, P, J). (Tuples: no arrays to
+    allocate at every evaluation of the dynamics.)"""
     m, s_b, i_b, s_d, p, j = wm[0], wm[1], wm[2], wm[3], wm[4], wm[5]
     sb, cb = math.sin(beta), math.cos(beta)
     sp, cp = math.sin(phi), math.cos(phi)
     g = e * s_d + p * cb  # e S_d + P cos(beta)
-    val = np.empty(6)
-    d_b = np.zeros(6)
-    d_p = np.zeros(6)
-    val[0] = i_b + j * sp * sp
-    val[1] = -p * cp
-    val[2] = j
-    val[3] = (
+    val = (
+        i_b + j * sp * sp,
+        -p * cp,
+        j,
         m * e * e + 2.0 * e * s_b * cb + i_b * cb * cb + 2.0 * sp * sb * g
-        + j * (sp * sp * sb * sb + cp * cp)
+        + j * (sp * sp * sb * sb + cp * cp),
+        sp * g + j * sb,
+        cp * (j * sp * cb - p * sb),
     )
-    val[4] = sp * g + j * sb
-    val[5] = cp * (j * sp * cb - p * sb)
     # d/d beta (A, B, C do not depend on beta)
-    d_b[3] = (
+    d_b = (
+        0.0,
+        0.0,
+        0.0,
         -2.0 * e * s_b * sb
         - 2.0 * i_b * cb * sb
         + 2.0 * sp * (e * s_d * cb + p * (cb * cb - sb * sb))
-        + 2.0 * j * sp * sp * sb * cb
+        + 2.0 * j * sp * sp * sb * cb,
+        -sp * p * sb + j * cb,
+        cp * (-j * sp * sb - p * cb),
     )
-    d_b[4] = -sp * p * sb + j * cb
-    d_b[5] = cp * (-j * sp * sb - p * cb)
     # d/d phi
-    d_p[0] = 2.0 * j * sp * cp
-    d_p[1] = p * sp
-    d_p[3] = 2.0 * cp * sb * g - 2.0 * j * sp * cp * cb * cb
-    d_p[4] = cp * g
-    d_p[5] = j * cb * (cp * cp - sp * sp) + p * sp * sb
+    d_p = (
+        2.0 * j * sp * cp,
+        p * sp,
+        0.0,
+        2.0 * cp * sb * g - 2.0 * j * sp * cp * cb * cb,
+        cp * g,
+        j * cb * (cp * cp - sp * sp) + p * sp * sb,
+    )
     return val, d_b, d_p
 
 
