@@ -366,9 +366,13 @@ def run_jobs(
         order = sorted([*jobs, *side], key=lambda k: rank.get(k, -1))
         names = ", ".join(repr(k) for k in [*readings, *side])
         say(f"solving readings {names} in {n} processes")
-        if multiprocessing.get_start_method() == "fork":
+        compiles_dynamics = any(first in order for first in AFTER_COMPILE.values())
+        if multiprocessing.get_start_method() == "fork" and not compiles_dynamics:
             # compile (or load) the aero kernels once here: forked workers inherit them, instead
-            # of each compiling its own on the first run after an install
+            # of each compiling its own on the first run after an install. With a simulated
+            # reading one worker starts by compiling the dynamics kernel (longer than the aero
+            # kernels), so the other compiles the aero kernels meanwhile (numba's cache then
+            # serves the first): the two compiles overlap instead of following each other
             evaluate_points(build_model(base), 15.0, 0.5, 0.5)
         compiled = multiprocessing.get_context().Event()
         with ProcessPoolExecutor(
