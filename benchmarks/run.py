@@ -257,13 +257,9 @@ def case_d(cfg: Config, rng: np.random.Generator, n_base: int, quick: bool) -> R
     return "(d) dc, load-driven flapping", n_d, dt, t_ref * n_d / idx.size, work, note
 
 
-# --------------------------------------------------------------------------- rows to come
-# Issue 10 (Reynolds-aware 2-D table polar) and issue 11 (simulated dynamics) add their rows
-# here, as functions returning a Row like case_d, appended to ``rows`` in main():
-#   (e) Reynolds-table polar: the (b) grid under aero.polar = the 2-D (alpha, Re) table;
-#   (f) simulated dynamics: the time-domain limit cycle per point, points/s and evaluations.
-# Issue 12 (optimisation) reports evaluations per second of its population the same way.
-FUTURE_ROWS: tuple[str, ...] = ("(e) Reynolds-table polar", "(f) simulated dynamics")
+# The Reynolds-table polar (issue 13), the simulated dynamics (issue 14) and the design
+# population (issue 15) have their own lines after the table (reynolds_polar_line,
+# simulated_sweep_line, simulated_grid_line, design_population_line).
 
 
 def warm_up(cfg: Config) -> None:
@@ -289,8 +285,6 @@ def print_table(rows: list[Row], floor_s: float, np_rate: float, samples: int) -
             f" {work['point_evaluations'] / n:>8.1f}  {note}; "
             f"{work.get('tangent_point_evaluations', 0) / n:.1f}/pt with derivatives"
         )
-    for name in FUTURE_ROWS:
-        print(f"{name:33} {'(not yet built)':>8}")
     print(f"loop s: per-point loop scaled from a timed sample; one core (no --workers); {samples}")
 
 

@@ -15,7 +15,7 @@ Readings (on top of the user's configuration):
   (aero.polar "neuralfoil", issue 13) instead of the Dickinson Robofly fit;
 - ``simulated``: the crank, the passive pitch hinge and the rotor moving under their own
   torques (readings.wing_dynamics "simulated", issue 14): f, mu, k and the rest pitch emerge.
-  Its limit cycles cost about 0.2 s a point, so it computes less (:data:`COMPUTED`): the grid
+  Its limit cycles cost about 0.1 s a point, so it computes less (:data:`COMPUTED`): the grid
   optimum, and Eq 26 on a coarser ratio grid.
 
 The readings run in two processes, each costly one split into its sweep and its Eq 26 part
@@ -114,7 +114,7 @@ COMPUTED: dict[str, Computed] = {
         efficiency_ratios=SIMULATED_EFFICIENCY_RATIOS,
         note=(
             "computed on a coarser grid than the other readings, to keep hfwr reproduce "
-            "within its time budget (each simulated point is a limit cycle, about 0.2 s): "
+            "within its time budget (each simulated point is a limit cycle, about 0.1 s): "
             "the optimal ratio per power is the best point of the sweep's 0.1 grid (not "
             "refined between grid points), and the constant-lift efficiency (Eq 26) is "
             "solved at ϑ = "
@@ -140,14 +140,16 @@ COST_ORDER = (
     "one-pass-rest-max",
     "one-pass",
 )
-"""The jobs from the costliest to the cheapest (measured: seconds on the 2-core machine about
-12, 12, 7, 7, 5, 2.7, 2.1, 0.5, 0.3), the order they are started in when they run in parallel
-(a greedy longest-first schedule over the two processes; :data:`AFTER_COMPILE` holds a job back
-until its kernel is compiled)."""
+"""The jobs from the costliest to the cheapest on a first run after an install (measured
+2026-12-25: seconds on the 2-core machine about 4 once the kernel is compiled, 16 with its
+compile, 9 with the aero kernels' compile and NeuralFoil, 7, 4, 4, 1.2, 0.4, 0.4; warm the
+NeuralFoil reading takes 1 s and the simulated sweep 4), the order they are started in when
+they run in parallel (a greedy longest-first schedule over the two processes;
+:data:`AFTER_COMPILE` holds a job back until its kernel is compiled)."""
 
 AFTER_COMPILE = {"simulated:efficiency": "simulated:sweep"}
 """Job -> the job that compiles its kernel first: in a pool, the job starts only once that one
-has compiled (or loaded) the dynamics kernel (about 13 s of one core on a first run, 1 s from
+has compiled (or loaded) the dynamics kernel (about 12-17 s of one core on a first run, 1 s from
 numba's cache), the other process meanwhile solving the next jobs of :data:`COST_ORDER`; the
 results are the same either way (the kernel is the same)."""
 
