@@ -23,8 +23,8 @@ state (a step, the secant's trials, a release's redone step) share their first s
 stop's reaction at a step's start is k1's by-product; the RHS at a stuck step's end, which
 decides the release, is carried over as the next step's k1 (first same as last); the loads a
 recording takes at a step boundary are that k1's too. What is carried is dy/dt with the
-values :func:`_rhs` returns (which do not depend on the variable of integration); k1 by psi is
-formed from it by the same division as :func:`_rhs`'s, so the results are those of evaluating
+values ``_rhs`` returns (which do not depend on the variable of integration); k1 by psi is
+formed from it by the same division as ``_rhs``'s, so the results are those of evaluating
 every stage afresh, bit for bit.
 """
 
