@@ -118,9 +118,12 @@ class SimulatedDynamics:
 
             dyn = self.cfg.dynamics
             held = dyn.crank == "constant_speed" or dyn.rotor == "constant_speed"
-            updates = {"readings.wing_dynamics": "prescribed"}
-            if held:
-                updates["readings.flap_frequency"] = "load"
+            # explicit: readings.flap_frequency = "auto" would be the load-driven f under DC
+            # motors, the slow start this avoids
+            updates = {
+                "readings.wing_dynamics": "prescribed",
+                "readings.flap_frequency": "load" if held else "fit",
+            }
             self._cache["guess"] = build_model(self.cfg.with_updates(updates))
         return self._cache["guess"]
 
