@@ -236,3 +236,27 @@ def test_rotational_force_at_a_quarter_chord_axis_leaves_the_hinge_moment_alone(
     assert plain.extra is not None and rot.extra is not None and am.extra is not None
     assert np.array_equal(plain.extra[3], rot.extra[3])
     assert not np.allclose(plain.extra[3], am.extra[3])
+
+
+def test_one_compiled_kernel_serves_the_1d_polars_and_the_reynolds_tables():
+    """Every polar passes the kernels the same argument types (the placeholder table column
+    read-only like a table's, ``re_table`` always an array): a process that evaluates the 1-D
+    polars and an (alpha, Re) table compiles one specialisation of each kernel, not one per
+    kind (the first run of hfwr reproduce compiled four of _kernel and three of
+    _tangent_kernel before)."""
+    from hfwr.physics.aero import kernel as K
+    from hfwr.physics.aero.reynolds_table import CODE_TABLE_RE
+
+    base, _, _, _ = _sinusoidal_stroke(n=16, omega=90.0)
+    alpha = np.radians(np.linspace(-180, 180, 9))
+    re_nodes = np.geomspace(1e3, 1e6, 4)
+    table = PolarTableRe(alpha=alpha, re=re_nodes, cl=np.ones((4, 9)), cd=np.ones((4, 9)))
+    args = [p.kernel_args() for p in ref.polars().values()]
+    args.append((CODE_TABLE_RE, *table.kernel_arrays(NU)))
+    before = (len(K._kernel.signatures), len(K._tangent_kernel.signatures))
+    sums = [cycle_sums(*base, a, nu=NU).thrust for a in args]
+    f = np.array([12.0])
+    tangents = [K.cycle_tangents(*base[:10], f, *base[10:], a, nu=NU).d_thrust for a in args]
+    assert all(np.isfinite(s).all() for s in sums + tangents)
+    assert len(K._kernel.signatures) - before[0] <= 1
+    assert len(K._tangent_kernel.signatures) - before[1] <= 1

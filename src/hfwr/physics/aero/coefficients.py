@@ -113,6 +113,9 @@ _DEG_PER_RAD = 180.0 / math.pi  # as numpy.degrees
 _RAD_PER_DEG = math.pi / 180.0  # as numpy.radians
 _TWO_PI = 2.0 * math.pi
 _NO_TABLE = np.zeros(2)  # placeholder table column for polars without a table
+# read-only as every table's columns are (polar_table, reynolds_table): the kernels then see one
+# array type for every polar and numba compiles one specialisation for all of them
+_NO_TABLE.setflags(write=False)
 
 
 @njit(cache=True)

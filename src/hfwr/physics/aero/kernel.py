@@ -208,7 +208,7 @@ def _kernel(
     detail: bool,
     hist: FloatArray,
     nu: float,
-    re_table: FloatArray | None,
+    re_table: FloatArray,
     rates: FloatArray | None,
     terms: int,
     pitch_axis_frac: float,
@@ -217,10 +217,13 @@ def _kernel(
     extra_hist: FloatArray | None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """The compiled loop behind :func:`span_sums` and :func:`cycle_sums` (see there). Each of
-    ``re_table``, ``rates``, ``re_range``, ``extra_hist`` may be None, which removes its
-    branches from the compiled specialisation. The polar is called directly in the loop, not
-    through a dispatching helper: that keeps it inlined, and LLVM then takes the loop-invariant
-    choice of formula out of the loop (a helper layer measured 1.9x slower)."""
+    ``rates``, ``re_range``, ``extra_hist`` may be None, which removes its branches from the
+    compiled specialisation; ``re_table`` (an (alpha, Re) polar's, see ``_re_table``) is
+    always an array, and the choice of polar a loop-invariant branch on ``code``, so that one
+    specialisation serves the 1-D polars and the (alpha, Re) tables alike. The polar is called
+    directly in the loop, not through a dispatching helper: that keeps it inlined, and LLVM
+    then takes the loop-invariant choice of formula out of the loop (a helper layer measured
+    1.9x slower)."""
     n_p, n_t = beta.shape
     n_e = r.size
     vx, vy, vz = hub_inflow[0], hub_inflow[1], hub_inflow[2]
@@ -246,9 +249,9 @@ def _kernel(
                 b_star = inflow_angle_scalar(w_x, w_z)
                 alpha = effective_aoa_scalar(ph, b_star)
                 re = 0.0
-                if re_table is not None or re_range is not None or extra_hist is not None:
+                if code == CODE_TABLE_RE or re_range is not None or extra_hist is not None:
                     re = reynolds_number_scalar(w_x, w_z, chord[k], nu)
-                if re_table is None:  # a 1-D polar; the call stays inline (see _kernel)
+                if code != CODE_TABLE_RE:  # a 1-D polar; the call stays inline (see _kernel)
                     c_l, c_d = polar_scalar(code, params, t_alpha, t_cl, t_cd, alpha)
                 else:
                     c_l, c_d = tabulated_re_scalar(alpha, re, re_table, t_alpha, t_cl, t_cd)
@@ -331,17 +334,19 @@ def span_sums(
     (``hist`` of shape ``(len(HISTORY_FIELDS), P, n_elements, T)``; otherwise any shape).
     Returns three ``(P, T)`` arrays.
     """
-    if code == CODE_TABLE_RE:
-        return _kernel(
-            r, chord, dr, hinge_offset, n_wings, rho, hub_inflow, psi, omega, v_i, beta,
-            beta_dot, phi, code, params, t_alpha, t_cl, t_cd, detail, hist, params[0],
-            params[1:], None, 0, 0.25, COP_DICKINSON, None, None,
-        )
+    table_re = code == CODE_TABLE_RE
     return _kernel(
         r, chord, dr, hinge_offset, n_wings, rho, hub_inflow, psi, omega, v_i, beta, beta_dot,
-        phi, code, params, t_alpha, t_cl, t_cd, detail, hist, 1.0, None, None, 0, 0.25,
-        COP_DICKINSON, None, None,
+        phi, code, params, t_alpha, t_cl, t_cd, detail, hist, params[0] if table_re else 1.0,
+        params[1:] if table_re else params[:0], None, 0, 0.25, COP_DICKINSON, None, None,
     )
+
+
+def _re_table(code: int, params: FloatArray) -> FloatArray:
+    """The kernels' ``re_table``: ``params[1:]`` of an (alpha, Re) polar, empty otherwise; a
+    new C-contiguous writable array either way, so that every polar passes the same type and
+    numba compiles one specialisation of each kernel for all of them."""
+    return np.array(params[1:] if code == CODE_TABLE_RE else params[:0], dtype=np.float64)
 
 
 class CycleSums(NamedTuple):
@@ -410,7 +415,7 @@ def cycle_sums(
     n_p, n_t = beta.shape
     if terms and (rates is None or rates.shape != (3, n_p, n_t)):
         raise ValueError(f"rates must have shape (3, {n_p}, {n_t}) for the unsteady terms")
-    re_table = np.ascontiguousarray(params[1:]) if code == CODE_TABLE_RE else None
+    re_table = _re_table(code, params)
     re_range = np.empty((n_p, 2)) if reynolds_range else None
     extra = np.empty((len(EXTRA_HISTORY_FIELDS), n_p, r.size, n_t)) if extra_history else None
     thrust, torque, flap = _kernel(
@@ -452,7 +457,7 @@ def _tangent_kernel(
     t_cl: FloatArray,
     t_cd: FloatArray,
     nu: float,
-    re_table: FloatArray | None,
+    re_table: FloatArray,
 ) -> tuple[FloatArray, FloatArray]:
     """The compiled loop behind :func:`cycle_tangents`: (sums (3, P, T), tangents (3, 3, P,
     T)), quantities (thrust, torque, flap power) first, then directions (TANGENT_DIRECTIONS).
@@ -482,7 +487,7 @@ def _tangent_kernel(
                     rk, hinge_offset, om, cb, sb, b_dot, vi, vx, vy, vz, sin_psi, cos_psi
                 )
                 alpha = effective_aoa_scalar(ph, inflow_angle_scalar(w_x, w_z))
-                if re_table is None:  # a 1-D polar (inline, as in _kernel)
+                if code != CODE_TABLE_RE:  # a 1-D polar (inline, as in _kernel)
                     c_l, c_d, dcl, dcd = polar_tangent_scalar(
                         code, params, t_alpha, t_cl, t_cd, alpha
                     )
@@ -574,7 +579,7 @@ def cycle_tangents(
     derivatives otherwise (finite differences).
     """
     code, params, t_alpha, t_cl, t_cd = polar_args
-    re_table = np.ascontiguousarray(params[1:]) if code == CODE_TABLE_RE else None
+    re_table = _re_table(code, params)
     sums, tan = _tangent_kernel(
         r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow, float(psi),
         omega, v_i, f, beta, beta_dot, phi, code, params, t_alpha, t_cl, t_cd, float(nu),
