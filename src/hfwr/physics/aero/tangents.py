@@ -122,7 +122,7 @@ def _interp_slope(x: float, xp: FloatArray, fp: FloatArray) -> float:
     return float((fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j]))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def polar_tangent_scalar(
     code: int,
     params: FloatArray,
