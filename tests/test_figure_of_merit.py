@@ -59,7 +59,8 @@ def test_a_rotor_the_air_drives_has_no_figure_of_merit_and_says_why():
     )
     s = operating_point(cfg, 15.0, 0.0).summary()
     assert s["feasible"] and s["converged"] and s["lift_n"] != 0.0
-    assert s["power_rot_aero_w"] + s["power_flap_drive_w"] <= 0.0
+    # the torque balances to rounding: the shaft power is zero to rounding, of either sign
+    assert abs(s["power_rot_aero_w"] + s["power_flap_drive_w"]) <= 1e-12
     assert s["figure_of_merit"] is None and s["reason"] == FM_UNDEFINED
     others = [v for k, v in s.items() if k not in ("figure_of_merit", "reason", "closure",
                                                      "efficiency_power")]

@@ -1,7 +1,8 @@
 """The cycle kernel with the issue-13 terms (hfwr.physics.aero.kernel).
 
-- The 1-D polars are bit-identical to the kernel before issue 13 (tests/data/kernel_reference.json,
-  written by tests/data/make_kernel_reference.py from commit a6b5d71).
+- The 1-D polars equal the kernel before issue 13 to rounding (tests/data/kernel_reference.json,
+  written by tests/data/make_kernel_reference.py from commit a6b5d71; bit for bit until issue
+  16's polynomial atan2, sin and cos).
 - cycle_sums with every option off is span_sums; asking for the Reynolds range or the extra
   histories changes no sum.
 - The Reynolds range, the unsteady forces and the hinge moment against hand computations.
@@ -54,13 +55,17 @@ ONE_D = ["dickinson_odd", "dickinson_raw", "sinusoidal", "linear", "table"]
 
 
 @pytest.mark.parametrize("name", ONE_D)
-def test_one_d_polars_are_bit_identical_to_the_kernel_before_issue_13(reference, name):
+def test_one_d_polars_equal_the_kernel_before_issue_13_to_rounding(reference, name):
+    """Bit for bit until issue 16 replaced libm's atan2 (Eq 1) and the Dickinson sin/cos by
+    the polynomials of hfwr.physics.trig (within 3 and 2 ulp of libm): the sums now differ from
+    the stored ones by at most 2.8e-16 of each array's largest value (measured, every polar), so
+    1e-15 of it holds them to rounding."""
     inputs, sums = reference
     # the inputs are the stored ones: the kinematics did not move either
     assert all(np.array_equal(inputs[k], v) for k, v in ref.inputs().items())
     got = ref.run(ref.polars()[name], inputs)
     for g, want in zip(got, sums[name], strict=True):
-        assert np.array_equal(g, want)  # exact, bit for bit
+        np.testing.assert_allclose(g, want, rtol=0.0, atol=1e-15 * np.abs(want).max())
 
 
 def _base(inputs: dict[str, np.ndarray]) -> tuple:

@@ -31,6 +31,7 @@ from hfwr.status import Status, first_failure, reasons, where_failed
 __all__ = [
     "EFFICIENCY_POWER",
     "G0",
+    "SHAFT_POWER_FLOOR",
     "OperatingPoint",
     "PointBatch",
     "evaluate_points",
@@ -197,6 +198,11 @@ FM_UNDEFINED = (
 is NaN where T != 0 and the shaft power is <= 0)."""
 
 
+SHAFT_POWER_FLOOR = 1e-9
+"""A shaft power into the air within this fraction of the power the motors draw counts as
+none in the figure of merit (:func:`point_figure_of_merit`; docs/model.md, figure of merit)."""
+
+
 def point_figure_of_merit(batch: PointBatch, cfg: Config) -> FloatArray:
     """Figure of merit of each point [-] (issue 13), shaft-power based:
     FM = T^1.5 / sqrt(2 rho A) / P_shaft (``figure_of_merit`` of
@@ -205,9 +211,13 @@ def point_figure_of_merit(batch: PointBatch, cfg: Config) -> FloatArray:
     to the wings: ``power_rot_aero_w`` (Omega times the aerodynamic plus friction torque; under the
     simulated dynamics the rotation motor's mean shaft power) plus the flap drive's
     ``flap_drive_w`` (under the simulated dynamics the crank's mean power). Not the
-    electrical power: motor losses are not the rotor's. 0 where T = 0, negative where T < 0."""
+    electrical power: motor losses are not the rotor's. 0 where T = 0, negative where T < 0.
+    A shaft power within :data:`SHAFT_POWER_FLOOR` of the power the motors draw is none (a
+    rotor the air drives balances its torque only to rounding): FM is then NaN where T != 0."""
     area = discretise(cfg.geometry).disc_area
     shaft = batch.power_rot_aero_w + batch.equilibrium.loads.flap_drive_w
+    drawn = np.abs(batch.power_rot_electrical_w) + np.abs(batch.power_flap_electrical_w)
+    shaft = np.where(np.abs(shaft) <= SHAFT_POWER_FLOOR * drawn, 0.0, shaft)
     return figure_of_merit(batch.lift_n, shaft, cfg.environment.air_density_kg_m3, area)
 
 

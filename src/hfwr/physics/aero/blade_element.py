@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hfwr.config import Geometry
 from hfwr.physics.elementwise import apply
+from hfwr.physics.trig import atan2_scalar
 
 __all__ = [
     "Blade",
@@ -120,9 +121,10 @@ def velocity_scalar(
 
 @njit(cache=True)
 def inflow_angle_scalar(w_x: float, w_z: float) -> float:
-    """Inflow angle beta* [rad] (Eq 1) of one element: atan2(-W_z, -W_x)."""
+    """Inflow angle beta* [rad] (Eq 1) of one element: atan2(-W_z, -W_x) (the inlined
+    polynomial of :func:`hfwr.physics.trig.atan2_scalar`)."""
     # 0.0 - x (not -x) so that still air (W = +-0) gives beta* = 0, not atan2(-0, -0) = -pi
-    return math.atan2(0.0 - w_z, 0.0 - w_x)
+    return atan2_scalar(0.0 - w_z, 0.0 - w_x)
 
 
 @njit(cache=True)

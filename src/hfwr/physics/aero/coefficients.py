@@ -60,6 +60,7 @@ from hfwr.physics.aero.reynolds_table import (
     tabulated_re,
 )
 from hfwr.physics.elementwise import apply
+from hfwr.physics.trig import sincos_scalar
 
 if TYPE_CHECKING:
     from hfwr.config import Aero
@@ -123,8 +124,8 @@ def _dickinson_fit_deg(alpha_deg: float) -> tuple[float, float]:
     """The raw Dickinson et al. (1999) formulas with alpha in degrees."""
     x_l = (_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG) * _RAD_PER_DEG
     x_d = (_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG) * _RAD_PER_DEG
-    cl = _DLS_CL0 + _DLS_CL_AMP * math.sin(x_l)
-    cd = _DLS_CD0 - _DLS_CD_AMP * math.cos(x_d)
+    cl = _DLS_CL0 + _DLS_CL_AMP * sincos_scalar(x_l)[0]
+    cd = _DLS_CD0 - _DLS_CD_AMP * sincos_scalar(x_d)[1]
     return cl, cd
 
 

@@ -45,9 +45,11 @@ from numpy.typing import NDArray
 
 from hfwr.physics.aero.blade_element import element_forces_scalar, force_coefficients_scalar
 from hfwr.physics.aero.coefficients import (
+    _DLS_CD0,
     _DLS_CD_AMP,
     _DLS_CD_FREQ,
     _DLS_CD_PHASE_DEG,
+    _DLS_CL0,
     _DLS_CL_AMP,
     _DLS_CL_FREQ,
     _DLS_CL_PHASE_DEG,
@@ -56,12 +58,12 @@ from hfwr.physics.aero.coefficients import (
     CODE_DICKINSON_RAW,
     CODE_LINEAR,
     CODE_SINUSOIDAL,
-    _dickinson_fit_deg,
     linear_scalar,
     sinusoidal_scalar,
     tabulated_scalar,
 )
 from hfwr.physics.aero.reynolds_table import _bracket, tabulated_re_scalar
+from hfwr.physics.trig import sincos_scalar
 
 __all__ = [
     "dickinson_tangent_scalar",
@@ -80,11 +82,20 @@ _CD_SLOPE = _DLS_CD_AMP * _DLS_CD_FREQ
 
 
 @njit(cache=True)
-def _dickinson_fit_slopes(alpha_deg: float) -> tuple[float, float]:
-    """d/d alpha [1/rad] of the raw Dickinson fit at alpha [deg] (see _dickinson_fit_deg)."""
+def _dickinson_fit_with_slopes(alpha_deg: float) -> tuple[float, float, float, float]:
+    """The raw Dickinson fit at alpha [deg], (C_L, C_D) as ``_dickinson_fit_deg`` gives them
+    (the same arguments, the same sin and cos), and its slopes d/d alpha [1/rad]: one
+    :func:`hfwr.physics.trig.sincos_scalar` per argument serves value and slope."""
     x_l = (_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG) * _RAD_PER_DEG
     x_d = (_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG) * _RAD_PER_DEG
-    return _CL_SLOPE * math.cos(x_l), _CD_SLOPE * math.sin(x_d)
+    sin_l, cos_l = sincos_scalar(x_l)
+    sin_d, cos_d = sincos_scalar(x_d)
+    return (
+        _DLS_CL0 + _DLS_CL_AMP * sin_l,
+        _DLS_CD0 - _DLS_CD_AMP * cos_d,
+        _CL_SLOPE * cos_l,
+        _CD_SLOPE * sin_d,
+    )
 
 
 @njit(cache=True)
@@ -95,17 +106,14 @@ def dickinson_tangent_scalar(alpha: float, odd: bool) -> tuple[float, float, flo
     C_L = s (+-1) CL_fit(a'), so dC_L/dalpha = CL_fit'(a') and dC_D/dalpha = (+-s) CD_fit'(a')."""
     a_deg = alpha * _DEG_PER_RAD
     if not odd:
-        cl, cd = _dickinson_fit_deg(a_deg)
-        dcl, dcd = _dickinson_fit_slopes(a_deg)
-        return cl, cd, dcl, dcd
+        return _dickinson_fit_with_slopes(a_deg)
     x = 180.0 - a_deg
     wrapped = 180.0 - (x if 0.0 <= x < 360.0 else x % 360.0)
     sign = 1.0 if wrapped >= 0.0 else -1.0
     mag = abs(wrapped)
     beyond = mag > 90.0
     folded = 180.0 - mag if beyond else mag
-    cl_fit, cd_fit = _dickinson_fit_deg(folded)
-    dcl_fit, dcd_fit = _dickinson_fit_slopes(folded)
+    cl_fit, cd_fit, dcl_fit, dcd_fit = _dickinson_fit_with_slopes(folded)
     fold = -1.0 if beyond else 1.0
     return sign * fold * cl_fit, cd_fit, dcl_fit, sign * fold * dcd_fit
 
