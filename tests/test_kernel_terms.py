@@ -1,7 +1,8 @@
 """The cycle kernel with the issue-13 terms (hfwr.physics.aero.kernel).
 
-- The 1-D polars are bit-identical to the kernel before issue 13 (tests/data/kernel_reference.json,
-  written by tests/data/make_kernel_reference.py from commit a6b5d71).
+- The 1-D polars equal the kernel before issue 13 to rounding (tests/data/kernel_reference.json,
+  written by tests/data/make_kernel_reference.py from commit a6b5d71; bit for bit until issue
+  16's polynomial atan2, sin and cos).
 - cycle_sums with every option off is span_sums; asking for the Reynolds range or the extra
   histories changes no sum.
 - The Reynolds range, the unsteady forces and the hinge moment against hand computations.
@@ -54,13 +55,17 @@ ONE_D = ["dickinson_odd", "dickinson_raw", "sinusoidal", "linear", "table"]
 
 
 @pytest.mark.parametrize("name", ONE_D)
-def test_one_d_polars_are_bit_identical_to_the_kernel_before_issue_13(reference, name):
+def test_one_d_polars_equal_the_kernel_before_issue_13_to_rounding(reference, name):
+    """Bit for bit until issue 16 replaced libm's atan2 (Eq 1) and the Dickinson sin/cos by
+    the polynomials of hfwr.physics.trig (within 3 and 2 ulp of libm): the sums now differ from
+    the stored ones by at most 2.8e-16 of each array's largest value (measured, every polar), so
+    1e-15 of it holds them to rounding."""
     inputs, sums = reference
     # the inputs are the stored ones: the kinematics did not move either
     assert all(np.array_equal(inputs[k], v) for k, v in ref.inputs().items())
     got = ref.run(ref.polars()[name], inputs)
     for g, want in zip(got, sums[name], strict=True):
-        assert np.array_equal(g, want)  # exact, bit for bit
+        np.testing.assert_allclose(g, want, rtol=0.0, atol=1e-15 * np.abs(want).max())
 
 
 def _base(inputs: dict[str, np.ndarray]) -> tuple:
@@ -236,3 +241,27 @@ def test_rotational_force_at_a_quarter_chord_axis_leaves_the_hinge_moment_alone(
     assert plain.extra is not None and rot.extra is not None and am.extra is not None
     assert np.array_equal(plain.extra[3], rot.extra[3])
     assert not np.allclose(plain.extra[3], am.extra[3])
+
+
+def test_one_compiled_kernel_serves_the_1d_polars_and_the_reynolds_tables():
+    """Every polar passes the kernels the same argument types (the placeholder table column
+    read-only like a table's, ``re_table`` always an array): a process that evaluates the 1-D
+    polars and an (alpha, Re) table compiles one specialisation of each kernel, not one per
+    kind (the first run of hfwr reproduce compiled four of _kernel and three of
+    _tangent_kernel before)."""
+    from hfwr.physics.aero import kernel as K
+    from hfwr.physics.aero.reynolds_table import CODE_TABLE_RE
+
+    base, _, _, _ = _sinusoidal_stroke(n=16, omega=90.0)
+    alpha = np.radians(np.linspace(-180, 180, 9))
+    re_nodes = np.geomspace(1e3, 1e6, 4)
+    table = PolarTableRe(alpha=alpha, re=re_nodes, cl=np.ones((4, 9)), cd=np.ones((4, 9)))
+    args = [p.kernel_args() for p in ref.polars().values()]
+    args.append((CODE_TABLE_RE, *table.kernel_arrays(NU)))
+    before = (len(K._kernel.signatures), len(K._tangent_kernel.signatures))
+    sums = [cycle_sums(*base, a, nu=NU).thrust for a in args]
+    f = np.array([12.0])
+    tangents = [K.cycle_tangents(*base[:10], f, *base[10:], a, nu=NU).d_thrust for a in args]
+    assert all(np.isfinite(s).all() for s in sums + tangents)
+    assert len(K._kernel.signatures) - before[0] <= 1
+    assert len(K._tangent_kernel.signatures) - before[1] <= 1
