@@ -70,7 +70,7 @@ def _atan_poly(z2: float) -> float:
 
 @njit(cache=True, inline="always")
 def atan2_scalar(y: float, x: float) -> float:
-    """atan2(y, x) [rad] in (-pi, pi], as :func:`math.atan2` to within 3 ulp (module
+    """atan2(y, x) [rad] in (-pi, pi], as ``math.atan2`` to within 3 ulp (module
     docstring): the angle of the point (x, y) from the positive x axis."""
     ax, ay = abs(x), abs(y)
     if not (ax < math.inf and ay < math.inf):  # infinities and NaN: libm's conventions
@@ -94,7 +94,7 @@ def atan2_scalar(y: float, x: float) -> float:
 
 @njit(cache=True, inline="always")
 def sincos_scalar(x: float) -> tuple[float, float]:
-    """(sin x, cos x) [-] of x [rad], each as :func:`math.sin`, :func:`math.cos` to within
+    """(sin x, cos x) [-] of x [rad], each as ``math.sin``, ``math.cos`` to within
     2 ulp (module docstring)."""
     if not abs(x) < _REDUCE_MAX:  # large, infinite or NaN: libm's reduction
         return math.sin(x), math.cos(x)
