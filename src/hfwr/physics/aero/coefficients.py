@@ -120,12 +120,21 @@ _NO_TABLE.setflags(write=False)
 
 
 @njit(cache=True)
-def _dickinson_fit_deg(alpha_deg: float) -> tuple[float, float]:
-    """The raw Dickinson et al. (1999) formulas with alpha in degrees."""
+def _dickinson_fit_parts(alpha_deg: float) -> tuple[float, float, float, float]:
+    """The raw Dickinson et al. (1999) fit at alpha [deg] with the other half of its sines and
+    cosines: (C_L, C_D, cos x_l, sin x_d), x_l and x_d the arguments of C_L's sine and C_D's
+    cosine (the slopes' factors, hfwr.physics.aero.tangents); one sincos per argument."""
     x_l = (_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG) * _RAD_PER_DEG
     x_d = (_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG) * _RAD_PER_DEG
-    cl = _DLS_CL0 + _DLS_CL_AMP * sincos_scalar(x_l)[0]
-    cd = _DLS_CD0 - _DLS_CD_AMP * sincos_scalar(x_d)[1]
+    sin_l, cos_l = sincos_scalar(x_l)
+    sin_d, cos_d = sincos_scalar(x_d)
+    return _DLS_CL0 + _DLS_CL_AMP * sin_l, _DLS_CD0 - _DLS_CD_AMP * cos_d, cos_l, sin_d
+
+
+@njit(cache=True)
+def _dickinson_fit_deg(alpha_deg: float) -> tuple[float, float]:
+    """The raw Dickinson et al. (1999) formulas with alpha in degrees."""
+    cl, cd, _, _ = _dickinson_fit_parts(alpha_deg)
     return cl, cd
 
 

@@ -45,25 +45,20 @@ from numpy.typing import NDArray
 
 from hfwr.physics.aero.blade_element import element_forces_scalar, force_coefficients_scalar
 from hfwr.physics.aero.coefficients import (
-    _DLS_CD0,
     _DLS_CD_AMP,
     _DLS_CD_FREQ,
-    _DLS_CD_PHASE_DEG,
-    _DLS_CL0,
     _DLS_CL_AMP,
     _DLS_CL_FREQ,
-    _DLS_CL_PHASE_DEG,
-    _RAD_PER_DEG,
     CODE_DICKINSON_ODD,
     CODE_DICKINSON_RAW,
     CODE_LINEAR,
     CODE_SINUSOIDAL,
+    _dickinson_fit_parts,
     linear_scalar,
     sinusoidal_scalar,
     tabulated_scalar,
 )
 from hfwr.physics.aero.reynolds_table import _bracket, tabulated_re_scalar
-from hfwr.physics.trig import sincos_scalar
 
 __all__ = [
     "dickinson_tangent_scalar",
@@ -83,19 +78,10 @@ _CD_SLOPE = _DLS_CD_AMP * _DLS_CD_FREQ
 
 @njit(cache=True)
 def _dickinson_fit_with_slopes(alpha_deg: float) -> tuple[float, float, float, float]:
-    """The raw Dickinson fit at alpha [deg], (C_L, C_D) as ``_dickinson_fit_deg`` gives them
-    (the same arguments, the same sin and cos), and its slopes d/d alpha [1/rad]: one
-    :func:`hfwr.physics.trig.sincos_scalar` per argument serves value and slope."""
-    x_l = (_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG) * _RAD_PER_DEG
-    x_d = (_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG) * _RAD_PER_DEG
-    sin_l, cos_l = sincos_scalar(x_l)
-    sin_d, cos_d = sincos_scalar(x_d)
-    return (
-        _DLS_CL0 + _DLS_CL_AMP * sin_l,
-        _DLS_CD0 - _DLS_CD_AMP * cos_d,
-        _CL_SLOPE * cos_l,
-        _CD_SLOPE * sin_d,
-    )
+    """The raw Dickinson fit at alpha [deg], (C_L, C_D) as ``_dickinson_fit_deg`` gives them,
+    and its slopes d/d alpha [1/rad], from one ``_dickinson_fit_parts``."""
+    cl, cd, cos_l, sin_d = _dickinson_fit_parts(alpha_deg)
+    return cl, cd, _CL_SLOPE * cos_l, _CD_SLOPE * sin_d
 
 
 @njit(cache=True)
