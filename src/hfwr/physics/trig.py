@@ -28,7 +28,7 @@ import math
 
 from numba import njit
 
-__all__ = ["atan2_scalar", "sincos_scalar"]
+__all__ = ["REDUCE_MAX", "atan2_lanes", "atan2_scalar", "sincos_lanes", "sincos_scalar"]
 
 # tools/trig_coefficients.py
 _ATAN_P = (
@@ -48,7 +48,8 @@ _PIO2_1, _PIO2_2, _PIO2_3 = 1.5707963267341256, 6.077100506303966e-11, 2.0222662
 _TWO_OVER_PI = 0.6366197723675814
 _PI, _PI_2, _PI_4 = 3.141592653589793, 1.5707963267948966, 0.7853981633974483
 _TAN_PI_8 = 0.41421356237309503
-_REDUCE_MAX = 1e5  # |x| below which the three-part reduction is exact enough
+REDUCE_MAX = 1e5
+"""|x| [rad] below which :func:`sincos_lanes`' three-part reduction is exact enough."""
 
 
 @njit(cache=True, inline="always")
@@ -69,12 +70,11 @@ def _atan_poly(z2: float) -> float:
 
 
 @njit(cache=True, inline="always")
-def atan2_scalar(y: float, x: float) -> float:
-    """atan2(y, x) [rad] in (-pi, pi], as ``math.atan2`` to within 3 ulp (module
-    docstring): the angle of the point (x, y) from the positive x axis."""
+def atan2_lanes(y: float, x: float) -> float:
+    """atan2(y, x) [rad] of finite y, x as :func:`atan2_scalar`, in branch-free form (every
+    choice a select, no call), so that LLVM can vectorise a loop over it; the caller checks
+    that y and x are finite (infinities and NaN give wrong values here)."""
     ax, ay = abs(x), abs(y)
-    if not (ax < math.inf and ay < math.inf):  # infinities and NaN: libm's conventions
-        return math.atan2(y, x)
     swap = ay > ax
     hi = ay if swap else ax
     lo = ax if swap else ay
@@ -83,23 +83,27 @@ def atan2_scalar(y: float, x: float) -> float:
     z = (t - 1.0) / (t + 1.0) if big else t  # |z| <= tan(pi/8)
     z2 = z * z
     r = z + z * z2 * _atan_poly(z2)
-    if big:
-        r = _PI_4 + r
-    if swap:
-        r = _PI_2 - r
-    if math.copysign(1.0, x) < 0.0:  # x < 0 or x = -0: the left half plane
-        r = _PI - r
+    r = _PI_4 + r if big else r
+    r = _PI_2 - r if swap else r
+    r = _PI - r if math.copysign(1.0, x) < 0.0 else r  # x < 0 or x = -0: the left half plane
     return math.copysign(r, y)
 
 
 @njit(cache=True, inline="always")
-def sincos_scalar(x: float) -> tuple[float, float]:
-    """(sin x, cos x) [-] of x [rad], each as ``math.sin``, ``math.cos`` to within
-    2 ulp (module docstring)."""
-    if not abs(x) < _REDUCE_MAX:  # large, infinite or NaN: libm's reduction
-        return math.sin(x), math.cos(x)
-    if x == 0.0:  # sin(-0) = -0
-        return x, 1.0
+def atan2_scalar(y: float, x: float) -> float:
+    """atan2(y, x) [rad] in (-pi, pi], as ``math.atan2`` to within 3 ulp (module
+    docstring): the angle of the point (x, y) from the positive x axis."""
+    if not (abs(x) < math.inf and abs(y) < math.inf):  # infinities and NaN: libm's conventions
+        return math.atan2(y, x)
+    return atan2_lanes(y, x)
+
+
+@njit(cache=True, inline="always")
+def sincos_lanes(x: float) -> tuple[float, float]:
+    """(sin x, cos x) [-] of |x| < 1e5 [rad] as :func:`sincos_scalar`, in branch-free form
+    (the quadrant and sin(+-0) = +-0 by selects, no call), so that LLVM
+    can vectorise a loop over it; the caller checks the range (|x| >= 1e5, infinities and NaN
+    give wrong values here)."""
     k = math.floor(x * _TWO_OVER_PI + 0.5)
     r = ((x - k * _PIO2_1) - k * _PIO2_2) - k * _PIO2_3  # |r| <= pi/4 (+ rounding)
     r2 = r * r
@@ -108,11 +112,18 @@ def sincos_scalar(x: float) -> tuple[float, float]:
     pc = ((((c[5] * r2 + c[4]) * r2 + c[3]) * r2 + c[2]) * r2 + c[1]) * r2 + c[0]
     sin_r = r + r * r2 * ps
     cos_r = (1.0 - 0.5 * r2) + r2 * r2 * pc
-    q = int(k) & 3
-    if q == 0:
-        return sin_r, cos_r
-    if q == 1:
-        return cos_r, -sin_r
-    if q == 2:
-        return -sin_r, -cos_r
-    return -cos_r, sin_r
+    q = int(k) & 3  # sin, cos of x = (sin_r, cos_r) turned by q quarter turns
+    odd = (q & 1) == 1
+    s_q = cos_r if odd else sin_r
+    c_q = sin_r if odd else cos_r
+    sin_x = -s_q if (q & 2) == 2 else s_q
+    return (x if x == 0.0 else sin_x), (-c_q if ((q + 1) & 2) == 2 else c_q)  # sin(-0) = -0
+
+
+@njit(cache=True, inline="always")
+def sincos_scalar(x: float) -> tuple[float, float]:
+    """(sin x, cos x) [-] of x [rad], each as ``math.sin``, ``math.cos`` to within
+    2 ulp (module docstring)."""
+    if not abs(x) < REDUCE_MAX:  # large, infinite or NaN: libm's reduction
+        return math.sin(x), math.cos(x)
+    return sincos_lanes(x)

@@ -60,7 +60,7 @@ from hfwr.physics.aero.reynolds_table import (
     tabulated_re,
 )
 from hfwr.physics.elementwise import apply
-from hfwr.physics.trig import sincos_scalar
+from hfwr.physics.trig import REDUCE_MAX, sincos_lanes, sincos_scalar
 
 if TYPE_CHECKING:
     from hfwr.config import Aero
@@ -119,16 +119,43 @@ _NO_TABLE = np.zeros(2)  # placeholder table column for polars without a table
 _NO_TABLE.setflags(write=False)
 
 
+@njit(cache=True, inline="always")
+def _dickinson_arguments(alpha_deg: float) -> tuple[float, float]:
+    """(x_l, x_d) [rad]: the arguments of the raw Dickinson fit's C_L sine and C_D cosine at
+    alpha [deg]."""
+    x_l = (_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG) * _RAD_PER_DEG
+    x_d = (_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG) * _RAD_PER_DEG
+    return x_l, x_d
+
+
+@njit(cache=True, inline="always")
+def _dickinson_from(sin_l: float, cos_d: float) -> tuple[float, float]:
+    """(C_L, C_D) of the raw Dickinson fit from sin x_l and cos x_d."""
+    return _DLS_CL0 + _DLS_CL_AMP * sin_l, _DLS_CD0 - _DLS_CD_AMP * cos_d
+
+
 @njit(cache=True)
 def _dickinson_fit_parts(alpha_deg: float) -> tuple[float, float, float, float]:
     """The raw Dickinson et al. (1999) fit at alpha [deg] with the other half of its sines and
     cosines: (C_L, C_D, cos x_l, sin x_d), x_l and x_d the arguments of C_L's sine and C_D's
     cosine (the slopes' factors, hfwr.physics.aero.tangents); one sincos per argument."""
-    x_l = (_DLS_CL_FREQ * alpha_deg - _DLS_CL_PHASE_DEG) * _RAD_PER_DEG
-    x_d = (_DLS_CD_FREQ * alpha_deg - _DLS_CD_PHASE_DEG) * _RAD_PER_DEG
+    x_l, x_d = _dickinson_arguments(alpha_deg)
     sin_l, cos_l = sincos_scalar(x_l)
     sin_d, cos_d = sincos_scalar(x_d)
-    return _DLS_CL0 + _DLS_CL_AMP * sin_l, _DLS_CD0 - _DLS_CD_AMP * cos_d, cos_l, sin_d
+    cl, cd = _dickinson_from(sin_l, cos_d)
+    return cl, cd, cos_l, sin_d
+
+
+@njit(cache=True, inline="always")
+def dickinson_fit_parts_lanes(alpha_deg: float) -> tuple[float, float, float, float, bool]:
+    """:func:`_dickinson_fit_parts` in branch-free form for vectorised loops
+    (:func:`hfwr.physics.trig.sincos_lanes`), and whether both arguments are in that
+    function's range (where not, the values are wrong and the caller takes the scalar path)."""
+    x_l, x_d = _dickinson_arguments(alpha_deg)
+    sin_l, cos_l = sincos_lanes(x_l)
+    sin_d, cos_d = sincos_lanes(x_d)
+    cl, cd = _dickinson_from(sin_l, cos_d)
+    return cl, cd, cos_l, sin_d, (abs(x_l) < REDUCE_MAX) & (abs(x_d) < REDUCE_MAX)
 
 
 @njit(cache=True)
@@ -136,6 +163,17 @@ def _dickinson_fit_deg(alpha_deg: float) -> tuple[float, float]:
     """The raw Dickinson et al. (1999) formulas with alpha in degrees."""
     cl, cd, _, _ = _dickinson_fit_parts(alpha_deg)
     return cl, cd
+
+
+@njit(cache=True, inline="always")
+def odd_fold(x: float) -> tuple[float, float]:
+    """The "odd" extension's fold of alpha = 180 deg - x, x [deg] in [0, 360): (the factor
+    +-1 of C_L and of dC_D/dalpha, the angle in [0, 90] deg at which the fit is taken)."""
+    wrapped = 180.0 - x  # in (-180, 180]
+    sign = 1.0 if wrapped >= 0.0 else -1.0
+    mag = abs(wrapped)
+    beyond = mag > 90.0
+    return sign * (-1.0 if beyond else 1.0), (180.0 - mag if beyond else mag)
 
 
 @njit(cache=True)
@@ -146,14 +184,26 @@ def dickinson_scalar(alpha: float, odd: bool) -> tuple[float, float]:
     if not odd:
         return _dickinson_fit_deg(a_deg)
     x = 180.0 - a_deg
-    # into (-180, 180] [deg]; x % 360 is x itself on [0, 360): skip the slow fmod there
-    wrapped = 180.0 - (x if 0.0 <= x < 360.0 else x % 360.0)
-    sign = 1.0 if wrapped >= 0.0 else -1.0
-    mag = abs(wrapped)
-    beyond = mag > 90.0
-    folded = 180.0 - mag if beyond else mag
+    # x % 360 is x itself on [0, 360): skip the slow fmod there
+    factor, folded = odd_fold(x if 0.0 <= x < 360.0 else x % 360.0)
     cl_fit, cd_fit = _dickinson_fit_deg(folded)
-    return sign * (-1.0 if beyond else 1.0) * cl_fit, cd_fit  # NaN alpha stays NaN
+    return factor * cl_fit, cd_fit  # NaN alpha stays NaN
+
+
+@njit(cache=True, inline="always")
+def dickinson_lanes(alpha: float, odd: bool) -> tuple[float, float, bool]:
+    """:func:`dickinson_scalar` in branch-free form for vectorised loops: (C_L, C_D, in
+    range), the values those of :func:`dickinson_scalar` bit for bit where ``in range``
+    (alpha within (-180, 180] deg and the fit's arguments within
+    :func:`hfwr.physics.trig.sincos_lanes`' range; elsewhere, NaN included, the caller
+    takes the scalar path)."""
+    a_deg = alpha * _DEG_PER_RAD
+    x = 180.0 - a_deg
+    factor, folded = odd_fold(x)
+    cl_fit, cd_fit, _, _, ok = dickinson_fit_parts_lanes(folded if odd else a_deg)
+    if odd:
+        return factor * cl_fit, cd_fit, ok & (0.0 <= x) & (x < 360.0)
+    return cl_fit, cd_fit, ok
 
 
 @njit(cache=True)

@@ -35,8 +35,9 @@ from hfwr.physics.aero.blade_element import (
     inflow_direction_scalar,
     velocity_scalar,
 )
-from hfwr.physics.aero.coefficients import polar_scalar
+from hfwr.physics.aero.coefficients import CODE_DICKINSON_ODD, polar_scalar
 from hfwr.physics.aero.hinge_moment import COP_DICKINSON, element_hinge_moment_scalar
+from hfwr.physics.aero.lanes import LANE_CODES, sums_lanes, tangents_lanes
 from hfwr.physics.aero.reynolds_table import (
     CODE_TABLE_RE,
     reynolds_number_scalar,
@@ -387,6 +388,7 @@ def cycle_sums(
     cop_code: int = COP_DICKINSON,
     reynolds_range: bool = False,
     extra_history: bool = False,
+    lanes: bool = True,
 ) -> CycleSums:
     """:func:`span_sums` with the issue-13 options (the kernel phase 2 calls).
 
@@ -408,6 +410,10 @@ def cycle_sums(
       moment is :func:`hfwr.physics.aero.hinge_moment.element_hinge_moment_scalar` with the
       translational normal force dF_x sin phi + dF_z cos phi of Eq 16.
 
+    - ``lanes``: with a Dickinson polar and no unsteady terms, take the vectorised kernel
+      (:mod:`hfwr.physics.aero.lanes`: the same numbers bit for bit, about ten times faster);
+      False keeps the scalar kernel (the benchmarks' baseline, the tests' reference).
+
     With every option off this is :func:`span_sums`, bit for bit.
     """
     code, params, t_alpha, t_cl, t_cd = polar_args
@@ -415,9 +421,38 @@ def cycle_sums(
     n_p, n_t = beta.shape
     if terms and (rates is None or rates.shape != (3, n_p, n_t)):
         raise ValueError(f"rates must have shape (3, {n_p}, {n_t}) for the unsteady terms")
-    re_table = _re_table(code, params)
     re_range = np.empty((n_p, 2)) if reynolds_range else None
     extra = np.empty((len(EXTRA_HISTORY_FIELDS), n_p, r.size, n_t)) if extra_history else None
+    if lanes and not terms and code in LANE_CODES:
+        args = (r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow)
+        run = (*args, float(psi), omega, v_i, beta, beta_dot, phi, code == CODE_DICKINSON_ODD)
+        opts = (float(nu), float(pitch_axis_frac), int(cop_code))
+        # histories and extra histories in two passes: in one, with a dozen output streams,
+        # LLVM no longer vectorises the loop (3 ms against 2 x 0.4 ms for 64 points, measured)
+        both = hist is not None and (extra is not None or re_range is not None)
+        thrust, torque, flap, ok = sums_lanes(
+            *run, hist, None if both else extra, None if both else re_range, *opts
+        )
+        if both:
+            ok &= sums_lanes(*run, None, extra, re_range, *opts)[3]
+        if not ok.all():  # the points outside the branch-free range: the scalar kernel
+            redo = np.flatnonzero(~ok)
+            part = None if hist is None else np.empty((hist.shape[0], redo.size, *hist.shape[2:]))
+            fixed = cycle_sums(
+                *args, psi, omega[redo], v_i[redo], beta[redo], beta_dot[redo], phi[redo],
+                polar_args, nu=nu, hist=part, pitch_axis_frac=pitch_axis_frac,
+                cop_code=cop_code, reynolds_range=reynolds_range, extra_history=extra_history,
+                lanes=False,
+            )  # fmt: skip
+            thrust[redo], torque[redo], flap[redo] = fixed.thrust, fixed.torque, fixed.flap_power
+            if hist is not None:
+                hist[:, redo] = part
+            if re_range is not None:
+                re_range[redo] = fixed.re_range
+            if extra is not None:
+                extra[:, redo] = fixed.extra
+        return CycleSums(thrust, torque, flap, re_range, extra)
+    re_table = _re_table(code, params)
     thrust, torque, flap = _kernel(
         r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow, float(psi),
         omega, v_i, beta, beta_dot, phi, code, params, t_alpha, t_cl, t_cd, hist is not None,
@@ -567,6 +602,7 @@ def cycle_tangents(
     polar_args: tuple[int, FloatArray, FloatArray, FloatArray, FloatArray],
     *,
     nu: float,
+    lanes: bool = True,
 ) -> CycleTangents:
     """Thrust, torque and flap power per time sample (as :func:`span_sums`, Eqs 1-2, 13-16)
     and their exact derivatives in (Omega, v_i, f), in one pass (forward mode, three tangent
@@ -576,9 +612,24 @@ def cycle_tangents(
     ``v_i``: beta_dot is proportional to it, beta and phi are not). The polar's slopes are those
     of :mod:`hfwr.physics.aero.tangents` (one-sided at its jumps and kinks). The unsteady
     terms of :func:`cycle_sums` are not differentiated here: a caller with them on takes the
-    derivatives otherwise (finite differences).
+    derivatives otherwise (finite differences). ``lanes`` as :func:`cycle_sums`' (a Dickinson
+    polar: the vectorised kernel, the same numbers bit for bit).
     """
     code, params, t_alpha, t_cl, t_cd = polar_args
+    if lanes and code in LANE_CODES:
+        args = (r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow)
+        sums, tan, ok = tangents_lanes(
+            *args, float(psi), omega, v_i, f, beta, beta_dot, phi, code == CODE_DICKINSON_ODD
+        )
+        if not ok.all():  # the points outside the branch-free range: the scalar kernel
+            redo = np.flatnonzero(~ok)
+            fixed = cycle_tangents(
+                *args, psi, omega[redo], v_i[redo], f[redo], beta[redo], beta_dot[redo],
+                phi[redo], polar_args, nu=nu, lanes=False,
+            )  # fmt: skip
+            sums[:, redo] = (fixed.thrust, fixed.torque, fixed.flap_power)
+            tan[:, :, redo] = (fixed.d_thrust, fixed.d_torque, fixed.d_flap_power)
+        return CycleTangents(sums[0], sums[1], sums[2], tan[0], tan[1], tan[2])
     re_table = _re_table(code, params)
     sums, tan = _tangent_kernel(
         r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow, float(psi),

@@ -54,13 +54,16 @@ from hfwr.physics.aero.coefficients import (
     CODE_LINEAR,
     CODE_SINUSOIDAL,
     _dickinson_fit_parts,
+    dickinson_fit_parts_lanes,
     linear_scalar,
+    odd_fold,
     sinusoidal_scalar,
     tabulated_scalar,
 )
 from hfwr.physics.aero.reynolds_table import _bracket, tabulated_re_scalar
 
 __all__ = [
+    "dickinson_tangent_lanes",
     "dickinson_tangent_scalar",
     "element_partials_scalar",
     "polar_tangent_scalar",
@@ -94,14 +97,24 @@ def dickinson_tangent_scalar(alpha: float, odd: bool) -> tuple[float, float, flo
     if not odd:
         return _dickinson_fit_with_slopes(a_deg)
     x = 180.0 - a_deg
-    wrapped = 180.0 - (x if 0.0 <= x < 360.0 else x % 360.0)
-    sign = 1.0 if wrapped >= 0.0 else -1.0
-    mag = abs(wrapped)
-    beyond = mag > 90.0
-    folded = 180.0 - mag if beyond else mag
+    factor, folded = odd_fold(x if 0.0 <= x < 360.0 else x % 360.0)
     cl_fit, cd_fit, dcl_fit, dcd_fit = _dickinson_fit_with_slopes(folded)
-    fold = -1.0 if beyond else 1.0
-    return sign * fold * cl_fit, cd_fit, dcl_fit, sign * fold * dcd_fit
+    return factor * cl_fit, cd_fit, dcl_fit, factor * dcd_fit
+
+
+@njit(cache=True, inline="always")
+def dickinson_tangent_lanes(alpha: float, odd: bool) -> tuple[float, float, float, float, bool]:
+    """:func:`dickinson_tangent_scalar` in branch-free form for vectorised loops, and whether
+    alpha is in range (as :func:`hfwr.physics.aero.coefficients.dickinson_lanes`: where it is
+    not, the caller takes the scalar path)."""
+    a_deg = alpha * _DEG_PER_RAD
+    x = 180.0 - a_deg
+    factor, folded = odd_fold(x)
+    cl, cd, cos_l, sin_d, ok = dickinson_fit_parts_lanes(folded if odd else a_deg)
+    dcl, dcd = _CL_SLOPE * cos_l, _CD_SLOPE * sin_d
+    if odd:
+        return factor * cl, cd, dcl, factor * dcd, ok & (0.0 <= x) & (x < 360.0)
+    return cl, cd, dcl, dcd, ok
 
 
 @njit(cache=True)
