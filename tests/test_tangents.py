@@ -462,7 +462,12 @@ def test_the_jacobian_matches_finite_differences_at_random_points(reading, p, r,
     # at two step sizes, which says nothing about the derivative
     err_half = _jacobian_error(model, d, x, rel_steps=(2e-7, 2e-7, 2e-8))
     assume(np.all(np.abs(err - err_half) < 1e-3))
-    assert np.all(np.minimum(err, err_half) < 1e-5), err
+    # where a derivative is small against its residual's scale the quotient's rounding
+    # (relative eps / h) is what these steps measure: e.g. dc, 4 W, ratio 1, f = 7.5 Hz gives
+    # 1.8e-5 at f's step 1e-7, 1.4e-4 at 2e-8, 2.2e-6 at 1e-6 (found by hypothesis,
+    # 2026-12-25); a ten times larger step shows the derivative itself
+    err_wide = _jacobian_error(model, d, x, rel_steps=(1e-5, 1e-5, 1e-6))
+    assert np.all(np.minimum(np.minimum(err, err_half), err_wide) < 1e-5), err
 
 
 _MODEL_CACHE: dict[tuple, object] = {}
