@@ -1,9 +1,9 @@
 """The vectorised cycle kernels (hfwr.physics.aero.lanes) against the scalar ones.
 
-- Bit for bit: the sums, histories, extra histories, Reynolds range and tangents of
-  ``lanes=True`` equal ``lanes=False`` (the scalar kernels) on the stored reference inputs
-  and on random batches (hypothesis), including points outside the branch-free range (NaN
-  or infinite speeds, alpha beyond 180 deg), which the scalar kernel recomputes.
+- Bit for bit: the sums and tangents of ``lanes=True`` equal ``lanes=False`` (the scalar
+  kernels) on the stored reference inputs and on random batches (hypothesis), including
+  points outside the branch-free range (NaN or infinite speeds, alpha beyond 180 deg), which
+  the scalar kernel recomputes.
 - The branch-free atan2, sin and cos equal the scalar ones bit for bit on their range.
 - The inner loop is vectorised (packed-double division in the compiled code, x86-64 only):
   the kernels' reason to exist, checked without timing anything.
@@ -25,7 +25,6 @@ from hypothesis import strategies as st
 from hfwr.config import default_config
 from hfwr.physics.aero.blade_element import discretise
 from hfwr.physics.aero.coefficients import dickinson_lanes, dickinson_scalar
-from hfwr.physics.aero.hinge_moment import COP_DICKINSON, COP_QUARTER_CHORD
 from hfwr.physics.aero.kernel import HISTORY_FIELDS, cycle_sums, cycle_tangents
 from hfwr.physics.aero.lanes import sums_lanes
 from hfwr.physics.aero.tangents import dickinson_tangent_lanes, dickinson_tangent_scalar
@@ -39,7 +38,6 @@ NU = 1.4607e-5
 HUB = np.array([0.4, -0.2, 0.3])
 PSI = math.radians(30.0)
 POLARS = ["dickinson_odd", "dickinson_raw"]
-LANE_OPTIONS = (None, None, None, NU, 0.25, COP_DICKINSON)  # no histories
 
 
 def _same(a: np.ndarray, b: np.ndarray) -> bool:
@@ -59,23 +57,17 @@ def _base(x: dict[str, np.ndarray], hub: np.ndarray = HUB) -> tuple:
     )  # fmt: skip
 
 
-def _compare(
-    x: dict[str, np.ndarray], name: str, hub: np.ndarray = HUB, cop_code: int = COP_DICKINSON
-) -> None:
-    """lanes=True against lanes=False: sums, histories, extra histories, Reynolds range,
-    tangents."""
+def _compare(x: dict[str, np.ndarray], name: str, hub: np.ndarray = HUB) -> None:
+    """lanes=True against lanes=False: sums and tangents; with histories asked for, the
+    scalar kernel serves both (the lanes serve only the plain evaluations)."""
     base = _base(x, hub)
     args = ref.polars()[name].kernel_args()
-    shape = (len(HISTORY_FIELDS), x["beta"].shape[0], base[0].size, x["beta"].shape[1])
-    h_fast, h_ref = np.full(shape, 7.0), np.full(shape, 7.0)
-    opts = {"nu": NU, "reynolds_range": True, "extra_history": True, "cop_code": cop_code}
-    fast = cycle_sums(*base, args, hist=h_fast, **opts)
-    slow = cycle_sums(*base, args, hist=h_ref, lanes=False, **opts)
+    fast = cycle_sums(*base, args, nu=NU)
+    slow = cycle_sums(*base, args, nu=NU, lanes=False)
     assert all(_same(a, b) for a, b in zip(fast[:3], slow[:3], strict=True))
-    assert _same(h_fast, h_ref) and _same(fast.extra, slow.extra)
-    assert _same(fast.re_range, slow.re_range)
-    plain = cycle_sums(*base, args, nu=NU)  # without histories: the other specialisation
-    assert all(_same(a, b) for a, b in zip(plain[:3], slow[:3], strict=True))
+    shape = (len(HISTORY_FIELDS), x["beta"].shape[0], base[0].size, x["beta"].shape[1])
+    detail = cycle_sums(*base, args, nu=NU, hist=np.empty(shape), extra_history=True)
+    assert all(_same(a, b) for a, b in zip(detail[:3], slow[:3], strict=True))
     f = np.linspace(5.0, 30.0, x["omega"].size)
     t_base = (*base[:10], f, *base[10:])
     t_fast = cycle_tangents(*t_base, args, nu=NU)
@@ -95,9 +87,8 @@ def test_lanes_equal_the_scalar_kernels_on_the_reference_inputs(name):
     seed=st.integers(0, 2**32 - 1),
     hub=st.sampled_from([np.zeros(3), HUB]),
     odd=st.booleans(),
-    cop_code=st.sampled_from([COP_DICKINSON, COP_QUARTER_CHORD]),
 )
-def test_lanes_equal_the_scalar_kernels_on_random_batches(n_p, n_t, seed, hub, odd, cop_code):
+def test_lanes_equal_the_scalar_kernels_on_random_batches(n_p, n_t, seed, hub, odd):
     """Any batch shape (remainder lanes included), speeds from windmilling to overspeed,
     flap angles and pitch beyond +-180 deg (the fold's wrap)."""
     rng = np.random.default_rng(seed)
@@ -108,7 +99,7 @@ def test_lanes_equal_the_scalar_kernels_on_random_batches(n_p, n_t, seed, hub, o
         "beta_dot": rng.uniform(-300.0, 300.0, (n_p, n_t)),
         "phi": rng.uniform(-4.0, 4.0, (n_p, n_t)),
     }
-    _compare(x, "dickinson_odd" if odd else "dickinson_raw", hub, cop_code)
+    _compare(x, "dickinson_odd" if odd else "dickinson_raw", hub)
 
 
 @pytest.mark.parametrize(
@@ -129,7 +120,7 @@ def test_points_outside_the_branch_free_range_take_the_scalar_kernel(field, valu
         x[field][1, 2] = value
     _compare(x, "dickinson_odd")
     base = _base(x)
-    *_, in_range = sums_lanes(*base[:7], float(base[7]), *base[8:], True, *LANE_OPTIONS)
+    *_, in_range = sums_lanes(*base[:7], float(base[7]), *base[8:], True)
     assert in_range.tolist() == [True, not flagged, True]
 
 
@@ -172,6 +163,6 @@ def test_the_inner_loop_is_vectorised():
     kernel's compiled code has none (measured)."""
     fresh = numba.njit(error_model="numpy")(sums_lanes.py_func)  # cached code has no assembly
     base = _base(ref.inputs())
-    fresh(*base[:7], float(base[7]), *base[8:], True, *LANE_OPTIONS)
+    fresh(*base[:7], float(base[7]), *base[8:], True)
     asm = "\n".join(fresh.inspect_asm().values())
     assert "divpd" in asm

@@ -132,20 +132,25 @@ two processes share their cost."""
 COST_ORDER = (
     "simulated:efficiency",
     "simulated:sweep",
+    "one-pass",
     "one-pass-neuralfoil",
     "self-consistent-printed",
     "robustness",
     "one-pass-dc",
     "self-consistent",
     "one-pass-rest-max",
-    "one-pass",
 )
-"""The jobs from the costliest to the cheapest on a first run after an install (measured
-2026-12-25: seconds on the 2-core machine about 4 once the kernel is compiled, 16 with its
-compile, 9 with the aero kernels' compile and NeuralFoil, 7, 4, 4, 1.2, 0.4, 0.4; warm the
-NeuralFoil reading takes 1 s and the simulated sweep 4), the order they are started in when
-they run in parallel (a greedy longest-first schedule over the two processes;
-:data:`AFTER_COMPILE` holds a job back until its kernel is compiled)."""
+"""The order the jobs are started in when they run in parallel: a greedy longest-first
+schedule over the two processes (:data:`AFTER_COMPILE` holds a job back until its kernel is
+compiled), the costliest first on a first run after an install, except ``one-pass``: it goes
+third so that the second process compiles the Dickinson polar's kernels (the vectorised ones
+of :mod:`hfwr.physics.aero.lanes`, about 10 s of compile) first, and numba's cache serves them
+to the simulated sweep, whose start guess needs them once its dynamics kernel is compiled;
+after the NeuralFoil reading both processes compiled them at the same time (first run 60 s
+against 50 s, measured 2026-12-25). First-run seconds then: the simulated sweep 30 with its
+compile, ``one-pass`` 16 with the aero kernels' compile, NeuralFoil 7, the simulated Eq 26 4,
+the others 2 or less; warm the simulated sweep and Eq 26 take about 5 s each, NeuralFoil 1.4,
+the others 2 or less."""
 
 AFTER_COMPILE = {"simulated:efficiency": "simulated:sweep"}
 """Job -> the job that compiles its kernel first: in a pool, the job starts only once that one

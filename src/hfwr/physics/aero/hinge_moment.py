@@ -47,7 +47,6 @@ __all__ = [
     "centre_of_pressure_scalar",
     "element_hinge_moment_scalar",
     "hinge_moment",
-    "hinge_moment_lanes",
     "moment_about_axis_scalar",
 ]
 
@@ -71,25 +70,13 @@ def centre_of_pressure_code(name: str) -> int:
     return codes[name]
 
 
-@njit(cache=True, inline="always")
-def _fold_wrapped(a: float) -> tuple[float, bool]:
-    """(|alpha| folded into [0, pi/2], trailing edge first) from |alpha| wrapped into [0, pi]."""
-    if a > _HALF_PI:
-        return math.pi - a, True
-    return a, False
-
-
 @njit(cache=True)
 def _fold(alpha: float) -> tuple[float, bool]:
     """(|alpha| folded into [0, pi/2], whether the wing moves trailing edge first)."""
-    return _fold_wrapped(abs(math.pi - (math.pi - alpha) % _TWO_PI))  # |alpha| into [0, pi]
-
-
-@njit(cache=True, inline="always")
-def _cop_folded(a: float, reversed_flow: bool, code: int) -> float:
-    """x_cp / c [-] of :func:`centre_of_pressure_scalar` from the fold of alpha."""
-    x = 0.82 * a / math.pi + 0.05 if code == COP_DICKINSON else 0.25
-    return 1.0 - x if reversed_flow else x
+    a = abs(math.pi - (math.pi - alpha) % _TWO_PI)  # |alpha| wrapped into [0, pi]
+    if a > _HALF_PI:
+        return math.pi - a, True
+    return a, False
 
 
 @njit(cache=True)
@@ -97,7 +84,8 @@ def centre_of_pressure_scalar(alpha: float, code: int) -> float:
     """Chordwise centre of pressure x_cp / c [-] from the leading edge at alpha [rad] (see the
     module docstring; ``code`` COP_DICKINSON or COP_QUARTER_CHORD)."""
     a, reversed_flow = _fold(alpha)
-    return _cop_folded(a, reversed_flow, code)
+    x = 0.82 * a / math.pi + 0.05 if code == COP_DICKINSON else 0.25
+    return 1.0 - x if reversed_flow else x
 
 
 @njit(cache=True)
@@ -107,32 +95,6 @@ def moment_about_axis_scalar(
     """M = F_n (x0 - x) c [N m] about the pitch axis at x0 of a normal force F_n [N] acting at
     x (both in chords from the leading edge); positive nose-up."""
     return f_n * (pitch_axis_frac - x_frac) * chord
-
-
-@njit(cache=True, inline="always")
-def _moment_folded(
-    f_n: float,
-    f_rot: float,
-    f_am_own: float,
-    f_am_coupling: float,
-    phi_ddot: float,
-    a: float,
-    reversed_flow: bool,
-    pitch_axis_frac: float,
-    chord: float,
-    dr: float,
-    rho: float,
-    cop_code: int,
-) -> float:
-    """:func:`element_hinge_moment_scalar` from the fold (a, reversed_flow) of alpha."""
-    x_rot = 0.75 if reversed_flow else 0.25
-    x_coupling = 0.25 if reversed_flow else 0.75
-    x_cp = _cop_folded(a, reversed_flow, cop_code)
-    m = moment_about_axis_scalar(f_n, x_cp, pitch_axis_frac, chord)
-    m += moment_about_axis_scalar(f_rot, x_rot, pitch_axis_frac, chord)
-    m += moment_about_axis_scalar(f_am_own, 0.5, pitch_axis_frac, chord)
-    m += moment_about_axis_scalar(f_am_coupling, x_coupling, pitch_axis_frac, chord)
-    return m - rho * math.pi * chord**4 / 128.0 * phi_ddot * dr
 
 
 @njit(cache=True)
@@ -154,28 +116,16 @@ def element_hinge_moment_scalar(
     quarter chord, the added-mass force's own part ``f_am_own`` at mid-chord and its coupling
     part ``f_am_coupling`` at three-quarter chord (mirrored for trailing-edge-first flow), and
     the added pitch inertia -rho pi c^4/128 phi_ddot dr (all forces [N], normal to the chord)."""
-    a, reversed_flow = _fold(alpha)
-    return _moment_folded(
-        f_n, f_rot, f_am_own, f_am_coupling, phi_ddot, a, reversed_flow, pitch_axis_frac, chord,
-        dr, rho, cop_code,
-    )  # fmt: skip
-
-
-@njit(cache=True, inline="always")
-def hinge_moment_lanes(
-    f_n: float, alpha: float, pitch_axis_frac: float, chord: float, dr: float, rho: float,
-    cop_code: int,
-) -> tuple[float, bool]:  # fmt: skip
-    """(:func:`element_hinge_moment_scalar` of the translational force ``f_n`` alone, in
-    range) in branch-free form for vectorised loops (:mod:`hfwr.physics.aero.lanes`): alpha's
-    wrap into [-pi, pi) is taken as the identity, which it is for alpha in (-pi, pi] (``in
-    range``; elsewhere the value is wrong and the caller takes the scalar path)."""
-    x = math.pi - alpha
-    a, reversed_flow = _fold_wrapped(abs(math.pi - x))
-    m = _moment_folded(
-        f_n, 0.0, 0.0, 0.0, 0.0, a, reversed_flow, pitch_axis_frac, chord, dr, rho, cop_code
+    _, reversed_flow = _fold(alpha)
+    x_rot = 0.75 if reversed_flow else 0.25
+    x_coupling = 0.25 if reversed_flow else 0.75
+    m = moment_about_axis_scalar(
+        f_n, centre_of_pressure_scalar(alpha, cop_code), pitch_axis_frac, chord
     )
-    return m, (0.0 <= x) & (x < _TWO_PI)
+    m += moment_about_axis_scalar(f_rot, x_rot, pitch_axis_frac, chord)
+    m += moment_about_axis_scalar(f_am_own, 0.5, pitch_axis_frac, chord)
+    m += moment_about_axis_scalar(f_am_coupling, x_coupling, pitch_axis_frac, chord)
+    return m - rho * math.pi * chord**4 / 128.0 * phi_ddot * dr
 
 
 @njit(cache=True)

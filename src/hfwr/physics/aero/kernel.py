@@ -410,9 +410,10 @@ def cycle_sums(
       moment is :func:`hfwr.physics.aero.hinge_moment.element_hinge_moment_scalar` with the
       translational normal force dF_x sin phi + dF_z cos phi of Eq 16.
 
-    - ``lanes``: with a Dickinson polar and no unsteady terms, take the vectorised kernel
-      (:mod:`hfwr.physics.aero.lanes`: the same numbers bit for bit, about ten times faster);
-      False keeps the scalar kernel (the benchmarks' baseline, the tests' reference).
+    - ``lanes``: with a Dickinson polar and every option above off, take the vectorised
+      kernel (:mod:`hfwr.physics.aero.lanes`: the same numbers bit for bit, five to seven
+      times faster); False keeps the scalar kernel (the benchmarks' baseline, the tests'
+      reference).
 
     With every option off this is :func:`span_sums`, bit for bit.
     """
@@ -421,38 +422,23 @@ def cycle_sums(
     n_p, n_t = beta.shape
     if terms and (rates is None or rates.shape != (3, n_p, n_t)):
         raise ValueError(f"rates must have shape (3, {n_p}, {n_t}) for the unsteady terms")
-    re_range = np.empty((n_p, 2)) if reynolds_range else None
-    extra = np.empty((len(EXTRA_HISTORY_FIELDS), n_p, r.size, n_t)) if extra_history else None
-    if lanes and not terms and code in LANE_CODES:
+    plain = hist is None and not terms and not reynolds_range and not extra_history
+    if lanes and plain and code in LANE_CODES:
         args = (r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow)
-        run = (*args, float(psi), omega, v_i, beta, beta_dot, phi, code == CODE_DICKINSON_ODD)
-        opts = (float(nu), float(pitch_axis_frac), int(cop_code))
-        # histories and extra histories in two passes: in one, with a dozen output streams,
-        # LLVM no longer vectorises the loop (3 ms against 2 x 0.4 ms for 64 points, measured)
-        both = hist is not None and (extra is not None or re_range is not None)
         thrust, torque, flap, ok = sums_lanes(
-            *run, hist, None if both else extra, None if both else re_range, *opts
+            *args, float(psi), omega, v_i, beta, beta_dot, phi, code == CODE_DICKINSON_ODD
         )
-        if both:
-            ok &= sums_lanes(*run, None, extra, re_range, *opts)[3]
         if not ok.all():  # the points outside the branch-free range: the scalar kernel
             redo = np.flatnonzero(~ok)
-            part = None if hist is None else np.empty((hist.shape[0], redo.size, *hist.shape[2:]))
             fixed = cycle_sums(
                 *args, psi, omega[redo], v_i[redo], beta[redo], beta_dot[redo], phi[redo],
-                polar_args, nu=nu, hist=part, pitch_axis_frac=pitch_axis_frac,
-                cop_code=cop_code, reynolds_range=reynolds_range, extra_history=extra_history,
-                lanes=False,
+                polar_args, nu=nu, lanes=False,
             )  # fmt: skip
             thrust[redo], torque[redo], flap[redo] = fixed.thrust, fixed.torque, fixed.flap_power
-            if hist is not None:
-                hist[:, redo] = part
-            if re_range is not None:
-                re_range[redo] = fixed.re_range
-            if extra is not None:
-                extra[:, redo] = fixed.extra
-        return CycleSums(thrust, torque, flap, re_range, extra)
+        return CycleSums(thrust, torque, flap, None, None)
     re_table = _re_table(code, params)
+    re_range = np.empty((n_p, 2)) if reynolds_range else None
+    extra = np.empty((len(EXTRA_HISTORY_FIELDS), n_p, r.size, n_t)) if extra_history else None
     thrust, torque, flap = _kernel(
         r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow, float(psi),
         omega, v_i, beta, beta_dot, phi, code, params, t_alpha, t_cl, t_cd, hist is not None,

@@ -13,11 +13,13 @@ the transcendental functions (:func:`hfwr.physics.trig.atan2_lanes`,
 so that the inner loop over the time samples is straight-line arithmetic that LLVM turns into
 SIMD instructions (``error_model="numpy"``: a division does not test for zero).
 
-They serve the common case only: a Dickinson polar (the default) and no unsteady terms
-(histories, extra histories and the Reynolds range only in :func:`sums_lanes`). Each returns,
-beside its sums, a flag per point: False where some argument was outside the range of the
-branch-free forms (an infinite or NaN relative wind, a sine's argument of 1e5 rad or more,
-alpha beyond (-180, 180] deg); the caller recomputes those
+They serve the common case only: a Dickinson polar (the default), no histories, no unsteady
+terms, no Reynolds range: the evaluations the solvers repeat, not the one detailed evaluation
+per point at the end (whose dozen output streams LLVM would not vectorise in one loop, and
+whose compiled variants would cost a first run more compile time than they save). Each
+returns, beside its sums, a flag per point: False where some argument was outside the range
+of the branch-free forms (an infinite or NaN relative wind, a sine's argument of 1e5 rad or
+more, alpha beyond (-180, 180] deg); the caller recomputes those
 points with the scalar kernel, whose branches handle them. Everywhere else the results are
 those of the scalar kernels bit for bit (tests/test_lanes.py): the same IEEE operations in
 the same order, only several samples at a time.
@@ -42,8 +44,6 @@ from hfwr.physics.aero.coefficients import (
     CODE_DICKINSON_RAW,
     dickinson_lanes,
 )
-from hfwr.physics.aero.hinge_moment import hinge_moment_lanes
-from hfwr.physics.aero.reynolds_table import reynolds_number_scalar
 from hfwr.physics.aero.tangents import dickinson_tangent_lanes, element_partials_scalar
 from hfwr.physics.trig import atan2_lanes
 
@@ -78,20 +78,11 @@ def sums_lanes(
     beta_dot: FloatArray,
     phi: FloatArray,
     odd: bool,
-    hist: FloatArray | None,
-    extra: FloatArray | None,
-    re_range: FloatArray | None,
-    nu: float,
-    pitch_axis_frac: float,
-    cop_code: int,
 ) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
     """(thrust [N], torque [N m], flap power [W], in range) of
-    :func:`hfwr.physics.aero.kernel.cycle_sums` with a Dickinson polar (``odd``: the "odd"
-    extension, else "raw") and no unsteady terms: three (P, T) arrays and a (P,) flag, False
-    where a point must be recomputed by the scalar kernel (module docstring). ``hist``,
-    ``extra`` (EXTRA_HISTORY_FIELDS: Re at ``nu`` [m^2/s], the unsteady forces' zeros, the
-    hinge moment about ``pitch_axis_frac`` with centre of pressure ``cop_code``) and
-    ``re_range`` as there are filled where given; None compiles that part away."""
+    :func:`hfwr.physics.aero.kernel.span_sums` with a Dickinson polar (``odd``: the "odd"
+    extension, else "raw") and nothing extra: three (P, T) arrays and a (P,) flag, False
+    where a point must be recomputed by the scalar kernel (module docstring)."""
     n_p, n_t = beta.shape
     n_e = r.size
     vx, vy, vz = hub_inflow[0], hub_inflow[1], hub_inflow[2]
@@ -101,8 +92,6 @@ def sums_lanes(
     flap = np.empty((n_p, n_t))
     in_range = np.empty(n_p, dtype=np.bool_)
     cos_b, sin_b = np.empty(n_t), np.empty(n_t)
-    cos_ph, sin_ph = np.empty(n_t), np.empty(n_t)
-    re_lo, re_hi = np.empty(n_t), np.empty(n_t)
     for p in range(n_p):
         om, vi = omega[p], v_i[p]
         s_z, s_x, s_f = thrust[p], torque[p], flap[p]
@@ -111,9 +100,6 @@ def sums_lanes(
             cos_b[t], sin_b[t] = math.cos(beta[p, t]), math.sin(beta[p, t])
             # -0.0 + x is x for every x: the first element's term as the scalar kernel's s = x
             s_z[t] = s_x[t] = s_f[t] = -0.0
-            if extra is not None:  # libm's, as the scalar kernel's per element
-                cos_ph[t], sin_ph[t] = math.cos(ph[t]), math.sin(ph[t])
-            re_lo[t], re_hi[t] = math.inf, -math.inf
         ok = True
         for k in range(n_e):
             rk, c_k, dr_k = r[k], chord[k], dr[k]
@@ -123,29 +109,11 @@ def sums_lanes(
                     rk, hinge_offset, om, cb, sb, b_dot[t], vi, vx, vy, vz, sin_psi, cos_psi
                 )
                 # Eq 1 as inflow_angle_scalar, Eq 2 as effective_aoa_scalar
-                b_star = atan2_lanes(0.0 - w_z, 0.0 - w_x)
-                alpha = ph[t] - b_star
+                alpha = ph[t] - atan2_lanes(0.0 - w_z, 0.0 - w_x)
                 c_l, c_d, ok_polar = dickinson_lanes(alpha, odd)
                 cos_bs, sin_bs = inflow_direction_scalar(w_x, w_z)
                 c_z, c_x = force_coefficients_scalar(c_l, c_d, cos_bs, sin_bs)
                 f_z, f_x = element_forces_scalar(c_z, c_x, w_x, w_z, rho, c_k, dr_k)
-                if hist is not None:  # HISTORY_FIELDS, in their order
-                    hist[0, p, k, t], hist[1, p, k, t], hist[2, p, k, t] = w_x, w_z, b_star
-                    hist[3, p, k, t], hist[4, p, k, t], hist[5, p, k, t] = alpha, c_l, c_d
-                    hist[6, p, k, t], hist[7, p, k, t] = c_z, c_x
-                if extra is not None or re_range is not None:
-                    re = reynolds_number_scalar(w_x, w_z, c_k, nu)
-                    # selects, not min and max (whose NaN branches stop the vectoriser)
-                    re_lo[t] = re if re < re_lo[t] else re_lo[t]
-                    re_hi[t] = re if re > re_hi[t] else re_hi[t]
-                    if extra is not None:  # EXTRA_HISTORY_FIELDS, in their order
-                        f_n = f_x * sin_ph[t] + f_z * cos_ph[t]
-                        m, ok_fold = hinge_moment_lanes(
-                            f_n, alpha, pitch_axis_frac, c_k, dr_k, rho, cop_code
-                        )
-                        extra[0, p, k, t], extra[1, p, k, t] = re, 0.0
-                        extra[2, p, k, t], extra[3, p, k, t] = 0.0, m
-                        ok &= ok_fold
                 s_z[t] += f_z * cb
                 s_x[t] += f_x * (hinge_offset + rk * cb)
                 s_f[t] += -f_z * rk * b_dot[t]
@@ -154,8 +122,6 @@ def sums_lanes(
             s_z[t] *= n_wings
             s_x[t] *= n_wings
             s_f[t] *= n_wings
-        if re_range is not None:  # finite Re where in range: min and max in any order
-            re_range[p, 0], re_range[p, 1] = re_lo.min(), re_hi.max()
         in_range[p] = ok
     return thrust, torque, flap, in_range
 

@@ -71,7 +71,7 @@ _MAX_PROBLEMS = 25
 _TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def reynolds_number_scalar(w_x: float, w_z: float, chord: float, nu: float) -> float:
     """Chord Reynolds number Re = |W| c / nu [-] of an element from its in-section air speed
     (W_x, W_z) [m/s] (the speed Eq 16 uses), chord [m] and kinematic viscosity [m^2/s]."""
