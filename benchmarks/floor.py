@@ -1,10 +1,10 @@
 """The processor's floor for the cycle kernel's instruction mix, measured in the same run.
 
-The compiled kernel (:func:`hfwr.physics.aero.kernel.span_sums` over
-:func:`hfwr.physics.kinematics.motion_grid`) does, per (element, time) sample, the arithmetic
-and the transcendental calls counted in :data:`MIX` (read off the scalar functions it calls;
-see :data:`MIX_TABLE`). Its floor on this processor is the time those operations take at the
-processor's own rates:
+The compiled kernel (:func:`hfwr.physics.aero.lanes.sums_lanes`, the vectorised form of
+:func:`hfwr.physics.aero.kernel.span_sums`, over :func:`hfwr.physics.kinematics.motion_grid`)
+does, per (element, time) sample, the arithmetic and the transcendental calls counted in
+:data:`MIX` (read off the functions it calls; see :data:`MIX_TABLE`). Its floor on this
+processor is the time those operations take at the processor's own rates:
 
 - FMA throughput: a compiled loop of fused multiply-adds over independent accumulators
   (vectorised by LLVM, ``fastmath`` so the multiply and add contract), counted as 2 flops;
@@ -27,25 +27,28 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-__all__ = ["MIX", "MIX_TABLE", "Floor", "kernel_ns_per_sample", "measure_floor"]
+__all__ = ["MIX", "MIX_TABLE", "Floor", "kernel_ns_per_sample", "lanes_line", "measure_floor"]
 
 N_ELEMENTS = 12  # the default discretisation (per time sample costs are shared by them)
 E = N_ELEMENTS
 
 # (function, what it does per sample, flops, atan2, sin, cos, sqrt, div); flops count an
-# add, multiply, compare or select as 1 and an FMA as 2; per-time-sample work (the kinematics,
-# cos/sin beta) is divided by the elements that share it.
+# add, multiply, compare, select, abs or conversion as 1 and an FMA as 2; per-time-sample work
+# (the kinematics, cos/sin beta) is divided by the elements that share it. The element rows
+# are those of the vectorised kernel (hfwr.physics.aero.lanes, the default with a Dickinson
+# polar): its atan2, sin and cos are polynomials, counted here as their flops, not as calls.
 MIX_TABLE: tuple[tuple[str, str, float, float, float, float, float, float], ...] = (
     ("velocity_scalar", "W_x, W_z (W_y unused, dropped)", 6, 0, 0, 0, 0, 0),
-    ("inflow_angle_scalar", "beta* = atan2(-W_z, -W_x)", 2, 1, 0, 0, 0, 0),
+    ("atan2_lanes", "beta* = atan2(-W_z, -W_x): octants, degree-10 poly", 45, 0, 0, 0, 0, 2),
     ("effective_aoa_scalar", "alpha* = phi - beta*", 1, 0, 0, 0, 0, 0),
-    ("dickinson_scalar (odd)", "wrap, fold, sign", 11, 0, 0, 0, 0, 0),
-    ("_dickinson_fit_deg", "C_L = a + b sin(.), C_D = c - d cos(.)", 10, 0, 1, 1, 0, 0),
-    ("inflow_direction_scalar", "|W|, (-W_x, -W_z) / |W|", 6, 0, 0, 0, 1, 2),
+    ("dickinson_lanes (odd)", "fold, sign, the fit's arguments and values", 30, 0, 0, 0, 0, 0),
+    ("sincos_lanes x 2", "sin x_l, cos x_d: reduction, 2 degree-5 polys", 114, 0, 0, 0, 0, 0),
+    ("inflow_direction_scalar", "|W|, (-W_x, -W_z) / |W|", 9, 0, 0, 0, 1, 2),
     ("force_coefficients_scalar", "Eq 15: C_z, C_x", 6, 0, 0, 0, 0, 0),
     ("element_forces_scalar", "Eq 16: q c dr, dF_z, dF_x", 8, 0, 0, 0, 0, 0),
-    ("span_sums (sums)", "thrust, torque, flap power += ...", 9, 0, 0, 0, 0, 0),
-    ("span_sums (per time)", "cos, sin of beta; n_wings x sums", 3 / 12, 0, 1 / 12, 1 / 12, 0, 0),
+    ("sums_lanes (sums)", "thrust, torque, flap power += ...", 9, 0, 0, 0, 0, 0),
+    ("sums_lanes (range flags)", "W finite, arguments in range", 12, 0, 0, 0, 0, 0),
+    ("sums_lanes (per time)", "cos, sin of beta; n_wings x sums", 3 / 12, 0, 1 / 12, 1 / 12, 0, 0),
     (
         "motion_scalar (per time)",
         "Eqs 3-12: beta, beta', phi, beta''",
@@ -211,3 +214,37 @@ def kernel_ns_per_sample(
     t = _best(lambda: fn(model, f, mu, om, v), repeat)
     samples = points * model.blade.r.size * 2 * model.n_samples
     return 1e9 * t / samples
+
+
+def lanes_line(model: Any, points: int = 64, repeat: int = 7) -> str:
+    """The cycle kernels alone (no kinematics, no cycle means), vectorised
+    (:mod:`hfwr.physics.aero.lanes`) against scalar (``lanes=False``), on the batch of
+    :func:`kernel_ns_per_sample`: ns per sample and the ratio, plain and with derivatives."""
+    from hfwr.physics.aero.kernel import cycle_sums, cycle_tangents
+    from hfwr.physics.kinematics import stroke_phases
+
+    cfg, blade, env = model.cfg, model.blade, model.cfg.environment
+    f, mu = np.full(points, 20.0), np.full(points, 0.5)
+    om, v = np.full(points, 100.0), np.full(points, 1.0)
+    s, _ = stroke_phases(mu, model.n_samples)
+    mo = model.kinematics.cycle_motion(cfg.flap, cfg.pitch, f, mu, s)
+    head = (blade.r, blade.chord, blade.dr, float(blade.hinge_offset), float(blade.n_wings))
+    head += (float(env.air_density_kg_m3), np.asarray(env.hub_inflow_m_s, dtype=np.float64))
+    head += (float(np.radians(env.azimuth_deg)), om, v)
+    tail = (mo.beta, mo.beta_dot, mo.phi, model.polar.kernel_args())
+    nu = env.kinematic_viscosity_m2_s
+    samples = points * blade.r.size * mo.beta.shape[1]
+    ns = {}
+    for on in (True, False):
+        ns["plain", on] = _best(lambda on=on: cycle_sums(*head, *tail, nu=nu, lanes=on), repeat)
+        ns["tangents", on] = _best(
+            lambda on=on: cycle_tangents(*head, f, *tail, nu=nu, lanes=on), repeat
+        )
+    ns = {k: 1e9 * t / samples for k, t in ns.items()}
+    return (
+        f"kernels alone (64-point batch), ns per sample, vectorised / scalar (lanes=False): "
+        f"plain {ns['plain', True]:.1f} / {ns['plain', False]:.1f} "
+        f"({ns['plain', False] / ns['plain', True]:.1f}x), with derivatives "
+        f"{ns['tangents', True]:.1f} / {ns['tangents', False]:.1f} "
+        f"({ns['tangents', False] / ns['tangents', True]:.1f}x)"
+    )

@@ -56,7 +56,7 @@ from hfwr.point import evaluate_points
 from hfwr.readings import EvaluationCounter, build_model
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from floor import MIX, MIX_TABLE, kernel_ns_per_sample, measure_floor
+from floor import MIX, MIX_TABLE, kernel_ns_per_sample, lanes_line, measure_floor
 
 # the numpy-rate floor's flops per sample (the first four runs of RESULTS.md)
 NUMPY_FLOPS_PER_SAMPLE = 93
@@ -444,6 +444,7 @@ def main() -> None:
         f"{kernel_ns / (fl.scalar_s * 1e9):.1f}x the scalar-libm floor; with the exact "
         f"derivatives (Newton's evaluations) {tangent_ns:.1f} ns, {tangent_ns / kernel_ns:.2f}x"
     )
+    print(lanes_line(build_model(cfg)))
     print_table(rows, fl.simd_s, np_rate, f"{samples} samples per point-evaluation")
     print(startup_line(runs=5 if args.quick else 11))
     print(reynolds_polar_line(cfg, n=500 if args.quick else 2000))
