@@ -13,16 +13,17 @@ the transcendental functions (:func:`hfwr.physics.trig.atan2_lanes`,
 so that the inner loop over the time samples is straight-line arithmetic that LLVM turns into
 SIMD instructions (``error_model="numpy"``: a division does not test for zero).
 
-They serve the common case only: a Dickinson polar (the default), no histories, no unsteady
-terms, no Reynolds range: the evaluations the solvers repeat, not the one detailed evaluation
-per point at the end (whose dozen output streams LLVM would not vectorise in one loop, and
-whose compiled variants would cost a first run more compile time than they save). Each
-returns, beside its sums, a flag per point: False where some argument was outside the range
-of the branch-free forms (an infinite or NaN relative wind, a sine's argument of 1e5 rad or
-more, alpha beyond (-180, 180] deg); the caller recomputes those
-points with the scalar kernel, whose branches handle them. Everywhere else the results are
-those of the scalar kernels bit for bit (tests/test_lanes.py): the same IEEE operations in
-the same order, only several samples at a time.
+They serve the solvers' repeated evaluations: a Dickinson polar (the default) or an (alpha, Re)
+table on uniform nodes (NeuralFoil's; its cells are looked up in a scalar pass between two
+vectorised ones, ``_table_pass``), no histories, no unsteady terms, no Reynolds range: not the
+one detailed evaluation per point at the end (whose dozen output streams LLVM would not
+vectorise in one loop, and whose compiled variants would cost a first run more compile time
+than they save). Each returns, beside its sums, a flag per point: False where some argument was
+outside the range of the branch-free forms (an infinite or NaN relative wind, a sine's argument
+of 1e5 rad or more, alpha beyond (-180, 180] deg, a table cell not found); the caller
+recomputes those points with the scalar kernel, whose branches handle them. Everywhere else the
+results are those of the scalar kernels bit for bit (tests/test_lanes.py): the same IEEE
+operations in the same order, only several samples at a time.
 """
 
 from __future__ import annotations
