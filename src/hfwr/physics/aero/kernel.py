@@ -35,8 +35,9 @@ from hfwr.physics.aero.blade_element import (
     inflow_direction_scalar,
     velocity_scalar,
 )
-from hfwr.physics.aero.coefficients import polar_scalar
+from hfwr.physics.aero.coefficients import CODE_DICKINSON_ODD, polar_scalar
 from hfwr.physics.aero.hinge_moment import COP_DICKINSON, element_hinge_moment_scalar
+from hfwr.physics.aero.lanes import LANE_CODES, sums_lanes, tangents_lanes
 from hfwr.physics.aero.reynolds_table import (
     CODE_TABLE_RE,
     reynolds_number_scalar,
@@ -349,6 +350,21 @@ def _re_table(code: int, params: FloatArray) -> FloatArray:
     return np.array(params[1:] if code == CODE_TABLE_RE else params[:0], dtype=np.float64)
 
 
+def _lane_table(
+    polar_args: tuple[int, FloatArray, FloatArray, FloatArray, FloatArray], nu: float
+) -> tuple[tuple[FloatArray, FloatArray, FloatArray, FloatArray, float] | None] | None:
+    """The lanes kernels' ``table`` argument, in a 1-tuple (None inside for a Dickinson
+    polar), or None where they cannot serve this polar (an (alpha, Re) table whose alpha or
+    ln Re nodes are not uniform: the scalar kernel's bisection)."""
+    code, params, t_alpha, t_cl, t_cd = polar_args
+    if code != CODE_TABLE_RE:
+        return (None,)
+    re_table = _re_table(code, params)
+    if not (re_table[0] > 0.0 and re_table[1] > 0.0):
+        return None
+    return ((re_table, t_alpha, t_cl, t_cd, float(nu)),)
+
+
 class CycleSums(NamedTuple):
     """What :func:`cycle_sums` returns: ``thrust``, ``torque``, ``flap_power`` of all wings
     per time sample (P, T) [N, N m, W]; ``re_range`` (P, 2) [-], the (min, max) element
@@ -387,6 +403,7 @@ def cycle_sums(
     cop_code: int = COP_DICKINSON,
     reynolds_range: bool = False,
     extra_history: bool = False,
+    lanes: bool = True,
 ) -> CycleSums:
     """:func:`span_sums` with the issue-13 options (the kernel phase 2 calls).
 
@@ -408,6 +425,11 @@ def cycle_sums(
       moment is :func:`hfwr.physics.aero.hinge_moment.element_hinge_moment_scalar` with the
       translational normal force dF_x sin phi + dF_z cos phi of Eq 16.
 
+    - ``lanes``: with a Dickinson polar and every option above off, take the vectorised
+      kernel (:mod:`hfwr.physics.aero.lanes`: the same numbers bit for bit, five to seven
+      times faster); False keeps the scalar kernel (the benchmarks' baseline, the tests'
+      reference).
+
     With every option off this is :func:`span_sums`, bit for bit.
     """
     code, params, t_alpha, t_cl, t_cd = polar_args
@@ -415,6 +437,21 @@ def cycle_sums(
     n_p, n_t = beta.shape
     if terms and (rates is None or rates.shape != (3, n_p, n_t)):
         raise ValueError(f"rates must have shape (3, {n_p}, {n_t}) for the unsteady terms")
+    plain = hist is None and not terms and not reynolds_range and not extra_history
+    if lanes and plain and code in LANE_CODES and (table := _lane_table(polar_args, nu)):
+        args = (r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow)
+        thrust, torque, flap, ok = sums_lanes(
+            *args, float(psi), omega, v_i, beta, beta_dot, phi, code == CODE_DICKINSON_ODD,
+            table[0],
+        )
+        if not ok.all():  # the points outside the branch-free range: the scalar kernel
+            redo = np.flatnonzero(~ok)
+            fixed = cycle_sums(
+                *args, psi, omega[redo], v_i[redo], beta[redo], beta_dot[redo], phi[redo],
+                polar_args, nu=nu, lanes=False,
+            )  # fmt: skip
+            thrust[redo], torque[redo], flap[redo] = fixed.thrust, fixed.torque, fixed.flap_power
+        return CycleSums(thrust, torque, flap, None, None)
     re_table = _re_table(code, params)
     re_range = np.empty((n_p, 2)) if reynolds_range else None
     extra = np.empty((len(EXTRA_HISTORY_FIELDS), n_p, r.size, n_t)) if extra_history else None
@@ -567,6 +604,7 @@ def cycle_tangents(
     polar_args: tuple[int, FloatArray, FloatArray, FloatArray, FloatArray],
     *,
     nu: float,
+    lanes: bool = True,
 ) -> CycleTangents:
     """Thrust, torque and flap power per time sample (as :func:`span_sums`, Eqs 1-2, 13-16)
     and their exact derivatives in (Omega, v_i, f), in one pass (forward mode, three tangent
@@ -576,9 +614,25 @@ def cycle_tangents(
     ``v_i``: beta_dot is proportional to it, beta and phi are not). The polar's slopes are those
     of :mod:`hfwr.physics.aero.tangents` (one-sided at its jumps and kinks). The unsteady
     terms of :func:`cycle_sums` are not differentiated here: a caller with them on takes the
-    derivatives otherwise (finite differences).
+    derivatives otherwise (finite differences). ``lanes`` as :func:`cycle_sums`' (a Dickinson
+    polar: the vectorised kernel, the same numbers bit for bit).
     """
     code, params, t_alpha, t_cl, t_cd = polar_args
+    if lanes and code in LANE_CODES and (table := _lane_table(polar_args, nu)):
+        args = (r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow)
+        sums, tan, ok = tangents_lanes(
+            *args, float(psi), omega, v_i, f, beta, beta_dot, phi, code == CODE_DICKINSON_ODD,
+            table[0],
+        )
+        if not ok.all():  # the points outside the branch-free range: the scalar kernel
+            redo = np.flatnonzero(~ok)
+            fixed = cycle_tangents(
+                *args, psi, omega[redo], v_i[redo], f[redo], beta[redo], beta_dot[redo],
+                phi[redo], polar_args, nu=nu, lanes=False,
+            )  # fmt: skip
+            sums[:, redo] = (fixed.thrust, fixed.torque, fixed.flap_power)
+            tan[:, :, redo] = (fixed.d_thrust, fixed.d_torque, fixed.d_flap_power)
+        return CycleTangents(sums[0], sums[1], sums[2], tan[0], tan[1], tan[2])
     re_table = _re_table(code, params)
     sums, tan = _tangent_kernel(
         r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow, float(psi),
