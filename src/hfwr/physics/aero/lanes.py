@@ -9,7 +9,7 @@ branches that call libm. These kernels compute the same numbers with the loops i
 (per point: elements outside, time samples inside, each sample's sums accumulated in element
 order, so every sum adds the same terms in the same order) and with the branch-free forms of
 the transcendental functions (:func:`hfwr.physics.trig.atan2_lanes`,
-:func:`hfwr.physics.trig.sincos_lanes`, :func:`hfwr.physics.aero.coefficients.dickinson_lanes`),
+:func:`hfwr.physics.trig.sincos_lanes`, ``hfwr.physics.aero.coefficients.dickinson_lanes``),
 so that the inner loop over the time samples is straight-line arithmetic that LLVM turns into
 SIMD instructions (``error_model="numpy"``: a division does not test for zero).
 

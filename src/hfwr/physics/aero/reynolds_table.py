@@ -180,7 +180,7 @@ def table_cell_lanes(
     j_next, x, in range), x = ln Re (the first node for Re <= 0); i_next and j_next are the
     next nodes, or the same at the last (where ta, tr are 0), so that no read leaves the
     table. In range: alpha in [-pi, pi) (no wrap), Re not NaN, both cells found
-    (:func:`_bracket_lanes`)."""
+    (``_bracket_lanes``)."""
     n_a, n_r = t_alpha.size, re_table.size - 2
     i, ta, ok_a = _bracket_lanes(t_alpha, 0, n_a, alpha, re_table[0])
     x = math.log(re) if re > 0.0 else re_table[2]

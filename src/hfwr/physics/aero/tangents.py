@@ -111,7 +111,7 @@ def dickinson_tangent_scalar(alpha: float, odd: bool) -> tuple[float, float, flo
 @njit(cache=True, inline="always")
 def dickinson_tangent_lanes(alpha: float, odd: bool) -> tuple[float, float, float, float, bool]:
     """:func:`dickinson_tangent_scalar` in branch-free form for vectorised loops, and whether
-    alpha is in range (as :func:`hfwr.physics.aero.coefficients.dickinson_lanes`: where it is
+    alpha is in range (as ``hfwr.physics.aero.coefficients.dickinson_lanes``: where it is
     not, the caller takes the scalar path)."""
     a_deg = alpha * _DEG_PER_RAD
     x = 180.0 - a_deg
