@@ -49,7 +49,7 @@ _TWO_OVER_PI = 0.6366197723675814
 _PI, _PI_2, _PI_4 = 3.141592653589793, 1.5707963267948966, 0.7853981633974483
 _TAN_PI_8 = 0.41421356237309503
 REDUCE_MAX = 1e5
-"""|x| [rad] below which :func:`sincos_lanes`' three-part reduction is exact enough."""
+"""The bound on abs(x) [rad] below which :func:`sincos_lanes`' three-part reduction is exact."""
 
 
 @njit(cache=True, inline="always")
