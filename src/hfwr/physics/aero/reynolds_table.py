@@ -41,6 +41,7 @@ __all__ = [
     "load_polar_table_re",
     "reynolds_number_scalar",
     "table_cell_lanes",
+    "table_values_lanes",
     "tabulated_re",
     "tabulated_re_lanes",
     "tabulated_re_scalar",
@@ -212,14 +213,31 @@ def tabulated_re_lanes(
     C_D, in range), those of :func:`tabulated_re_scalar` bit for bit where in range
     (:func:`table_cell_lanes`); elsewhere the caller takes the scalar path."""
     i, ta, i_next, j, tr, j_next, _, ok = table_cell_lanes(alpha, re, re_table, t_alpha)
-    n_a = t_alpha.size
+    cl, cd = table_values_lanes(t_cl, t_cd, t_alpha.size, i, ta, i_next, j, tr, j_next)
+    return cl, cd, ok
+
+
+@njit(cache=True, inline="always")
+def table_values_lanes(
+    t_cl: FloatArray,
+    t_cd: FloatArray,
+    n_a: int,
+    i: int,
+    ta: float,
+    i_next: int,
+    j: int,
+    tr: float,
+    j_next: int,
+) -> tuple[float, float]:
+    """(C_L, C_D) of :func:`tabulated_re_scalar` in the cell (i, ta, i_next, j, tr, j_next)
+    of :func:`table_cell_lanes` (n_a alpha nodes), by selects."""
     cl0 = _row_lanes(t_cl, j * n_a, i, i_next, ta)
     cd0 = _row_lanes(t_cd, j * n_a, i, i_next, ta)
     cl1 = _row_lanes(t_cl, j_next * n_a, i, i_next, ta)
     cd1 = _row_lanes(t_cd, j_next * n_a, i, i_next, ta)
     cl = cl0 if tr == 0.0 else cl0 + tr * (cl1 - cl0)
     cd = cd0 if tr == 0.0 else cd0 + tr * (cd1 - cd0)
-    return cl, cd, ok
+    return cl, cd
 
 
 @njit(cache=True)

@@ -63,7 +63,7 @@ from hfwr.physics.aero.coefficients import (
 from hfwr.physics.aero.reynolds_table import (
     _bracket,
     table_cell_lanes,
-    tabulated_re_lanes,
+    table_values_lanes,
     tabulated_re_scalar,
 )
 
@@ -241,9 +241,9 @@ def tabulated_re_tangent_lanes(
     for vectorised loops, and whether in range (as
     :func:`hfwr.physics.aero.reynolds_table.tabulated_re_lanes`, and C_L, C_D not NaN: where
     not, the caller takes the scalar path)."""
-    cl, cd, ok = tabulated_re_lanes(alpha, re, re_table, t_alpha, t_cl, t_cd)
-    i, ta, i_next, j, tr, j_next, x, _ = table_cell_lanes(alpha, re, re_table, t_alpha)
+    i, ta, i_next, j, tr, j_next, x, ok = table_cell_lanes(alpha, re, re_table, t_alpha)
     n_a, n_r = t_alpha.size, re_table.size - 2
+    cl, cd = table_values_lanes(t_cl, t_cd, n_a, i, ta, i_next, j, tr, j_next)
     in_cell = (t_alpha[0] <= alpha) & (alpha < t_alpha[n_a - 1])
     inv_ha = 1.0 / (t_alpha[i_next] - t_alpha[i]) if in_cell else 0.0
     cl0, s_cl0 = _row_slope_lanes(t_cl, j * n_a, i, i_next, ta, inv_ha)
