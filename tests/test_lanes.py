@@ -27,18 +27,7 @@ from hfwr.physics.aero.blade_element import discretise
 from hfwr.physics.aero.coefficients import dickinson_lanes, dickinson_scalar
 from hfwr.physics.aero.kernel import HISTORY_FIELDS, cycle_sums, cycle_tangents
 from hfwr.physics.aero.lanes import sums_lanes
-from hfwr.physics.aero.reynolds_table import (
-    CODE_TABLE_RE,
-    PolarTableRe,
-    tabulated_re_lanes,
-    tabulated_re_scalar,
-)
-from hfwr.physics.aero.tangents import (
-    dickinson_tangent_lanes,
-    dickinson_tangent_scalar,
-    tabulated_re_tangent_lanes,
-    tabulated_re_tangent_scalar,
-)
+from hfwr.physics.aero.tangents import dickinson_tangent_lanes, dickinson_tangent_scalar
 from hfwr.physics.trig import atan2_lanes, atan2_scalar, sincos_lanes, sincos_scalar
 
 DATA = Path(__file__).parent / "data"
@@ -48,7 +37,7 @@ import make_kernel_reference as ref  # noqa: E402
 NU = 1.4607e-5
 HUB = np.array([0.4, -0.2, 0.3])
 PSI = math.radians(30.0)
-POLARS = ["dickinson_odd", "dickinson_raw", "table_re", "table_re_non_uniform"]
+POLARS = ["dickinson_odd", "dickinson_raw"]
 
 
 def _same(a: np.ndarray, b: np.ndarray) -> bool:
@@ -68,29 +57,11 @@ def _base(x: dict[str, np.ndarray], hub: np.ndarray = HUB) -> tuple:
     )  # fmt: skip
 
 
-def _table_re(uniform: bool = True) -> tuple:
-    """An (alpha, Re) polar's kernel arguments: 5 deg and a uniform ln Re grid from 2e3 to
-    5e4 (the kernels' speeds cover it and both sides), or non-uniform nodes."""
-    alpha = np.linspace(-180.0, 180.0, 73) if uniform else np.r_[-180, -90, -10, 0, 5, 90, 180.0]
-    re = np.geomspace(2e3, 5e4, 5) if uniform else np.array([2e3, 3e3, 5e4])
-    a, lr = np.radians(alpha), np.log(re)[:, None]
-    table = PolarTableRe(alpha=a, re=re, cl=np.sin(2 * a) * lr / 9, cd=1.0 + np.cos(a) ** 2 / lr)
-    return (CODE_TABLE_RE, *table.kernel_arrays(NU))
-
-
-def _polar(name: str) -> tuple:
-    if name == "table_re":
-        return _table_re()
-    if name == "table_re_non_uniform":
-        return _table_re(uniform=False)
-    return ref.polars()[name].kernel_args()
-
-
 def _compare(x: dict[str, np.ndarray], name: str, hub: np.ndarray = HUB) -> None:
     """lanes=True against lanes=False: sums and tangents; with histories asked for, the
     scalar kernel serves both (the lanes serve only the plain evaluations)."""
     base = _base(x, hub)
-    args = _polar(name)
+    args = ref.polars()[name].kernel_args()
     fast = cycle_sums(*base, args, nu=NU)
     slow = cycle_sums(*base, args, nu=NU, lanes=False)
     assert all(_same(a, b) for a, b in zip(fast[:3], slow[:3], strict=True))
@@ -115,9 +86,9 @@ def test_lanes_equal_the_scalar_kernels_on_the_reference_inputs(name):
     n_t=st.integers(1, 19),
     seed=st.integers(0, 2**32 - 1),
     hub=st.sampled_from([np.zeros(3), HUB]),
-    name=st.sampled_from(POLARS),
+    odd=st.booleans(),
 )
-def test_lanes_equal_the_scalar_kernels_on_random_batches(n_p, n_t, seed, hub, name):
+def test_lanes_equal_the_scalar_kernels_on_random_batches(n_p, n_t, seed, hub, odd):
     """Any batch shape (remainder lanes included), speeds from windmilling to overspeed,
     flap angles and pitch beyond +-180 deg (the fold's wrap)."""
     rng = np.random.default_rng(seed)
@@ -128,17 +99,16 @@ def test_lanes_equal_the_scalar_kernels_on_random_batches(n_p, n_t, seed, hub, n
         "beta_dot": rng.uniform(-300.0, 300.0, (n_p, n_t)),
         "phi": rng.uniform(-4.0, 4.0, (n_p, n_t)),
     }
-    _compare(x, name, hub)
+    _compare(x, "dickinson_odd" if odd else "dickinson_raw", hub)
 
 
-@pytest.mark.parametrize("name", ["dickinson_odd", "table_re"])
 @pytest.mark.parametrize(
     ("field", "value", "flagged"),
     [("omega", math.nan, True), ("omega", math.inf, True), ("v_i", -math.inf, True),
      ("phi", 1e4, True), ("phi", math.nan, True),
      ("beta", 1e5, False), ("beta_dot", 1e308, False)],
 )  # fmt: skip
-def test_points_outside_the_branch_free_range_take_the_scalar_kernel(name, field, value, flagged):
+def test_points_outside_the_branch_free_range_take_the_scalar_kernel(field, value, flagged):
     """One point of three out of range: the flag sends it to the scalar kernel, whose result
     (NaN where NaN) it then carries; its neighbours stay on the lanes. beta enters through
     libm's cos and sin, and a huge beta_dot overflows only the forces (the same infinity on
@@ -148,11 +118,9 @@ def test_points_outside_the_branch_free_range_take_the_scalar_kernel(name, field
         x[field][1] = value
     else:
         x[field][1, 2] = value
-    _compare(x, name)
+    _compare(x, "dickinson_odd")
     base = _base(x)
-    _, params, *cols = _polar(name)
-    table = None if name != "table_re" else (params[1:].copy(), *cols, NU)
-    *_, in_range = sums_lanes(*base[:7], float(base[7]), *base[8:], True, table)
+    *_, in_range = sums_lanes(*base[:7], float(base[7]), *base[8:], True)
     assert in_range.tolist() == [True, not flagged, True]
 
 
@@ -188,28 +156,6 @@ def test_branch_free_dickinson_flags_what_it_cannot_fold(alpha):
     assert not dickinson_tangent_lanes(alpha, True)[4]
 
 
-def test_branch_free_table_equals_the_scalar_table_on_its_nodes_and_beyond():
-    """Every alpha node and every Re node (where the cell search must land exactly), cell
-    midpoints, and both sides of both ends: values and slopes bit for bit."""
-    _, params, t_alpha, t_cl, t_cd = _table_re()
-    re_table = params[1:].copy()
-    re_nodes = np.exp(re_table[2:])
-    alphas = np.r_[t_alpha[:-1], 0.5 * (t_alpha[1:] + t_alpha[:-1]), -math.pi]
-    res = np.r_[re_nodes, np.sqrt(re_nodes[1:] * re_nodes[:-1]), 10.0, 1e7, 0.0]
-    cols = (re_table, t_alpha, t_cl, t_cd)
-    for a in alphas:
-        for re in res:
-            cl, cd, ok = tabulated_re_lanes(a, re, *cols)
-            assert ok
-            assert _same(np.array([cl, cd]), np.array(tabulated_re_scalar(a, re, *cols)))
-            *values, ok_t = tabulated_re_tangent_lanes(a, re, *cols)
-            assert ok_t
-            want = np.array(tabulated_re_tangent_scalar(a, re, *cols))
-            assert _same(np.array(values), want)
-    assert not tabulated_re_lanes(math.pi, 1e4, *cols)[2]  # the wrap: the scalar path's
-    assert not tabulated_re_lanes(0.1, math.nan, *cols)[2]
-
-
 @pytest.mark.skipif(platform.machine() not in ("x86_64", "AMD64"), reason="x86-64 assembly")
 def test_the_inner_loop_is_vectorised():
     """Packed-double division (divpd: SSE2, on every x86-64) appears only where LLVM
@@ -217,6 +163,6 @@ def test_the_inner_loop_is_vectorised():
     kernel's compiled code has none (measured)."""
     fresh = numba.njit(error_model="numpy")(sums_lanes.py_func)  # cached code has no assembly
     base = _base(ref.inputs())
-    fresh(*base[:7], float(base[7]), *base[8:], True, None)
+    fresh(*base[:7], float(base[7]), *base[8:], True)
     asm = "\n".join(fresh.inspect_asm().values())
     assert "divpd" in asm

@@ -350,21 +350,6 @@ def _re_table(code: int, params: FloatArray) -> FloatArray:
     return np.array(params[1:] if code == CODE_TABLE_RE else params[:0], dtype=np.float64)
 
 
-def _lane_table(
-    polar_args: tuple[int, FloatArray, FloatArray, FloatArray, FloatArray], nu: float
-) -> tuple[tuple[FloatArray, FloatArray, FloatArray, FloatArray, float] | None] | None:
-    """The lanes kernels' ``table`` argument, in a 1-tuple (None inside for a Dickinson
-    polar), or None where they cannot serve this polar (an (alpha, Re) table whose alpha or
-    ln Re nodes are not uniform: the scalar kernel's bisection)."""
-    code, params, t_alpha, t_cl, t_cd = polar_args
-    if code != CODE_TABLE_RE:
-        return (None,)
-    re_table = _re_table(code, params)
-    if not (re_table[0] > 0.0 and re_table[1] > 0.0):
-        return None
-    return ((re_table, t_alpha, t_cl, t_cd, float(nu)),)
-
-
 class CycleSums(NamedTuple):
     """What :func:`cycle_sums` returns: ``thrust``, ``torque``, ``flap_power`` of all wings
     per time sample (P, T) [N, N m, W]; ``re_range`` (P, 2) [-], the (min, max) element
@@ -438,11 +423,10 @@ def cycle_sums(
     if terms and (rates is None or rates.shape != (3, n_p, n_t)):
         raise ValueError(f"rates must have shape (3, {n_p}, {n_t}) for the unsteady terms")
     plain = hist is None and not terms and not reynolds_range and not extra_history
-    if lanes and plain and code in LANE_CODES and (table := _lane_table(polar_args, nu)):
+    if lanes and plain and code in LANE_CODES:
         args = (r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow)
         thrust, torque, flap, ok = sums_lanes(
-            *args, float(psi), omega, v_i, beta, beta_dot, phi, code == CODE_DICKINSON_ODD,
-            table[0],
+            *args, float(psi), omega, v_i, beta, beta_dot, phi, code == CODE_DICKINSON_ODD
         )
         if not ok.all():  # the points outside the branch-free range: the scalar kernel
             redo = np.flatnonzero(~ok)
@@ -618,11 +602,10 @@ def cycle_tangents(
     polar: the vectorised kernel, the same numbers bit for bit).
     """
     code, params, t_alpha, t_cl, t_cd = polar_args
-    if lanes and code in LANE_CODES and (table := _lane_table(polar_args, nu)):
+    if lanes and code in LANE_CODES:
         args = (r, chord, dr, float(hinge_offset), float(n_wings), float(rho), hub_inflow)
         sums, tan, ok = tangents_lanes(
-            *args, float(psi), omega, v_i, f, beta, beta_dot, phi, code == CODE_DICKINSON_ODD,
-            table[0],
+            *args, float(psi), omega, v_i, f, beta, beta_dot, phi, code == CODE_DICKINSON_ODD
         )
         if not ok.all():  # the points outside the branch-free range: the scalar kernel
             redo = np.flatnonzero(~ok)

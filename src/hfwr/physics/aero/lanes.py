@@ -13,17 +13,22 @@ the transcendental functions (:func:`hfwr.physics.trig.atan2_lanes`,
 so that the inner loop over the time samples is straight-line arithmetic that LLVM turns into
 SIMD instructions (``error_model="numpy"``: a division does not test for zero).
 
-They serve the solvers' repeated evaluations: a Dickinson polar (the default) or an (alpha, Re)
-table on uniform nodes (NeuralFoil's; its cells are looked up in a scalar pass between two
-vectorised ones, ``_table_pass``), no histories, no unsteady terms, no Reynolds range: not the
-one detailed evaluation per point at the end (whose dozen output streams LLVM would not
-vectorise in one loop, and whose compiled variants would cost a first run more compile time
-than they save). Each returns, beside its sums, a flag per point: False where some argument was
-outside the range of the branch-free forms (an infinite or NaN relative wind, a sine's argument
-of 1e5 rad or more, alpha beyond (-180, 180] deg, a table cell not found); the caller
-recomputes those points with the scalar kernel, whose branches handle them. Everywhere else the
-results are those of the scalar kernels bit for bit (tests/test_lanes.py): the same IEEE
-operations in the same order, only several samples at a time.
+They serve the common case only: a Dickinson polar (the default), no histories, no unsteady
+terms, no Reynolds range: the evaluations the solvers repeat, not the one detailed evaluation
+per point at the end (whose dozen output streams LLVM would not vectorise in one loop, and
+whose compiled variants would cost a first run more compile time than they save). Each returns,
+beside its sums, a flag per point: False where some argument was outside the range of the
+branch-free forms (an infinite or NaN relative wind, a sine's argument of 1e5 rad or more,
+alpha beyond (-180, 180] deg); the caller recomputes those points with the scalar kernel, whose
+branches handle them. Everywhere else the results are those of the scalar kernels bit for bit
+(tests/test_lanes.py): the same IEEE operations in the same order, only several samples at a
+time.
+
+An (alpha, Re) table (NeuralFoil's) stays on the scalar kernel: LLVM does not vectorise its
+indexed loads on this processor, and a branch-free form with the cells looked up in a scalar
+pass between two vectorised ones, tried, gave 2.2x on the plain evaluations and 1.5x with
+derivatives but cost a first run of ``hfwr reproduce`` 7 s more of compile (4.5 s of wall time;
+benchmarks/RESULTS.md, tenth run).
 """
 
 from __future__ import annotations
@@ -45,16 +50,7 @@ from hfwr.physics.aero.coefficients import (
     CODE_DICKINSON_RAW,
     dickinson_lanes,
 )
-from hfwr.physics.aero.reynolds_table import (
-    CODE_TABLE_RE,
-    reynolds_number_scalar,
-    tabulated_re_lanes,
-)
-from hfwr.physics.aero.tangents import (
-    dickinson_tangent_lanes,
-    element_partials_scalar,
-    tabulated_re_tangent_lanes,
-)
+from hfwr.physics.aero.tangents import dickinson_tangent_lanes, element_partials_scalar
 from hfwr.physics.trig import atan2_lanes
 
 __all__ = ["LANE_CODES", "sums_lanes", "tangents_lanes"]
@@ -62,43 +58,14 @@ __all__ = ["LANE_CODES", "sums_lanes", "tangents_lanes"]
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
-#: the polar codes these kernels serve (an (alpha, Re) table only with uniform nodes)
-LANE_CODES: tuple[int, ...] = (CODE_DICKINSON_ODD, CODE_DICKINSON_RAW, CODE_TABLE_RE)
+#: the polar codes these kernels serve
+LANE_CODES: tuple[int, ...] = (CODE_DICKINSON_ODD, CODE_DICKINSON_RAW)
 
 
 @njit(cache=True, inline="always")
 def _finite(x: float, y: float) -> bool:
     """Whether x and y are both finite (False for NaN)."""
     return (abs(x) < math.inf) & (abs(y) < math.inf)
-
-
-@njit(cache=True, error_model="numpy")
-def _table_pass(
-    alpha: FloatArray,
-    re: FloatArray,
-    table: tuple[FloatArray, FloatArray, FloatArray, FloatArray, float],
-    cl: FloatArray,
-    cd: FloatArray,
-    dcl: FloatArray | None,
-    dcd: FloatArray | None,
-    dcl_re: FloatArray | None,
-    dcd_re: FloatArray | None,
-) -> bool:
-    """The (alpha, Re) table at one element's samples, into ``cl``, ``cd`` (and the slopes,
-    where given), and whether every sample was in range: a separate scalar loop, as LLVM does
-    not vectorise the table's indexed loads (gathers) on this target, between the vectorised
-    loops before (alpha, Re) and after (the forces). The same values as in one loop."""
-    ok = True
-    re_table, t_alpha, t_cl, t_cd = table[0], table[1], table[2], table[3]
-    for t in range(alpha.size):
-        if dcl is None or dcd is None or dcl_re is None or dcd_re is None:
-            cl[t], cd[t], ok_t = tabulated_re_lanes(alpha[t], re[t], re_table, t_alpha, t_cl, t_cd)
-        else:
-            cl[t], cd[t], dcl[t], dcd[t], dcl_re[t], dcd_re[t], ok_t = (
-                tabulated_re_tangent_lanes(alpha[t], re[t], re_table, t_alpha, t_cl, t_cd)
-            )
-        ok &= ok_t
-    return ok
 
 
 @njit(cache=True, error_model="numpy")
@@ -117,15 +84,11 @@ def sums_lanes(
     beta_dot: FloatArray,
     phi: FloatArray,
     odd: bool,
-    table: tuple[FloatArray, FloatArray, FloatArray, FloatArray, float] | None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
     """(thrust [N], torque [N m], flap power [W], in range) of
-    :func:`hfwr.physics.aero.kernel.span_sums` with nothing extra, under a Dickinson polar
-    (``table`` None; ``odd``: the "odd" extension, else "raw") or an (alpha, Re) table with
-    uniform nodes (``table`` = (re_table, t_alpha, t_cl, t_cd, nu) as the scalar kernel takes
-    them): three (P, T) arrays and a (P,) flag, False where a point must be recomputed by
-    the scalar kernel (module docstring). numba compiles one variant for each kind of
-    ``table``, without the other's branch."""
+    :func:`hfwr.physics.aero.kernel.span_sums` with a Dickinson polar (``odd``: the "odd"
+    extension, else "raw") and nothing extra: three (P, T) arrays and a (P,) flag, False
+    where a point must be recomputed by the scalar kernel (module docstring)."""
     n_p, n_t = beta.shape
     n_e = r.size
     vx, vy, vz = hub_inflow[0], hub_inflow[1], hub_inflow[2]
@@ -135,7 +98,6 @@ def sums_lanes(
     flap = np.empty((n_p, n_t))
     in_range = np.empty(n_p, dtype=np.bool_)
     cos_b, sin_b = np.empty(n_t), np.empty(n_t)
-    a_s, re_s, cl_s, cd_s = np.empty(n_t), np.empty(n_t), np.empty(n_t), np.empty(n_t)
     for p in range(n_p):
         om, vi = omega[p], v_i[p]
         s_z, s_x, s_f = thrust[p], torque[p], flap[p]
@@ -147,25 +109,14 @@ def sums_lanes(
         ok = True
         for k in range(n_e):
             rk, c_k, dr_k = r[k], chord[k], dr[k]
-            if table is not None:  # a table: alpha and Re first, then its cells (_table_pass)
-                for t in range(n_t):
-                    w_x, _, w_z = velocity_scalar(
-                        rk, hinge_offset, om, cos_b[t], sin_b[t], b_dot[t], vi, vx, vy, vz,
-                        sin_psi, cos_psi,
-                    )  # fmt: skip
-                    a_s[t] = ph[t] - atan2_lanes(0.0 - w_z, 0.0 - w_x)
-                    re_s[t] = reynolds_number_scalar(w_x, w_z, c_k, table[4])
-                ok &= _table_pass(a_s, re_s, table, cl_s, cd_s, None, None, None, None)
             for t in range(n_t):
                 cb, sb = cos_b[t], sin_b[t]
                 w_x, _, w_z = velocity_scalar(
                     rk, hinge_offset, om, cb, sb, b_dot[t], vi, vx, vy, vz, sin_psi, cos_psi
                 )
-                if table is None:  # Eq 1 as inflow_angle_scalar, Eq 2 as effective_aoa_scalar
-                    alpha = ph[t] - atan2_lanes(0.0 - w_z, 0.0 - w_x)
-                    c_l, c_d, ok_polar = dickinson_lanes(alpha, odd)
-                else:
-                    c_l, c_d, ok_polar = cl_s[t], cd_s[t], True
+                # Eq 1 as inflow_angle_scalar, Eq 2 as effective_aoa_scalar
+                alpha = ph[t] - atan2_lanes(0.0 - w_z, 0.0 - w_x)
+                c_l, c_d, ok_polar = dickinson_lanes(alpha, odd)
                 cos_bs, sin_bs = inflow_direction_scalar(w_x, w_z)
                 c_z, c_x = force_coefficients_scalar(c_l, c_d, cos_bs, sin_bs)
                 f_z, f_x = element_forces_scalar(c_z, c_x, w_x, w_z, rho, c_k, dr_k)
@@ -198,10 +149,9 @@ def tangents_lanes(
     beta_dot: FloatArray,
     phi: FloatArray,
     odd: bool,
-    table: tuple[FloatArray, FloatArray, FloatArray, FloatArray, float] | None,
 ) -> tuple[FloatArray, FloatArray, BoolArray]:
     """(sums (3, P, T), tangents (3, 3, P, T), in range) of the compiled loop behind
-    :func:`hfwr.physics.aero.kernel.cycle_tangents` (polar: ``odd`` and ``table`` as
+    :func:`hfwr.physics.aero.kernel.cycle_tangents` with a Dickinson polar (``odd`` as
     :func:`sums_lanes`), the flag False where a point must be recomputed by the scalar
     kernel (module docstring)."""
     n_p, n_t = beta.shape
@@ -213,8 +163,6 @@ def tangents_lanes(
     in_range = np.empty(n_p, dtype=np.bool_)
     cos_b = np.empty(n_t)
     sin_b = np.empty(n_t)
-    a_s, re_s, cl_s, cd_s = np.empty(n_t), np.empty(n_t), np.empty(n_t), np.empty(n_t)
-    dcl_s, dcd_s, dre_l, dre_d = np.empty(n_t), np.empty(n_t), np.empty(n_t), np.empty(n_t)
     for p in range(n_p):
         om, vi = omega[p], v_i[p]
         inv_f = 1.0 / f[p] if f[p] > 0.0 else 0.0
@@ -228,31 +176,17 @@ def tangents_lanes(
         ok = True
         for k in range(n_e):
             rk, c_k, dr_k = r[k], chord[k], dr[k]
-            if table is not None:  # as in sums_lanes
-                for t in range(n_t):
-                    w_x, _, w_z = velocity_scalar(
-                        rk, hinge_offset, om, cos_b[t], sin_b[t], b_dot[t], vi, vx, vy, vz,
-                        sin_psi, cos_psi,
-                    )  # fmt: skip
-                    a_s[t] = ph[t] - atan2_lanes(0.0 - w_z, 0.0 - w_x)
-                    re_s[t] = reynolds_number_scalar(w_x, w_z, c_k, table[4])
-                ok &= _table_pass(a_s, re_s, table, cl_s, cd_s, dcl_s, dcd_s, dre_l, dre_d)
             for t in range(n_t):
                 cb, sb, bd = cos_b[t], sin_b[t], b_dot[t]
                 b_dot_f = bd * inv_f  # d beta_dot / d f
                 w_x, _, w_z = velocity_scalar(
                     rk, hinge_offset, om, cb, sb, bd, vi, vx, vy, vz, sin_psi, cos_psi
                 )
-                if table is None:
-                    alpha = ph[t] - atan2_lanes(0.0 - w_z, 0.0 - w_x)
-                    c_l, c_d, dcl, dcd, ok_polar = dickinson_tangent_lanes(alpha, odd)
-                    dcl_re = dcd_re = 0.0
-                else:
-                    c_l, c_d, dcl, dcd = cl_s[t], cd_s[t], dcl_s[t], dcd_s[t]
-                    dcl_re, dcd_re, ok_polar = dre_l[t], dre_d[t], True
+                alpha = ph[t] - atan2_lanes(0.0 - w_z, 0.0 - w_x)
+                c_l, c_d, dcl, dcd, ok_polar = dickinson_tangent_lanes(alpha, odd)
                 cos_bs, sin_bs = inflow_direction_scalar(w_x, w_z)
                 f_z, f_x, z_wx, z_wz, x_wx, x_wz = element_partials_scalar(
-                    c_l, c_d, dcl, dcd, dcl_re, dcd_re, cos_bs, sin_bs, w_x, w_z, rho, c_k, dr_k
+                    c_l, c_d, dcl, dcd, 0.0, 0.0, cos_bs, sin_bs, w_x, w_z, rho, c_k, dr_k
                 )
                 radius = hinge_offset + rk * cb
                 lever = rk * bd

@@ -40,10 +40,7 @@ __all__ = [
     "has_re_column",
     "load_polar_table_re",
     "reynolds_number_scalar",
-    "table_cell_lanes",
-    "table_values_lanes",
     "tabulated_re",
-    "tabulated_re_lanes",
     "tabulated_re_scalar",
 ]
 
@@ -74,7 +71,7 @@ _MAX_PROBLEMS = 25
 _TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def reynolds_number_scalar(w_x: float, w_z: float, chord: float, nu: float) -> float:
     """Chord Reynolds number Re = |W| c / nu [-] of an element from its in-section air speed
     (W_x, W_z) [m/s] (the speed Eq 16 uses), chord [m] and kinematic viscosity [m^2/s]."""
@@ -148,96 +145,6 @@ def tabulated_re_scalar(
     cl1 = _row(t_cl, (j + 1) * n_a, i, ta)
     cd1 = _row(t_cd, (j + 1) * n_a, i, ta)
     return cl0 + tr * (cl1 - cl0), cd0 + tr * (cd1 - cd0)
-
-
-@njit(cache=True, inline="always")
-def _bracket_lanes(
-    xp: FloatArray, off: int, n: int, x: float, inv_step: float
-) -> tuple[int, float, bool]:
-    """:func:`_bracket` on uniform nodes (``inv_step`` > 0) in branch-free form for
-    vectorised loops: (j, t, found), the cell by one multiplication and at most one step down
-    and one up (the scalar function steps until the cell holds x: both give the one cell with
-    xp[j] <= x < xp[j + 1]); ``found`` is False where the steps were not enough or x is NaN
-    (the caller then takes the scalar path). Only nodes of xp[off:off + n] are read."""
-    x0, x_end = xp[off], xp[off + n - 1]
-    inside = (x > x0) & (x < x_end)
-    u = (x - x0) * inv_step if inside else 0.0
-    j = min(int(u), n - 2)
-    j = j - 1 if (j > 0) & (x < xp[off + j]) else j
-    j = j + 1 if (j < n - 2) & (x >= xp[off + j + 1]) else j
-    a, b = xp[off + j], xp[off + j + 1]
-    found = (x >= a) & (x < b)
-    outside = (x <= x0) | (x >= x_end)  # held at an end node, as _bracket (not NaN)
-    j_out = j if inside else (n - 1 if x >= x_end else 0)
-    return j_out, ((x - a) / (b - a) if inside else 0.0), found | outside
-
-
-@njit(cache=True, inline="always")
-def table_cell_lanes(
-    alpha: float, re: float, re_table: FloatArray, t_alpha: FloatArray
-) -> tuple[int, float, int, int, float, int, float, bool]:
-    """The cell of (alpha, ln Re) in a table with uniform nodes, as
-    :func:`tabulated_re_scalar` finds it, for vectorised loops: (i, ta, i_next, j, tr,
-    j_next, x, in range), x = ln Re (the first node for Re <= 0); i_next and j_next are the
-    next nodes, or the same at the last (where ta, tr are 0), so that no read leaves the
-    table. In range: alpha in [-pi, pi) (no wrap), Re not NaN, both cells found
-    (``_bracket_lanes``)."""
-    n_a, n_r = t_alpha.size, re_table.size - 2
-    i, ta, ok_a = _bracket_lanes(t_alpha, 0, n_a, alpha, re_table[0])
-    x = math.log(re) if re > 0.0 else re_table[2]
-    j, tr, ok_r = _bracket_lanes(re_table, 2, n_r, x, re_table[1])
-    i_next = i + 1 if i < n_a - 1 else i
-    j_next = j + 1 if j < n_r - 1 else j
-    ok = (-math.pi <= alpha) & (alpha < math.pi) & ok_a & ok_r & (re == re)
-    return i, ta, i_next, j, tr, j_next, x, ok
-
-
-@njit(cache=True, inline="always")
-def _row_lanes(values: FloatArray, base: int, i: int, i_next: int, ta: float) -> float:
-    """:func:`_row` with the next node given (``i_next``, see :func:`table_cell_lanes`)."""
-    v = values[base + i]
-    return v if ta == 0.0 else v + ta * (values[base + i_next] - v)
-
-
-@njit(cache=True, inline="always")
-def tabulated_re_lanes(
-    alpha: float,
-    re: float,
-    re_table: FloatArray,
-    t_alpha: FloatArray,
-    t_cl: FloatArray,
-    t_cd: FloatArray,
-) -> tuple[float, float, bool]:
-    """:func:`tabulated_re_scalar` on a table with uniform alpha and ln Re nodes
-    (``re_table[0]``, ``re_table[1]`` > 0) in branch-free form for vectorised loops: (C_L,
-    C_D, in range), those of :func:`tabulated_re_scalar` bit for bit where in range
-    (:func:`table_cell_lanes`); elsewhere the caller takes the scalar path."""
-    i, ta, i_next, j, tr, j_next, _, ok = table_cell_lanes(alpha, re, re_table, t_alpha)
-    cl, cd = table_values_lanes(t_cl, t_cd, t_alpha.size, i, ta, i_next, j, tr, j_next)
-    return cl, cd, ok
-
-
-@njit(cache=True, inline="always")
-def table_values_lanes(
-    t_cl: FloatArray,
-    t_cd: FloatArray,
-    n_a: int,
-    i: int,
-    ta: float,
-    i_next: int,
-    j: int,
-    tr: float,
-    j_next: int,
-) -> tuple[float, float]:
-    """(C_L, C_D) of :func:`tabulated_re_scalar` in the cell (i, ta, i_next, j, tr, j_next)
-    of :func:`table_cell_lanes` (n_a alpha nodes), by selects."""
-    cl0 = _row_lanes(t_cl, j * n_a, i, i_next, ta)
-    cd0 = _row_lanes(t_cd, j * n_a, i, i_next, ta)
-    cl1 = _row_lanes(t_cl, j_next * n_a, i, i_next, ta)
-    cd1 = _row_lanes(t_cd, j_next * n_a, i, i_next, ta)
-    cl = cl0 if tr == 0.0 else cl0 + tr * (cl1 - cl0)
-    cd = cd0 if tr == 0.0 else cd0 + tr * (cd1 - cd0)
-    return cl, cd
 
 
 @njit(cache=True)

@@ -60,19 +60,13 @@ from hfwr.physics.aero.coefficients import (
     sinusoidal_scalar,
     tabulated_scalar,
 )
-from hfwr.physics.aero.reynolds_table import (
-    _bracket,
-    table_cell_lanes,
-    table_values_lanes,
-    tabulated_re_scalar,
-)
+from hfwr.physics.aero.reynolds_table import _bracket, tabulated_re_scalar
 
 __all__ = [
     "dickinson_tangent_lanes",
     "dickinson_tangent_scalar",
     "element_partials_scalar",
     "polar_tangent_scalar",
-    "tabulated_re_tangent_lanes",
     "tabulated_re_tangent_scalar",
 ]
 
@@ -214,49 +208,6 @@ def tabulated_re_tangent_scalar(
         (cl1 - cl0) * inv_hr,
         (cd1 - cd0) * inv_hr,
     )
-
-
-@njit(cache=True, inline="always")
-def _row_slope_lanes(
-    values: FloatArray, base: int, i: int, i_next: int, ta: float, inv_h: float
-) -> tuple[float, float]:
-    """:func:`_row_slope` with the next node given (``i_next``, see
-    :func:`hfwr.physics.aero.reynolds_table.table_cell_lanes`), by selects."""
-    v = values[base + i]
-    d = values[base + i_next] - v
-    held = inv_h == 0.0
-    return (v if held else v + ta * d), (0.0 if held else d * inv_h)
-
-
-@njit(cache=True, inline="always")
-def tabulated_re_tangent_lanes(
-    alpha: float,
-    re: float,
-    re_table: FloatArray,
-    t_alpha: FloatArray,
-    t_cl: FloatArray,
-    t_cd: FloatArray,
-) -> tuple[float, float, float, float, float, float, bool]:
-    """:func:`tabulated_re_tangent_scalar` on a table with uniform nodes in branch-free form
-    for vectorised loops, and whether in range (as
-    :func:`hfwr.physics.aero.reynolds_table.tabulated_re_lanes`, and C_L, C_D not NaN: where
-    not, the caller takes the scalar path)."""
-    i, ta, i_next, j, tr, j_next, x, ok = table_cell_lanes(alpha, re, re_table, t_alpha)
-    n_a, n_r = t_alpha.size, re_table.size - 2
-    cl, cd = table_values_lanes(t_cl, t_cd, n_a, i, ta, i_next, j, tr, j_next)
-    in_cell = (t_alpha[0] <= alpha) & (alpha < t_alpha[n_a - 1])
-    inv_ha = 1.0 / (t_alpha[i_next] - t_alpha[i]) if in_cell else 0.0
-    cl0, s_cl0 = _row_slope_lanes(t_cl, j * n_a, i, i_next, ta, inv_ha)
-    cd0, s_cd0 = _row_slope_lanes(t_cd, j * n_a, i, i_next, ta, inv_ha)
-    cl1, s_cl1 = _row_slope_lanes(t_cl, j_next * n_a, i, i_next, ta, inv_ha)
-    cd1, s_cd1 = _row_slope_lanes(t_cd, j_next * n_a, i, i_next, ta, inv_ha)
-    in_re = (re_table[2] <= x) & (x < re_table[1 + n_r])  # else Re held at an end node
-    ok &= (cl == cl) & (cd == cd)
-    if in_re:  # then j_next = j + 1
-        inv_hr = 1.0 / (re_table[2 + j_next] - re_table[2 + j])
-        d_cl, d_cd = s_cl0 + tr * (s_cl1 - s_cl0), s_cd0 + tr * (s_cd1 - s_cd0)
-        return cl, cd, d_cl, d_cd, (cl1 - cl0) * inv_hr, (cd1 - cd0) * inv_hr, ok
-    return cl, cd, s_cl0, s_cd0, 0.0, 0.0, ok
 
 
 @njit(cache=True)
