@@ -184,7 +184,11 @@ def case_a(cfg: Config, rng: np.random.Generator, n_base: int) -> Row:
     model_a = build_model(cfg_a, counter=COUNTER)
     powers = np.array([10.0, 15.0, 20.0, 25.0, 30.0])
     ratios = np.round(np.linspace(0, 1, 11), 10)
-    dt, sol, work = timed(lambda: solve_sweep(model_a, powers, ratios))
+    # best of three: a 0.2-0.4 s case on a machine whose speed varies by 1.7x in minutes
+    dt, sol, work = min(
+        (timed(lambda: solve_sweep(model_a, powers, ratios)) for _ in range(3)),
+        key=lambda run: run[0],
+    )
     assert sol.mu_solution is not None
     pts = powers.size * ratios.size
     # the map's evaluations and, unless its last one was at the solved mu (its batch is then
@@ -193,7 +197,7 @@ def case_a(cfg: Config, rng: np.random.Generator, n_base: int) -> Row:
     idx = rng.choice(pts, n_base, replace=False)
     pp, rr = np.meshgrid(powers, ratios, indexing="ij")
     loop = per_point_loop(cfg_a, pp.ravel()[idx], rr.ravel()[idx], sol.mu_kinematic.ravel()[idx])
-    note = f"<= {solves} equilibrium solves, mu residual {sol.mu_solution.residual:.1e}"
+    note = f"<= {solves} equilibrium solves, mu residual {sol.mu_solution.residual:.1e}, best of 3"
     return "(a) 5x11 sweep, mu fixed point", pts, dt, loop * pts * solves, work, note
 
 
