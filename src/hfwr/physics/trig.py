@@ -100,10 +100,10 @@ def atan2_scalar(y: float, x: float) -> float:
 
 @njit(cache=True, inline="always")
 def sincos_lanes(x: float) -> tuple[float, float]:
-    """(sin x, cos x) [-] of |x| < 1e5 [rad] as :func:`sincos_scalar`, in branch-free form
-    (the quadrant and sin(+-0) = +-0 by selects, no call), so that LLVM
-    can vectorise a loop over it; the caller checks the range (|x| >= 1e5, infinities and NaN
-    give wrong values here)."""
+    """(sin x, cos x) [-] of x [rad] below :data:`REDUCE_MAX` in magnitude, as
+    :func:`sincos_scalar`, in branch-free form (the quadrant and sin(+-0) = +-0 by selects, no
+    call), so that LLVM can vectorise a loop over it; the caller checks the range (larger
+    arguments, infinities and NaN give wrong values here)."""
     k = math.floor(x * _TWO_OVER_PI + 0.5)
     r = ((x - k * _PIO2_1) - k * _PIO2_2) - k * _PIO2_3  # |r| <= pi/4 (+ rounding)
     r2 = r * r
