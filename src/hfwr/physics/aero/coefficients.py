@@ -176,18 +176,40 @@ def odd_fold(x: float) -> tuple[float, float]:
     return sign * (-1.0 if beyond else 1.0), (180.0 - mag if beyond else mag)
 
 
+@njit(cache=True, inline="always")
+def odd_extension(alpha: float, odd: bool) -> tuple[float, float]:
+    """(the angle [deg] at which the raw fit is taken, the factor +-1 of C_L and of
+    dC_D/dalpha) at alpha [rad]: alpha itself and 1 for the raw fit, the fold
+    (:func:`odd_fold`) under ``odd``."""
+    a_deg = alpha * _DEG_PER_RAD
+    if not odd:
+        return a_deg, 1.0
+    x = 180.0 - a_deg
+    # x % 360 is x itself on [0, 360): skip the slow fmod there
+    factor, folded = odd_fold(x if 0.0 <= x < 360.0 else x % 360.0)
+    return folded, factor
+
+
+@njit(cache=True, inline="always")
+def odd_extension_lanes(alpha: float, odd: bool) -> tuple[float, float, bool]:
+    """:func:`odd_extension` in branch-free form for vectorised loops, and whether alpha is
+    within (-180, 180] deg, where the fold needs no wrap (elsewhere, NaN included, the caller
+    takes the scalar path)."""
+    a_deg = alpha * _DEG_PER_RAD
+    x = 180.0 - a_deg
+    factor, folded = odd_fold(x)
+    if odd:
+        return folded, factor, (0.0 <= x) & (x < 360.0)
+    return a_deg, 1.0, True
+
+
 @njit(cache=True)
 def dickinson_scalar(alpha: float, odd: bool) -> tuple[float, float]:
     """(C_L, C_D) [-] of the Dickinson fit at alpha [rad]; ``odd`` selects the extension
     (see :func:`dickinson`)."""
-    a_deg = alpha * _DEG_PER_RAD
-    if not odd:
-        return _dickinson_fit_deg(a_deg)
-    x = 180.0 - a_deg
-    # x % 360 is x itself on [0, 360): skip the slow fmod there
-    factor, folded = odd_fold(x if 0.0 <= x < 360.0 else x % 360.0)
-    cl_fit, cd_fit = _dickinson_fit_deg(folded)
-    return factor * cl_fit, cd_fit  # NaN alpha stays NaN
+    angle, factor = odd_extension(alpha, odd)
+    cl_fit, cd_fit = _dickinson_fit_deg(angle)
+    return factor * cl_fit, cd_fit  # NaN alpha stays NaN; 1.0 * x is x (the raw fit)
 
 
 @njit(cache=True, inline="always")
@@ -197,13 +219,9 @@ def dickinson_lanes(alpha: float, odd: bool) -> tuple[float, float, bool]:
     (alpha within (-180, 180] deg and the fit's arguments within
     :func:`hfwr.physics.trig.sincos_lanes`' range; elsewhere, NaN included, the caller
     takes the scalar path)."""
-    a_deg = alpha * _DEG_PER_RAD
-    x = 180.0 - a_deg
-    factor, folded = odd_fold(x)
-    cl_fit, cd_fit, _, _, ok = dickinson_fit_parts_lanes(folded if odd else a_deg)
-    if odd:
-        return factor * cl_fit, cd_fit, ok & (0.0 <= x) & (x < 360.0)
-    return cl_fit, cd_fit, ok
+    angle, factor, ok_fold = odd_extension_lanes(alpha, odd)
+    cl_fit, cd_fit, _, _, ok = dickinson_fit_parts_lanes(angle)
+    return factor * cl_fit, cd_fit, ok & ok_fold
 
 
 @njit(cache=True)

@@ -56,7 +56,8 @@ from hfwr.physics.aero.coefficients import (
     _dickinson_fit_parts,
     dickinson_fit_parts_lanes,
     linear_scalar,
-    odd_fold,
+    odd_extension,
+    odd_extension_lanes,
     sinusoidal_scalar,
     tabulated_scalar,
 )
@@ -72,7 +73,6 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-_DEG_PER_RAD = 180.0 / math.pi
 _TWO_PI = 2.0 * math.pi
 # d/d alpha [1/rad] of C_L = a + b sin(x_l), C_D = c - d cos(x_d), x = (freq a_deg - phase) rad
 _CL_SLOPE = _DLS_CL_AMP * _DLS_CL_FREQ
@@ -93,12 +93,8 @@ def dickinson_tangent_scalar(alpha: float, odd: bool) -> tuple[float, float, flo
     (``dickinson_scalar`` of :mod:`hfwr.physics.aero.coefficients`). Under ``odd`` the fold
     a' = |wrapped| or 180 deg - |wrapped| has slope s or -s (s = sign of the wrapped angle), and
     C_L = s (+-1) CL_fit(a'), so dC_L/dalpha = CL_fit'(a') and dC_D/dalpha = (+-s) CD_fit'(a')."""
-    a_deg = alpha * _DEG_PER_RAD
-    if not odd:
-        return _dickinson_fit_with_slopes(a_deg)
-    x = 180.0 - a_deg
-    factor, folded = odd_fold(x if 0.0 <= x < 360.0 else x % 360.0)
-    cl_fit, cd_fit, dcl_fit, dcd_fit = _dickinson_fit_with_slopes(folded)
+    angle, factor = odd_extension(alpha, odd)
+    cl_fit, cd_fit, dcl_fit, dcd_fit = _dickinson_fit_with_slopes(angle)
     return factor * cl_fit, cd_fit, dcl_fit, factor * dcd_fit
 
 
@@ -107,14 +103,9 @@ def dickinson_tangent_lanes(alpha: float, odd: bool) -> tuple[float, float, floa
     """:func:`dickinson_tangent_scalar` in branch-free form for vectorised loops, and whether
     alpha is in range (as ``hfwr.physics.aero.coefficients.dickinson_lanes``: where it is
     not, the caller takes the scalar path)."""
-    a_deg = alpha * _DEG_PER_RAD
-    x = 180.0 - a_deg
-    factor, folded = odd_fold(x)
-    cl, cd, cos_l, sin_d, ok = dickinson_fit_parts_lanes(folded if odd else a_deg)
-    dcl, dcd = _CL_SLOPE * cos_l, _CD_SLOPE * sin_d
-    if odd:
-        return factor * cl, cd, dcl, factor * dcd, ok & (0.0 <= x) & (x < 360.0)
-    return cl, cd, dcl, dcd, ok
+    angle, factor, ok_fold = odd_extension_lanes(alpha, odd)
+    cl, cd, cos_l, sin_d, ok = dickinson_fit_parts_lanes(angle)
+    return factor * cl, cd, _CL_SLOPE * cos_l, factor * (_CD_SLOPE * sin_d), ok & ok_fold
 
 
 @njit(cache=True)
